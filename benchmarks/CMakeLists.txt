@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(ancf_benchmarks element_kernels_benchmark.cc)
+target_link_libraries(ancf_benchmarks PRIVATE ancf_element benchmark::benchmark_main)

@@ -1,0 +1,330 @@
+#!/usr/bin/env python3
+"""Writes every kernel in generated/ from the SymPy modules in codegen/.
+
+    python3 codegen/generate.py              # regenerate generated/ in place
+    python3 codegen/generate.py --check      # regenerate into a temporary folder, diff, exit 1 if stale
+
+The committed kernels come from the SymPy version in codegen/SYMPY_VERSION (Debian 12's
+python3-sympy): other versions print different, equally valid code, so both modes refuse
+them with a message that names the versions (exit 77 for --check, which CTest reports as
+skipped).
+"""
+
+import argparse
+import difflib
+import os
+import pathlib
+import sys
+import tempfile
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import sympy as sp  # noqa: E402
+
+import element_algebra as ea  # noqa: E402
+import emit_cpp as cpp  # noqa: E402
+from formulations import ALL as FORMULATIONS  # noqa: E402
+
+PINNED_SYMPY = (HERE / "SYMPY_VERSION").read_text().strip()
+SKIP = 77
+
+EA, EI, eps0, kappa0 = sp.symbols("EA EI eps0 kappa0", real=True)
+PARAMS = [ea.l, EA, EI, eps0, kappa0]
+VARIANTS = ["Energy", "EnergyGradient", "EnergyGradientHessian"]
+UPPER = [(i, j) for i in range(6) for j in range(i, 6)]
+
+
+def camel(name):
+    return "".join(part[:1].upper() + part[1:] for part in name.split("_"))
+
+
+def signature(fname, variant):
+    args = ["const Vector8& e", "const KernelInput& in"]
+    if variant != "Energy":
+        args.append("Vector8* gradient")
+    if variant == "EnergyGradientHessian":
+        args.append("Matrix8* hessian")
+    return f"double {fname}({', '.join(args)})"
+
+
+def elastic_kernel(module, rule, derivation, variant):
+    """One variant of one formulation: energy, + gradient, + Hessian of U(e)."""
+    outputs = [derivation.energy]
+    if variant != "Energy":
+        outputs += list(derivation.grad)
+    if variant == "EnergyGradientHessian":
+        outputs += [derivation.hess[i, j] for i, j in UPPER]
+
+    stages = {"Energy": ["energy"], "EnergyGradient": ["energy", "gradient"],
+              "EnergyGradientHessian": ["energy", "gradient", "hessian"]}[variant]
+    strains = [d for stage in stages for d in derivation.strain_definitions[stage]]
+
+    body = cpp.Body()
+    body.comment("Inputs")
+    needed = set().union(*(sp.sympify(x).free_symbols for x in outputs + [v for _, v in strains]))
+    for param in PARAMS:
+        if param in needed or any(param in v.free_symbols for _, v in derivation.p_definitions):
+            body.raw(f"const double {param} = in.{param};")
+    for r, v in zip(ea.rho, ea.RHO_OF_E):
+        body.define(str(r), v.subs({ek: sp.Symbol(f"e({k})") for k, ek in enumerate(ea.e)}))
+    body.comment("Strain inputs p: slope and r'' components at the quadrature points, or rho")
+    reduced_p = cpp.cse_block(body, [v for _, v in derivation.p_definitions], prefix="c")
+    for (symbol, _), v in zip(derivation.p_definitions, reduced_p):
+        body.define(str(symbol), v)
+    body.comment("Strains z, their first (J) and second (Z) derivatives with respect to p")
+    reduced_strains = cpp.cse_block(body, [v for _, v in strains], prefix="s")
+    for (symbol, _), v in zip(strains, reduced_strains):
+        body.define(str(symbol), v)
+    body.comment("Quadratic forms in the strains")
+    reduced = cpp.cse_block(body, outputs)
+    body.comment("Outputs")
+    body.define("energy", reduced[0])
+    if variant != "Energy":
+        for i in range(6):
+            body.define(f"g{i}", reduced[1 + i])
+        for k, (i, s) in enumerate(ea.E_TO_RHO):
+            body.raw(f"(*gradient)({k}) = {'-' if s < 0 else ''}g{i};")
+    if variant == "EnergyGradientHessian":
+        for n, (i, j) in enumerate(UPPER):
+            body.define(f"h{i}{j}", reduced[7 + n])
+        for a, (i, si) in enumerate(ea.E_TO_RHO):
+            for b, (j, sj) in enumerate(ea.E_TO_RHO):
+                name = f"h{min(i, j)}{max(i, j)}"
+                body.raw(f"(*hessian)({a}, {b}) = {'-' if si * sj < 0 else ''}{name};")
+    body.raw("return energy;")
+
+    what = {"Energy": "Strain energy U(e)",
+            "EnergyGradient": "Strain energy U(e) and its gradient dU/de (the internal force)",
+            "EnergyGradientHessian": "Strain energy U(e), gradient dU/de (internal force) and "
+                                     "Hessian d2U/de2 (tangent stiffness, symmetric)"}[variant]
+    doc = (f"{module.TITLE}, rule {rule} ({module.RULES[rule]}).\n"
+           f"{what}.\n"
+           "e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI"
+           + (", eps0, kappa0" if module.USES_REFERENCE_STRAIN else "") + ".\n"
+           + ("" if variant == "Energy" else "Outputs must not be null.\n"))
+    fname = f"{camel(module.NAME)}{camel(rule)}{variant}"
+    return fname, cpp.function(signature(fname, variant), doc, body), body.flops
+
+
+def formulation_files(module):
+    """generated/<name>.h and .cc: every rule and variant of one formulation."""
+    declarations, definitions, entries = [], [], []
+    for rule in module.RULES:
+        derivation = ea.Derivation(module.terms(rule, EA, EI, eps0, kappa0))
+        names, flops = [], []
+        for variant in VARIANTS:
+            fname, (decl, defn), n = elastic_kernel(module, rule, derivation, variant)
+            declarations.append(decl)
+            definitions.append(defn)
+            names.append(fname)
+            flops.append(n)
+        entries.append((module, rule, names, flops))
+    source = f"formulations/{module.NAME}.py"
+    header = (cpp.BANNER.format(source=source) + "#pragma once\n\n"
+              '#include "kernel_types.h"\n\nnamespace ancf::generated {\n\n'
+              + "\n".join(declarations) + "\n}  // namespace ancf::generated\n")
+    cc = (cpp.BANNER.format(source=source) + f'#include "{module.NAME}.h"\n\n#include <cmath>\n\n'
+          "namespace ancf::generated {\n\n" + "\n".join(definitions)
+          + "\n}  // namespace ancf::generated\n")
+    return {f"{module.NAME}.h": header, f"{module.NAME}.cc": cc}, entries
+
+
+def load_files():
+    """Mass matrix, consistent distributed load and the point-moment force: element_loads.h/.cc."""
+    kernels = []
+
+    body = cpp.Body()
+    body.raw("const double m = rhoA * l;")
+    M = ea.mass_matrix_per_unit_mass()
+    m = sp.Symbol("m")
+    for i in range(8):
+        for j in range(8):
+            code = cpp.to_cpp(m * M[i, j])
+            body.flops += cpp.count_flops(code) if M[i, j] != 0 else 0
+            body.raw(f"(*M)({i}, {j}) = {code};")
+    kernels.append(cpp.function(
+        "void MassMatrix(double l, double rhoA, Matrix8* M)",
+        "Constant mass matrix M = int rho S^T S dV (Eq. 7-8) of an element of length l and\n"
+        "mass per unit length rhoA. Asserted equal to Eq. 8 at generation time.", body))
+
+    (qx, qy), Q = ea.distributed_load_vector()
+    body = cpp.Body()
+    for k in range(8):
+        code = cpp.to_cpp(Q[k])
+        body.flops += cpp.count_flops(code)
+        body.raw(f"(*Q)({k}) = {code};")
+    kernels.append(cpp.function(
+        "void DistributedLoad(double l, double q_x, double q_y, Vector8* Q)",
+        "Consistent generalized force int_0^l S^T q dx of a constant load q = (q_x, q_y) per\n"
+        "unit length (gravity: q = rhoA g).", body))
+
+    sx, sy, Mz = sp.symbols("s_x s_y M_z", real=True)
+    phi = sp.atan2(sy, sx)
+    Qm = sp.Matrix([Mz * sp.diff(phi, sx), Mz * sp.diff(phi, sy)]).applyfunc(sp.simplify)
+    assert (Qm - Mz * sp.Matrix([-sy, sx]) / (sx**2 + sy**2)).applyfunc(sp.simplify) == sp.zeros(2, 1)
+    J = Qm.jacobian([sx, sy])
+    body = cpp.Body()
+    body.raw("const double s_x = s(0);")
+    body.raw("const double s_y = s(1);")
+    reduced = cpp.cse_block(body, list(Qm) + list(J))
+    body.comment("Outputs")
+    for k in range(2):
+        body.raw(f"(*Q)({k}) = {cpp.to_cpp(reduced[k])};")
+        body.flops += cpp.count_flops(cpp.to_cpp(reduced[k]))
+    for k in range(4):
+        body.raw(f"(*Q_D_s)({k // 2}, {k % 2}) = {cpp.to_cpp(reduced[2 + k])};")
+        body.flops += cpp.count_flops(cpp.to_cpp(reduced[2 + k]))
+    kernels.append(cpp.function(
+        "void PointMoment(const Eigen::Vector2d& s, double M_z, Eigen::Vector2d* Q, "
+        "Eigen::Matrix2d* Q_D_s)",
+        "Generalized force of a point moment M_z on a node's slope s = r': with the tangent\n"
+        "angle phi = atan2(s_y, s_x) the virtual work is M_z dphi, so Q = M_z (-s_y, s_x)/|s|^2.\n"
+        "Q_D_s = dQ/ds (it enters the tangent as -Q_D_s). Outputs must not be null.", body))
+
+    source = "element_algebra.py"
+    header = (cpp.BANNER.format(source=source) + "#pragma once\n\n"
+              '#include "kernel_types.h"\n\nnamespace ancf::generated {\n\n'
+              + "\n".join(k[0] for k in kernels) + "\n}  // namespace ancf::generated\n")
+    cc = (cpp.BANNER.format(source=source) + '#include "element_loads.h"\n\n'
+          "namespace ancf::generated {\n\n" + "\n".join(k[1] for k in kernels)
+          + "\n}  // namespace ancf::generated\n")
+    return {"element_loads.h": header, "element_loads.cc": cc}
+
+
+def registry_file(entries):
+    rows = []
+    for module, rule, names, flops in entries:
+        rows.append(f'    {{"{module.NAME}", "{rule}", "{module.TITLE}", '
+                    f'{"true" if module.USES_REFERENCE_STRAIN else "false"},\n'
+                    f"     &{names[0]}, &{names[1]}, &{names[2]}, {{{flops[0]}, {flops[1]}, {flops[2]}}}}},")
+    includes = "".join(f'#include "{m.NAME}.h"\n' for m in FORMULATIONS)
+    return (cpp.BANNER.format(source="formulations/__init__.py") + '#include "kernel_registry.h"\n\n'
+            + includes + "\nnamespace ancf::generated {\n\n"
+            "const FormulationKernels kFormulationKernels[] = {\n" + "\n".join(rows) + "\n};\n"
+            f"const int kNumFormulationKernels = {len(rows)};\n\n"
+            "}  // namespace ancf::generated\n")
+
+
+KERNEL_TYPES_H = """#pragma once
+
+#include <Eigen/Core>
+
+namespace ancf::generated {
+
+using Vector8 = Eigen::Matrix<double, 8, 1>;
+using Matrix8 = Eigen::Matrix<double, 8, 8>;
+
+// Element constants every elastic kernel reads (a formulation reads only those it uses).
+struct KernelInput {
+  double l = 0;       // reference length
+  double EA = 0;      // axial stiffness
+  double EI = 0;      // bending stiffness
+  double eps0 = 0;    // reference axial strain (formulations with USES_REFERENCE_STRAIN)
+  double kappa0 = 0;  // reference curvature, 1/length (idem)
+};
+
+}  // namespace ancf::generated
+"""
+
+KERNEL_REGISTRY_H = """#pragma once
+
+#include "kernel_types.h"
+
+namespace ancf::generated {
+
+using EnergyKernel = double (*)(const Vector8& e, const KernelInput& in);
+using EnergyGradientKernel = double (*)(const Vector8& e, const KernelInput& in, Vector8* gradient);
+using EnergyGradientHessianKernel = double (*)(const Vector8& e, const KernelInput& in,
+                                               Vector8* gradient, Matrix8* hessian);
+
+// One elastic formulation with one quadrature rule, and its three kernel variants.
+struct FormulationKernels {
+  const char* formulation;
+  const char* rule;
+  const char* title;
+  bool uses_reference_strain;  // reads KernelInput::eps0 and kappa0
+  EnergyKernel energy;
+  EnergyGradientKernel energy_gradient;
+  EnergyGradientHessianKernel energy_gradient_hessian;
+  int flops[3];  // operation counts of the three variants, as emitted
+};
+
+extern const FormulationKernels kFormulationKernels[];
+extern const int kNumFormulationKernels;
+
+}  // namespace ancf::generated
+"""
+
+
+def all_files():
+    banner = cpp.BANNER.format(source="generate.py")
+    files = {"kernel_types.h": banner + KERNEL_TYPES_H, "kernel_registry.h": banner + KERNEL_REGISTRY_H}
+    files.update(load_files())
+    entries = []
+    for module in FORMULATIONS:
+        f, e = formulation_files(module)
+        files.update(f)
+        entries += e
+    files["kernel_registry.cc"] = registry_file(entries)
+    return files
+
+
+def check_sympy():
+    if sp.__version__ == PINNED_SYMPY:
+        return True
+    print(f"SymPy {sp.__version__} found at {sp.__file__} ({sys.executable}); the committed "
+          f"kernels come from SymPy {PINNED_SYMPY} (Debian 12 python3-sympy, /usr/bin/python3). "
+          "Other versions print different code, so this one cannot regenerate or check them.",
+          file=sys.stderr)
+    return False
+
+
+def write(folder, files):
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, text in files.items():
+        (folder / name).write_text(text)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=pathlib.Path, default=HERE.parent / "generated")
+    parser.add_argument("--check", action="store_true",
+                        help="regenerate into a temporary folder and diff against --out")
+    parser.add_argument("--any-sympy", action="store_true",
+                        help="generate even with a SymPy other than the pinned one")
+    args = parser.parse_args()
+    if not check_sympy() and not args.any_sympy:
+        return SKIP if args.check else 2
+    files = all_files()
+    if not args.check:
+        write(args.out, files)
+        print(f"wrote {len(files)} files to {args.out}")
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        write(pathlib.Path(tmp), files)
+        stale = []
+        for name, text in sorted(files.items()):
+            committed = args.out / name
+            old = committed.read_text() if committed.exists() else ""
+            if old != text:
+                stale.append(name)
+                sys.stdout.writelines(difflib.unified_diff(
+                    old.splitlines(True), text.splitlines(True),
+                    f"committed/{name}", f"regenerated/{name}", n=2))
+        extra = sorted(p.name for p in args.out.iterdir() if p.name not in files)
+        if stale or extra:
+            print(f"\ngenerated/ is stale: {', '.join(stale + extra)} differ from what codegen/ "
+                  "emits. Run `/usr/bin/python3 codegen/generate.py` (any python3 with SymPy "
+                  f"{PINNED_SYMPY}; `cmake --build build --target regenerate` finds one) "
+                  "and commit the result.")
+            return 1
+    print(f"generated/ is fresh ({len(files)} files, SymPy {sp.__version__})")
+    return 0
+
+
+if __name__ == "__main__":
+    if os.environ.get("PYTHONHASHSEED") != "0":  # set iteration order must not vary
+        os.environ["PYTHONHASHSEED"] = "0"
+        os.execv(sys.executable, [sys.executable] + sys.argv)
+    sys.exit(main())

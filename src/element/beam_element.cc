@@ -1,0 +1,137 @@
+#include "element/beam_element.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/input_error.h"
+#include "element_loads.h"
+
+namespace ancf {
+namespace {
+
+std::string Show(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+void RequireFinite(double value, const std::string& path) {
+  if (!std::isfinite(value)) throw InputError(path, "must be finite, got " + Show(value));
+}
+
+void RequirePositive(double value, const std::string& path) {
+  RequireFinite(value, path);
+  if (!(value > 0)) throw InputError(path, "must be > 0, got " + Show(value));
+}
+
+void RequireNonNegative(double value, const std::string& path) {
+  RequireFinite(value, path);
+  if (value < 0) throw InputError(path, "must be >= 0, got " + Show(value));
+}
+
+const generated::FormulationKernels* FindKernels(const ElementParameters& p,
+                                                 const std::string& path) {
+  std::string known_formulations;
+  std::string known_rules;
+  for (int k = 0; k < generated::kNumFormulationKernels; ++k) {
+    const generated::FormulationKernels& entry = generated::kFormulationKernels[k];
+    if (known_formulations.find(entry.formulation) == std::string::npos) {
+      known_formulations += std::string(known_formulations.empty() ? "" : ", ") + entry.formulation;
+    }
+    if (p.formulation != entry.formulation) continue;
+    if (p.quadrature.empty() || p.quadrature == entry.rule) return &entry;
+    known_rules += std::string(known_rules.empty() ? "" : ", ") + entry.rule;
+  }
+  if (known_rules.empty()) {
+    throw InputError(path + ".formulation", "unknown formulation \"" + p.formulation +
+                                                "\"; known: " + known_formulations);
+  }
+  throw InputError(path + ".quadrature", "formulation \"" + p.formulation + "\" has no rule \"" +
+                                             p.quadrature + "\"; known: " + known_rules);
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> AvailableFormulations() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (int k = 0; k < generated::kNumFormulationKernels; ++k) {
+    out.emplace_back(generated::kFormulationKernels[k].formulation,
+                     generated::kFormulationKernels[k].rule);
+  }
+  return out;
+}
+
+BeamElement BeamElement::Create(const ElementParameters& p, const std::string& path) {
+  RequirePositive(p.length, path + ".length");
+  RequirePositive(p.EA, path + ".EA");
+  RequireNonNegative(p.EI, path + ".EI");
+  RequireNonNegative(p.rhoA, path + ".rhoA");
+  RequireFinite(p.reference_strain, path + ".reference_strain");
+  RequireFinite(p.reference_curvature, path + ".reference_curvature");
+  const generated::FormulationKernels* kernels = FindKernels(p, path);
+  if (!kernels->uses_reference_strain) {
+    if (p.reference_strain != 0) {
+      throw InputError(path + ".reference_strain",
+                       "formulation \"" + p.formulation + "\" has a straight, unstrained "
+                       "reference only; got " + Show(p.reference_strain));
+    }
+    if (p.reference_curvature != 0) {
+      throw InputError(path + ".reference_curvature",
+                       "formulation \"" + p.formulation + "\" has a straight, unstrained "
+                       "reference only; got " + Show(p.reference_curvature));
+    }
+  }
+  return BeamElement(p, kernels);
+}
+
+BeamElement::BeamElement(const ElementParameters& p, const generated::FormulationKernels* kernels)
+    : parameters_(p), kernels_(kernels) {
+  parameters_.quadrature = kernels->rule;
+  input_.l = p.length;
+  input_.EA = p.EA;
+  input_.EI = p.EI;
+  input_.eps0 = p.reference_strain;
+  input_.kappa0 = p.reference_curvature;
+}
+
+double BeamElement::Energy(const Vector8& e) const { return kernels_->energy(e, input_); }
+
+double BeamElement::EnergyForce(const Vector8& e, Vector8* force) const {
+  ANCF_CHECK(force != nullptr);
+  return kernels_->energy_gradient(e, input_, force);
+}
+
+double BeamElement::EnergyForceStiffness(const Vector8& e, Vector8* force,
+                                         Matrix8* stiffness) const {
+  ANCF_CHECK(force != nullptr && stiffness != nullptr);
+  return kernels_->energy_gradient_hessian(e, input_, force, stiffness);
+}
+
+Matrix8 BeamElement::MassMatrix() const {
+  Matrix8 M;
+  generated::MassMatrix(parameters_.length, parameters_.rhoA, &M);
+  return M;
+}
+
+Vector8 BeamElement::DistributedLoad(const Eigen::Vector2d& q) const {
+  Vector8 Q;
+  generated::DistributedLoad(parameters_.length, q.x(), q.y(), &Q);
+  return Q;
+}
+
+void PointMomentForce(const Eigen::Vector2d& s, double M_z, Eigen::Vector2d* Q,
+                      Eigen::Matrix2d* Q_D_s) {
+  ANCF_CHECK(Q != nullptr && Q_D_s != nullptr);
+  generated::PointMoment(s, M_z, Q, Q_D_s);
+}
+
+Vector8 RigidPlacement(double X0, double Y0, double theta, double l) {
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  Vector8 e;
+  e << X0, Y0, c, s, X0 + l * c, Y0 + l * s, c, s;
+  return e;
+}
+
+}  // namespace ancf

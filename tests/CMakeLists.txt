@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per suite; each test case is a CTest test.
+foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
+              element_validation)
+  add_executable(${suite}_test ${suite}_test.cc)
+  target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${suite}_test PRIVATE ancf_element GTest::gtest_main)
+  gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# generated/ must equal what codegen/ emits with the pinned SymPy (exit 77 = skipped, with
+# the reason printed: no such SymPy on this machine).
+if(ANCF_SYMPY_PYTHON)
+  add_test(NAME generated_kernels_are_fresh
+           COMMAND ${ANCF_SYMPY_PYTHON} ${PROJECT_SOURCE_DIR}/codegen/generate.py --check)
+else()
+  add_test(NAME generated_kernels_are_fresh
+           COMMAND ${CMAKE_COMMAND} -E echo
+                   "SKIPPED: no Python with SymPy ${ANCF_PINNED_SYMPY} (${ANCF_SYMPY_FOUND_NOTE}); install python3-sympy to check generated/")
+  set(_skip_forced TRUE)
+endif()
+set_tests_properties(generated_kernels_are_fresh PROPERTIES SKIP_RETURN_CODE 77)
+if(_skip_forced)
+  set_tests_properties(generated_kernels_are_fresh PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()
+
+# The command-line tool's demo runs and prints every formulation.
+add_test(NAME cli_demo COMMAND ancf demo)
+set_tests_properties(cli_demo PROPERTIES
+  PASS_REGULAR_EXPRESSION "berzeri_shabana \\(gauss_5_3\\).*strain energy U = [0-9]")
+add_test(NAME cli_rejects_unknown_command COMMAND ancf frobnicate)
+set_tests_properties(cli_rejects_unknown_command PROPERTIES WILL_FAIL TRUE)

@@ -1,0 +1,163 @@
+// Every generated elastic kernel, for every formulation and rule: rigid-body invariance,
+// derivatives against finite differences, symmetry, the classic small-deformation bending
+// stiffness, and agreement between the three variants.
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "element/beam_element.h"
+#include "test_support.h"
+
+namespace ancf {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+using Entry = std::pair<std::string, std::string>;
+
+class ElementKernels : public ::testing::TestWithParam<Entry> {
+ protected:
+  BeamElement Make(double l, double EA, double EI, double eps0 = 0, double kappa0 = 0) const {
+    ElementParameters p = testing::Parameters(GetParam().first, GetParam().second, l, EA, EI);
+    if (BeamElement::Create(p).kernels().uses_reference_strain) {
+      p.reference_strain = eps0;
+      p.reference_curvature = kappa0;
+    }
+    return BeamElement::Create(p);
+  }
+};
+
+// Rigid placements (Eq. 5-6) store no energy and feel no force, at angles that include
+// multiples of pi/2 and angles past 2 pi. Round-off bound: the strains of an exact rigid
+// placement come out at a few eps * (1 + |X|/l) (d = r_A - r_O cancels |X|), so the force is
+// below c * eps * (EA + EI/l^2) * (1 + |X|/l) and the energy below its square over stiffness.
+TEST_P(ElementKernels, RigidPlacementsAreStressFree) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> translation(-5.0, 5.0);
+  for (double l : {0.01, 0.8, 30.0}) {
+    const double EA = 2.1e8, EI = 3.3e3;
+    const BeamElement element = Make(l, EA, EI);
+    for (double theta : {0.0, M_PI / 2, M_PI, 3 * M_PI / 2, 5.0, 2 * M_PI + 0.3}) {
+      const double X0 = translation(rng) * l, Y0 = translation(rng) * l;
+      const Vector8 e = RigidPlacement(X0, Y0, theta, l);
+      Vector8 force;
+      Matrix8 stiffness;
+      const double U = element.EnergyForceStiffness(e, &force, &stiffness);
+      const double strain_roundoff = 64 * kEps * (1 + std::hypot(X0, Y0) / l);
+      const double force_bound = strain_roundoff * (EA + EI / (l * l));
+      EXPECT_LE(std::abs(U), force_bound * strain_roundoff * l) << "theta = " << theta;
+      EXPECT_LE(force.cwiseAbs().maxCoeff(), force_bound) << "theta = " << theta << ", l = " << l;
+    }
+  }
+}
+
+// The gradient equals the central difference of the energy and the Hessian that of the
+// gradient, at random strongly deformed states (strains and slope turns up to ~25 %).
+// Step h = 1e-6 (states are O(1) in units of l): truncation h^2 |U'''| / 6 ~ 1e-12 relative,
+// round-off eps |U| / h ~ 1e-10 relative, so 1e-7 of the largest entry is a safe bound that
+// still catches any wrong term (those show up at O(1) relative).
+TEST_P(ElementKernels, DerivativesMatchCentralDifferences) {
+  std::mt19937 rng(11);
+  for (int sample = 0; sample < 20; ++sample) {
+    const double l = 0.7;
+    const BeamElement element = Make(l, 5.0e3, 2.0, 0.01, 0.3);
+    const Vector8 e = testing::RandomDeformedState(rng, l, 0.25);
+    Vector8 force;
+    Matrix8 stiffness;
+    element.EnergyForceStiffness(e, &force, &stiffness);
+    const double h = 1e-6;
+    Vector8 fd_force;
+    Matrix8 fd_stiffness;
+    for (int k = 0; k < 8; ++k) {
+      Vector8 plus = e, minus = e;
+      plus(k) += h;
+      minus(k) -= h;
+      fd_force(k) = (element.Energy(plus) - element.Energy(minus)) / (2 * h);
+      Vector8 f_plus, f_minus;
+      element.EnergyForce(plus, &f_plus);
+      element.EnergyForce(minus, &f_minus);
+      fd_stiffness.col(k) = (f_plus - f_minus) / (2 * h);
+    }
+    EXPECT_LE((force - fd_force).cwiseAbs().maxCoeff(), 1e-7 * force.cwiseAbs().maxCoeff())
+        << "sample " << sample;
+    EXPECT_LE((stiffness - fd_stiffness).cwiseAbs().maxCoeff(),
+              1e-7 * stiffness.cwiseAbs().maxCoeff())
+        << "sample " << sample;
+    EXPECT_EQ((stiffness - stiffness.transpose()).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+// The three variants of one formulation compute the same numbers: the cheaper variants are
+// the same derivation with outputs dropped, so they agree to a few roundings.
+TEST_P(ElementKernels, VariantsAgree) {
+  std::mt19937 rng(3);
+  const BeamElement element = Make(1.3, 1e4, 7.0, -0.02, 0.1);
+  for (int sample = 0; sample < 10; ++sample) {
+    const Vector8 e = testing::RandomDeformedState(rng, 1.3, 0.2);
+    Vector8 f1, f2;
+    Matrix8 K;
+    const double U0 = element.Energy(e);
+    const double U1 = element.EnergyForce(e, &f1);
+    const double U2 = element.EnergyForceStiffness(e, &f2, &K);
+    EXPECT_NEAR(U1, U0, 1e-13 * std::abs(U0));
+    EXPECT_NEAR(U2, U0, 1e-13 * std::abs(U0));
+    EXPECT_LE((f1 - f2).cwiseAbs().maxCoeff(), 1e-13 * f1.cwiseAbs().maxCoeff());
+  }
+}
+
+// About the straight, unstressed reference (rotated and translated), the tangent stiffness
+// restricted to transverse positions and slopes, in the element's frame, is the classic
+// Hermite beam matrix EI/l^3 [[12, 6l, -12, 6l], ...] for every formulation. EA is made huge
+// so any axial leak into the transverse block would show.
+TEST_P(ElementKernels, SmallDeformationBendingIsHermiteBeam) {
+  const double l = 0.6, EA = 1e9, EI = 4.0;
+  const BeamElement element = Make(l, EA, EI);
+  for (double theta : {0.0, 0.7, M_PI / 2, 4.0}) {
+    Vector8 force;
+    Matrix8 K;
+    element.EnergyForceStiffness(RigidPlacement(0.3, -1.1, theta, l), &force, &K);
+    Eigen::Matrix2d R;
+    R << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
+    Matrix8 T = Matrix8::Zero();  // element-frame coordinates -> global
+    for (int k = 0; k < 4; ++k) T.block<2, 2>(2 * k, 2 * k) = R;
+    const Matrix8 K_local = T.transpose() * K * T;
+    Eigen::Matrix4d transverse;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) transverse(a, b) = K_local(2 * a + 1, 2 * b + 1);
+    }
+    Eigen::Matrix4d hermite;
+    hermite << 12, 6 * l, -12, 6 * l, 6 * l, 4 * l * l, -6 * l, 2 * l * l, -12, -6 * l, 12,
+        -6 * l, 6 * l, 2 * l * l, -6 * l, 4 * l * l;
+    hermite *= EI / (l * l * l);
+    // Round-off: axial entries are EA/l ~ 1.7e9 and the rotation mixes them in with eps.
+    const double bound = 64 * kEps * (EA / l + EI / (l * l * l));
+    EXPECT_LE((transverse - hermite).cwiseAbs().maxCoeff(), bound) << "theta = " << theta;
+  }
+}
+
+// The energy equals its defining integral evaluated independently in the test (see
+// IndependentEnergy), with reference strain and curvature where the formulation has them.
+// Both sides sum O(10) terms of size O(U): 1e-12 relative is a few hundred roundings.
+TEST_P(ElementKernels, EnergyEqualsIndependentQuadrature) {
+  std::mt19937 rng(5);
+  const double l = 0.9;
+  const BeamElement element = Make(l, 300.0, 2.5, 0.015, -0.4);
+  for (int sample = 0; sample < 10; ++sample) {
+    const Vector8 e = testing::RandomDeformedState(rng, l, 0.3);
+    const double U = testing::IndependentEnergy(element.parameters(), e);
+    EXPECT_NEAR(element.Energy(e), U, 1e-12 * U) << "sample " << sample;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFormulations, ElementKernels,
+                         ::testing::ValuesIn(AvailableFormulations()),
+                         [](const ::testing::TestParamInfo<Entry>& info) {
+                           return info.param.first + "_" + info.param.second;
+                         });
+
+}  // namespace
+}  // namespace ancf
