@@ -142,6 +142,10 @@ class Derivation:
         hess_rho = sum B^T (J^T W J + sum_k sigma_k Z_k) B.
     The emitter runs CSE on each stage, so the code keeps this structure instead of
     differentiating an expanded energy.
+
+    The same stages give the energy as a sum of squares, U = 1/2 |r|^2 with the strain
+    residuals r = L^T (z - z0) (W = L L^T) and dr/drho = L^T J B: the form in which a
+    Gauss-Newton solver (Ceres) sees the material stiffness without squaring K.
     """
 
     def __init__(self, terms):
@@ -150,6 +154,8 @@ class Derivation:
         self.energy = sp.Integer(0)
         self.grad = sp.zeros(6, 1)
         self.hess = sp.zeros(6, 6)
+        self.residuals = []      # strain residuals, in z symbols
+        self.residual_rows = []  # their gradients with respect to rho (6 entries each)
         seen = {}
         for t, term in enumerate(terms):
             p = []
@@ -165,6 +171,12 @@ class Derivation:
             J = sp.Matrix(n, len(p), lambda k, i: self._strain(
                 "gradient", f"J{t}_{k}_{i}", sp.diff(z_expr[k], p[i])))
             sigma = term.W * (z - term.z0)
+            root = term.W.cholesky(hermitian=False).T  # L^T
+            r = root * (z - term.z0)
+            dr = root * J * B
+            for k in range(n):
+                self.residuals.append(sp.expand(r[k]))
+                self.residual_rows.append([dr[k, i] for i in range(6)])
             self.energy += ((z - term.z0).T * sigma)[0] / 2
             self.grad += B.T * J.T * sigma
             curvature = J.T * term.W * J

@@ -31,7 +31,8 @@ SKIP = 77
 
 EA, EI, eps0, kappa0 = sp.symbols("EA EI eps0 kappa0", real=True)
 PARAMS = [ea.l, EA, EI, eps0, kappa0]
-VARIANTS = ["Energy", "EnergyGradient", "EnergyGradientHessian"]
+VARIANTS = ["Energy", "EnergyGradient", "EnergyGradientHessian", "StrainResiduals",
+            "StrainResidualsJacobian"]
 UPPER = [(i, j) for i in range(6) for j in range(i, 6)]
 
 
@@ -41,6 +42,11 @@ def camel(name):
 
 def signature(fname, variant):
     args = ["const Vector8& e", "const KernelInput& in"]
+    if variant.startswith("StrainResiduals"):
+        args.append("double* residuals")
+        if variant == "StrainResidualsJacobian":
+            args.append("double* jacobian")
+        return f"void {fname}({', '.join(args)})"
     if variant != "Energy":
         args.append("Vector8* gradient")
     if variant == "EnergyGradientHessian":
@@ -48,17 +54,67 @@ def signature(fname, variant):
     return f"double {fname}({', '.join(args)})"
 
 
-def elastic_kernel(module, rule, derivation, variant):
-    """One variant of one formulation: energy, + gradient, + Hessian of U(e)."""
+# Which stage-1 quantities each variant needs, and what it says it computes.
+STAGES = {"Energy": ["energy"], "EnergyGradient": ["energy", "gradient"],
+          "EnergyGradientHessian": ["energy", "gradient", "hessian"],
+          "StrainResiduals": ["energy"], "StrainResidualsJacobian": ["energy", "gradient"]}
+WHAT = {"Energy": "Strain energy U(e).",
+        "EnergyGradient": "Strain energy U(e) and its gradient dU/de (the internal force).",
+        "EnergyGradientHessian": "Strain energy U(e), gradient dU/de (internal force) and "
+                                 "Hessian d2U/de2 (tangent stiffness, symmetric).",
+        "StrainResiduals": "Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.",
+        "StrainResidualsJacobian": "Strain residuals r (U = |r|^2 / 2) and dr/de, row-major "
+                                   "(num_residuals x 8)."}
+
+
+def variant_outputs(derivation, variant):
+    if variant.startswith("StrainResiduals"):
+        outputs = list(derivation.residuals)
+        if variant == "StrainResidualsJacobian":
+            outputs += [v for row in derivation.residual_rows for v in row]
+        return outputs
     outputs = [derivation.energy]
     if variant != "Energy":
         outputs += list(derivation.grad)
     if variant == "EnergyGradientHessian":
         outputs += [derivation.hess[i, j] for i, j in UPPER]
+    return outputs
 
-    stages = {"Energy": ["energy"], "EnergyGradient": ["energy", "gradient"],
-              "EnergyGradientHessian": ["energy", "gradient", "hessian"]}[variant]
-    strains = [d for stage in stages for d in derivation.strain_definitions[stage]]
+
+def write_outputs(body, derivation, variant, reduced):
+    """Assigns the reduced outputs; rho-space derivatives are mapped to e by sign pattern."""
+    if variant.startswith("StrainResiduals"):
+        n = len(derivation.residuals)
+        for i in range(n):
+            body.define(f"r{i}", reduced[i])
+            body.raw(f"residuals[{i}] = r{i};")
+        if variant == "StrainResidualsJacobian":
+            for i in range(n):
+                for j in range(6):
+                    body.define(f"dr{i}_{j}", reduced[n + 6 * i + j])
+                for k, (j, sign) in enumerate(ea.E_TO_RHO):
+                    body.raw(f"jacobian[{8 * i + k}] = {'-' if sign < 0 else ''}dr{i}_{j};")
+        return
+    body.define("energy", reduced[0])
+    if variant != "Energy":
+        for i in range(6):
+            body.define(f"g{i}", reduced[1 + i])
+        for k, (i, s) in enumerate(ea.E_TO_RHO):
+            body.raw(f"(*gradient)({k}) = {'-' if s < 0 else ''}g{i};")
+    if variant == "EnergyGradientHessian":
+        for n, (i, j) in enumerate(UPPER):
+            body.define(f"h{i}{j}", reduced[7 + n])
+        for a, (i, si) in enumerate(ea.E_TO_RHO):
+            for b, (j, sj) in enumerate(ea.E_TO_RHO):
+                name = f"h{min(i, j)}{max(i, j)}"
+                body.raw(f"(*hessian)({a}, {b}) = {'-' if si * sj < 0 else ''}{name};")
+    body.raw("return energy;")
+
+
+def elastic_kernel(module, rule, derivation, variant):
+    """One variant of one formulation, as (name, (declaration, definition), op count)."""
+    outputs = variant_outputs(derivation, variant)
+    strains = [d for stage in STAGES[variant] for d in derivation.strain_definitions[stage]]
 
     body = cpp.Body()
     body.comment("Inputs")
@@ -79,27 +135,9 @@ def elastic_kernel(module, rule, derivation, variant):
     body.comment("Quadratic forms in the strains")
     reduced = cpp.cse_block(body, outputs)
     body.comment("Outputs")
-    body.define("energy", reduced[0])
-    if variant != "Energy":
-        for i in range(6):
-            body.define(f"g{i}", reduced[1 + i])
-        for k, (i, s) in enumerate(ea.E_TO_RHO):
-            body.raw(f"(*gradient)({k}) = {'-' if s < 0 else ''}g{i};")
-    if variant == "EnergyGradientHessian":
-        for n, (i, j) in enumerate(UPPER):
-            body.define(f"h{i}{j}", reduced[7 + n])
-        for a, (i, si) in enumerate(ea.E_TO_RHO):
-            for b, (j, sj) in enumerate(ea.E_TO_RHO):
-                name = f"h{min(i, j)}{max(i, j)}"
-                body.raw(f"(*hessian)({a}, {b}) = {'-' if si * sj < 0 else ''}{name};")
-    body.raw("return energy;")
+    write_outputs(body, derivation, variant, reduced)
 
-    what = {"Energy": "Strain energy U(e)",
-            "EnergyGradient": "Strain energy U(e) and its gradient dU/de (the internal force)",
-            "EnergyGradientHessian": "Strain energy U(e), gradient dU/de (internal force) and "
-                                     "Hessian d2U/de2 (tangent stiffness, symmetric)"}[variant]
-    doc = (f"{module.TITLE}, rule {rule} ({module.RULES[rule]}).\n"
-           f"{what}.\n"
+    doc = (f"{module.TITLE}, rule {rule} ({module.RULES[rule]}).\n{WHAT[variant]}\n"
            "e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI"
            + (", eps0, kappa0" if module.USES_REFERENCE_STRAIN else "") + ".\n"
            + ("" if variant == "Energy" else "Outputs must not be null.\n"))
@@ -119,7 +157,7 @@ def formulation_files(module):
             definitions.append(defn)
             names.append(fname)
             flops.append(n)
-        entries.append((module, rule, names, flops))
+        entries.append((module, rule, names, flops, len(derivation.residuals)))
     source = f"formulations/{module.NAME}.py"
     header = (cpp.BANNER.format(source=source) + "#pragma once\n\n"
               '#include "kernel_types.h"\n\nnamespace ancf::generated {\n\n'
@@ -194,10 +232,12 @@ def load_files():
 
 def registry_file(entries):
     rows = []
-    for module, rule, names, flops in entries:
-        rows.append(f'    {{"{module.NAME}", "{rule}", "{module.TITLE}", '
-                    f'{"true" if module.USES_REFERENCE_STRAIN else "false"},\n'
-                    f"     &{names[0]}, &{names[1]}, &{names[2]}, {{{flops[0]}, {flops[1]}, {flops[2]}}}}},")
+    for module, rule, names, flops, n_residuals in entries:
+        kernels = ", ".join(f"&{name}" for name in names)
+        rows.append(f'    {{"{module.NAME}", "{rule}", "{module.TITLE}",\n'
+                    f'     {"true" if module.USES_REFERENCE_STRAIN else "false"}, {n_residuals},\n'
+                    f"     {kernels},\n"
+                    f"     {{{', '.join(str(n) for n in flops)}}}}},")
     includes = "".join(f'#include "{m.NAME}.h"\n' for m in FORMULATIONS)
     return (cpp.BANNER.format(source="formulations/__init__.py") + '#include "kernel_registry.h"\n\n'
             + includes + "\nnamespace ancf::generated {\n\n"
@@ -237,17 +277,26 @@ using EnergyKernel = double (*)(const Vector8& e, const KernelInput& in);
 using EnergyGradientKernel = double (*)(const Vector8& e, const KernelInput& in, Vector8* gradient);
 using EnergyGradientHessianKernel = double (*)(const Vector8& e, const KernelInput& in,
                                                Vector8* gradient, Matrix8* hessian);
+using StrainResidualsKernel = void (*)(const Vector8& e, const KernelInput& in, double* residuals);
+using StrainResidualsJacobianKernel = void (*)(const Vector8& e, const KernelInput& in,
+                                               double* residuals, double* jacobian);
 
-// One elastic formulation with one quadrature rule, and its three kernel variants.
+// No formulation has more strain residuals than this (checked at generation).
+constexpr int kMaxStrainResiduals = MAX_RESIDUALS;
+
+// One elastic formulation with one quadrature rule, and its kernel variants.
 struct FormulationKernels {
   const char* formulation;
   const char* rule;
   const char* title;
   bool uses_reference_strain;  // reads KernelInput::eps0 and kappa0
+  int num_strain_residuals;    // U = |r|^2 / 2 with r of this size
   EnergyKernel energy;
   EnergyGradientKernel energy_gradient;
   EnergyGradientHessianKernel energy_gradient_hessian;
-  int flops[3];  // operation counts of the three variants, as emitted
+  StrainResidualsKernel strain_residuals;
+  StrainResidualsJacobianKernel strain_residuals_jacobian;
+  int flops[5];  // operation counts of the five variants, as emitted
 };
 
 extern const FormulationKernels kFormulationKernels[];
@@ -259,13 +308,15 @@ extern const int kNumFormulationKernels;
 
 def all_files():
     banner = cpp.BANNER.format(source="generate.py")
-    files = {"kernel_types.h": banner + KERNEL_TYPES_H, "kernel_registry.h": banner + KERNEL_REGISTRY_H}
+    files = {"kernel_types.h": banner + KERNEL_TYPES_H}
     files.update(load_files())
     entries = []
     for module in FORMULATIONS:
         f, e = formulation_files(module)
         files.update(f)
         entries += e
+    max_residuals = max(entry[4] for entry in entries)
+    files["kernel_registry.h"] = banner + KERNEL_REGISTRY_H.replace("MAX_RESIDUALS", str(max_residuals))
     files["kernel_registry.cc"] = registry_file(entries)
     return files
 

@@ -393,4 +393,221 @@ double ChordFrameExactEnergyGradientHessian(const Vector8& e, const KernelInput&
   return energy;
 }
 
+void ChordFrameExactStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals) {
+  // Inputs
+  const double l = in.l;
+  const double EA = in.EA;
+  const double EI = in.EI;
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = d_x;
+  const double p1 = d_y;
+  const double p2 = sO_x;
+  const double p3 = sO_y;
+  const double p4 = sA_x;
+  const double p5 = sA_y;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  // Intermediate terms (2)
+  const double s0 = std::sqrt((p0*p0) + (p1*p1));
+  const double s1 = (1.0/s0);
+  const double z0_0 = -1 + s0/l;
+  const double z0_1 = s1*(p0*p2 + p1*p3) - 1;
+  const double z0_2 = s1*(p0*p4 + p1*p5) - 1;
+  const double z0_3 = s1*(p0*p3 - p1*p2);
+  const double z0_4 = s1*(p0*p5 - p1*p4);
+  // Quadratic forms in the strains
+  // Intermediate terms (10)
+  const double t0 = std::sqrt(30);
+  const double t1 = std::sqrt(EA);
+  const double t2 = std::sqrt(l);
+  const double t3 = (1.0/60.0)*t0;
+  const double t4 = t1*t2;
+  const double t5 = t4*z0_1;
+  const double t6 = t4*z0_2;
+  const double t7 = std::sqrt(2);
+  const double t8 = std::sqrt(EI)/t2;
+  const double t9 = t8*z0_4;
+  // Outputs
+  const double r0 = (1.0/5.0)*t0*t1*t2*z0_0 - t3*t5 - t3*t6;
+  residuals[0] = r0;
+  const double r1 = (1.0/4.0)*t5*t7 - 1.0/12.0*t6*t7;
+  residuals[1] = r1;
+  const double r2 = (1.0/3.0)*t6;
+  residuals[2] = r2;
+  const double r3 = 2*t8*z0_3 + t9;
+  residuals[3] = r3;
+  const double r4 = std::sqrt(3)*t9;
+  residuals[4] = r4;
+}
+
+void ChordFrameExactStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian) {
+  // Inputs
+  const double l = in.l;
+  const double EA = in.EA;
+  const double EI = in.EI;
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = d_x;
+  const double p1 = d_y;
+  const double p2 = sO_x;
+  const double p3 = sO_y;
+  const double p4 = sA_x;
+  const double p5 = sA_y;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  // Intermediate terms (20)
+  const double s0 = (1.0/l);
+  const double s1 = (p0*p0) + (p1*p1);
+  const double s2 = std::sqrt(s1);
+  const double s3 = p0*p2 + p1*p3;
+  const double s4 = (1.0/s2);
+  const double s5 = p0*p4 + p1*p5;
+  const double s6 = p0*p3 - p1*p2;
+  const double s7 = p0*p5 - p1*p4;
+  const double s8 = p0*s4;
+  const double s9 = p1*s4;
+  const double s10 = p2*s4;
+  const double s11 = (1.0/(s1*std::sqrt(s1)));
+  const double s12 = s11*s3;
+  const double s13 = -p3*s4;
+  const double s14 = p4*s4;
+  const double s15 = s11*s5;
+  const double s16 = -p5*s4;
+  const double s17 = s11*s6;
+  const double s18 = -s9;
+  const double s19 = s11*s7;
+  const double z0_0 = s0*s2 - 1;
+  const double z0_1 = s3*s4 - 1;
+  const double z0_2 = s4*s5 - 1;
+  const double z0_3 = s4*s6;
+  const double z0_4 = s4*s7;
+  const double J0_0_0 = s0*s8;
+  const double J0_0_1 = s0*s9;
+  const double J0_1_0 = -p0*s12 + s10;
+  const double J0_1_1 = -p1*s12 - s13;
+  const double J0_1_2 = s8;
+  const double J0_1_3 = s9;
+  const double J0_2_0 = -p0*s15 + s14;
+  const double J0_2_1 = -p1*s15 - s16;
+  const double J0_2_4 = s8;
+  const double J0_2_5 = s9;
+  const double J0_3_0 = -p0*s17 - s13;
+  const double J0_3_1 = -p1*s17 - s10;
+  const double J0_3_2 = s18;
+  const double J0_3_3 = s8;
+  const double J0_4_0 = -p0*s19 - s16;
+  const double J0_4_1 = -p1*s19 - s14;
+  const double J0_4_4 = s18;
+  const double J0_4_5 = s8;
+  // Quadratic forms in the strains
+  // Intermediate terms (17)
+  const double t0 = std::sqrt(30);
+  const double t1 = std::sqrt(EA);
+  const double t2 = std::sqrt(l);
+  const double t3 = t1*t2;
+  const double t4 = (1.0/60.0)*t0*t3;
+  const double t5 = std::sqrt(2)*t3;
+  const double t6 = (1.0/4.0)*t5;
+  const double t7 = (1.0/12.0)*t5;
+  const double t8 = (1.0/3.0)*t3;
+  const double t9 = std::sqrt(EI)/t2;
+  const double t10 = t9*z0_4;
+  const double t11 = 2*t9;
+  const double t12 = std::sqrt(3);
+  const double t13 = J0_4_0*t9;
+  const double t14 = J0_4_1*t9;
+  const double t15 = J0_4_4*t9;
+  const double t16 = J0_4_5*t9;
+  // Outputs
+  const double r0 = (1.0/5.0)*t0*t1*t2*z0_0 - t4*z0_1 - t4*z0_2;
+  residuals[0] = r0;
+  const double r1 = t6*z0_1 - t7*z0_2;
+  residuals[1] = r1;
+  const double r2 = t8*z0_2;
+  residuals[2] = r2;
+  const double r3 = t10 + t11*z0_3;
+  residuals[3] = r3;
+  const double r4 = t10*t12;
+  residuals[4] = r4;
+  const double dr0_0 = (1.0/5.0)*J0_0_0*t0*t1*t2 - J0_1_0*t4 - J0_2_0*t4;
+  const double dr0_1 = (1.0/5.0)*J0_0_1*t0*t1*t2 - J0_1_1*t4 - J0_2_1*t4;
+  const double dr0_2 = -J0_1_2*t4;
+  const double dr0_3 = -J0_1_3*t4;
+  const double dr0_4 = -J0_2_4*t4;
+  const double dr0_5 = -J0_2_5*t4;
+  jacobian[0] = -dr0_0;
+  jacobian[1] = -dr0_1;
+  jacobian[2] = dr0_2;
+  jacobian[3] = dr0_3;
+  jacobian[4] = dr0_0;
+  jacobian[5] = dr0_1;
+  jacobian[6] = dr0_4;
+  jacobian[7] = dr0_5;
+  const double dr1_0 = J0_1_0*t6 - J0_2_0*t7;
+  const double dr1_1 = J0_1_1*t6 - J0_2_1*t7;
+  const double dr1_2 = J0_1_2*t6;
+  const double dr1_3 = J0_1_3*t6;
+  const double dr1_4 = -J0_2_4*t7;
+  const double dr1_5 = -J0_2_5*t7;
+  jacobian[8] = -dr1_0;
+  jacobian[9] = -dr1_1;
+  jacobian[10] = dr1_2;
+  jacobian[11] = dr1_3;
+  jacobian[12] = dr1_0;
+  jacobian[13] = dr1_1;
+  jacobian[14] = dr1_4;
+  jacobian[15] = dr1_5;
+  const double dr2_0 = J0_2_0*t8;
+  const double dr2_1 = J0_2_1*t8;
+  const double dr2_2 = 0;
+  const double dr2_3 = 0;
+  const double dr2_4 = J0_2_4*t8;
+  const double dr2_5 = J0_2_5*t8;
+  jacobian[16] = -dr2_0;
+  jacobian[17] = -dr2_1;
+  jacobian[18] = dr2_2;
+  jacobian[19] = dr2_3;
+  jacobian[20] = dr2_0;
+  jacobian[21] = dr2_1;
+  jacobian[22] = dr2_4;
+  jacobian[23] = dr2_5;
+  const double dr3_0 = J0_3_0*t11 + t13;
+  const double dr3_1 = J0_3_1*t11 + t14;
+  const double dr3_2 = J0_3_2*t11;
+  const double dr3_3 = J0_3_3*t11;
+  const double dr3_4 = t15;
+  const double dr3_5 = t16;
+  jacobian[24] = -dr3_0;
+  jacobian[25] = -dr3_1;
+  jacobian[26] = dr3_2;
+  jacobian[27] = dr3_3;
+  jacobian[28] = dr3_0;
+  jacobian[29] = dr3_1;
+  jacobian[30] = dr3_4;
+  jacobian[31] = dr3_5;
+  const double dr4_0 = t12*t13;
+  const double dr4_1 = t12*t14;
+  const double dr4_2 = 0;
+  const double dr4_3 = 0;
+  const double dr4_4 = t12*t15;
+  const double dr4_5 = t12*t16;
+  jacobian[32] = -dr4_0;
+  jacobian[33] = -dr4_1;
+  jacobian[34] = dr4_2;
+  jacobian[35] = dr4_3;
+  jacobian[36] = dr4_0;
+  jacobian[37] = dr4_1;
+  jacobian[38] = dr4_4;
+  jacobian[39] = dr4_5;
+}
+
 }  // namespace ancf::generated

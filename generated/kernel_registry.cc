@@ -9,14 +9,22 @@
 namespace ancf::generated {
 
 const FormulationKernels kFormulationKernels[] = {
-    {"chord_frame", "exact", "Chord-frame linear beam theory (seed paper, Eq. 9-12)", false,
-     &ChordFrameExactEnergy, &ChordFrameExactEnergyGradient, &ChordFrameExactEnergyGradientHessian, {83, 145, 464}},
-    {"gerstmayr_irschik", "gauss_5_3", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2", true,
-     &GerstmayrIrschikGauss53Energy, &GerstmayrIrschikGauss53EnergyGradient, &GerstmayrIrschikGauss53EnergyGradientHessian, {204, 405, 1603}},
-    {"gerstmayr_irschik", "gauss_4_2", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2", true,
-     &GerstmayrIrschikGauss42Energy, &GerstmayrIrschikGauss42EnergyGradient, &GerstmayrIrschikGauss42EnergyGradientHessian, {156, 301, 1081}},
-    {"berzeri_shabana", "gauss_5_3", "Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3", false,
-     &BerzeriShabanaGauss53Energy, &BerzeriShabanaGauss53EnergyGradient, &BerzeriShabanaGauss53EnergyGradientHessian, {206, 412, 1518}},
+    {"chord_frame", "exact", "Chord-frame linear beam theory (seed paper, Eq. 9-12)",
+     false, 5,
+     &ChordFrameExactEnergy, &ChordFrameExactEnergyGradient, &ChordFrameExactEnergyGradientHessian, &ChordFrameExactStrainResiduals, &ChordFrameExactStrainResidualsJacobian,
+     {83, 145, 464, 62, 145}},
+    {"gerstmayr_irschik", "gauss_5_3", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2",
+     true, 8,
+     &GerstmayrIrschikGauss53Energy, &GerstmayrIrschikGauss53EnergyGradient, &GerstmayrIrschikGauss53EnergyGradientHessian, &GerstmayrIrschikGauss53StrainResiduals, &GerstmayrIrschikGauss53StrainResidualsJacobian,
+     {204, 405, 1603, 189, 340}},
+    {"gerstmayr_irschik", "gauss_4_2", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2",
+     true, 6,
+     &GerstmayrIrschikGauss42Energy, &GerstmayrIrschikGauss42EnergyGradient, &GerstmayrIrschikGauss42EnergyGradientHessian, &GerstmayrIrschikGauss42StrainResiduals, &GerstmayrIrschikGauss42StrainResidualsJacobian,
+     {156, 301, 1081, 145, 260}},
+    {"berzeri_shabana", "gauss_5_3", "Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3",
+     false, 8,
+     &BerzeriShabanaGauss53Energy, &BerzeriShabanaGauss53EnergyGradient, &BerzeriShabanaGauss53EnergyGradientHessian, &BerzeriShabanaGauss53StrainResiduals, &BerzeriShabanaGauss53StrainResidualsJacobian,
+     {206, 412, 1518, 194, 326}},
 };
 const int kNumFormulationKernels = 4;
 

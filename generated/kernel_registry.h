@@ -10,17 +10,26 @@ using EnergyKernel = double (*)(const Vector8& e, const KernelInput& in);
 using EnergyGradientKernel = double (*)(const Vector8& e, const KernelInput& in, Vector8* gradient);
 using EnergyGradientHessianKernel = double (*)(const Vector8& e, const KernelInput& in,
                                                Vector8* gradient, Matrix8* hessian);
+using StrainResidualsKernel = void (*)(const Vector8& e, const KernelInput& in, double* residuals);
+using StrainResidualsJacobianKernel = void (*)(const Vector8& e, const KernelInput& in,
+                                               double* residuals, double* jacobian);
 
-// One elastic formulation with one quadrature rule, and its three kernel variants.
+// No formulation has more strain residuals than this (checked at generation).
+constexpr int kMaxStrainResiduals = 8;
+
+// One elastic formulation with one quadrature rule, and its kernel variants.
 struct FormulationKernels {
   const char* formulation;
   const char* rule;
   const char* title;
   bool uses_reference_strain;  // reads KernelInput::eps0 and kappa0
+  int num_strain_residuals;    // U = |r|^2 / 2 with r of this size
   EnergyKernel energy;
   EnergyGradientKernel energy_gradient;
   EnergyGradientHessianKernel energy_gradient_hessian;
-  int flops[3];  // operation counts of the three variants, as emitted
+  StrainResidualsKernel strain_residuals;
+  StrainResidualsJacobianKernel strain_residuals_jacobian;
+  int flops[5];  // operation counts of the five variants, as emitted
 };
 
 extern const FormulationKernels kFormulationKernels[];

@@ -109,6 +109,38 @@ TEST_P(ElementKernels, VariantsAgree) {
   }
 }
 
+// The sum-of-squares form is the same energy: |r|^2 / 2 = U, J^T r = dU/de, and J matches
+// central differences of r (same step and bound as the derivative test above).
+TEST_P(ElementKernels, StrainResidualsAreTheEnergyAsSumOfSquares) {
+  std::mt19937 rng(17);
+  const BeamElement element = Make(0.7, 5.0e3, 2.0, 0.01, 0.3);
+  const int n = element.num_strain_residuals();
+  using Residuals = Eigen::Matrix<double, Eigen::Dynamic, 1>;
+  using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor>;
+  for (int sample = 0; sample < 10; ++sample) {
+    const Vector8 e = testing::RandomDeformedState(rng, 0.7, 0.25);
+    Residuals r(n), r_only(n), r_plus(n), r_minus(n);
+    Jacobian J(n, 8), fd(n, 8);
+    element.StrainResidualsJacobian(e, r.data(), J.data());
+    element.StrainResiduals(e, r_only.data());
+    Vector8 force;
+    const double U = element.EnergyForce(e, &force);
+    EXPECT_NEAR(0.5 * r.squaredNorm(), U, 1e-13 * U);
+    EXPECT_LE((r - r_only).cwiseAbs().maxCoeff(), 1e-14 * r.cwiseAbs().maxCoeff());
+    EXPECT_LE((J.transpose() * r - force).cwiseAbs().maxCoeff(), 1e-12 * force.cwiseAbs().maxCoeff());
+    const double h = 1e-6;
+    for (int k = 0; k < 8; ++k) {
+      Vector8 plus = e, minus = e;
+      plus(k) += h;
+      minus(k) -= h;
+      element.StrainResiduals(plus, r_plus.data());
+      element.StrainResiduals(minus, r_minus.data());
+      fd.col(k) = (r_plus - r_minus) / (2 * h);
+    }
+    EXPECT_LE((J - fd).cwiseAbs().maxCoeff(), 1e-7 * J.cwiseAbs().maxCoeff()) << "sample " << sample;
+  }
+}
+
 // About the straight, unstressed reference (rotated and translated), the tangent stiffness
 // restricted to transverse positions and slopes, in the element's frame, is the classic
 // Hermite beam matrix EI/l^3 [[12, 6l, -12, 6l], ...] for every formulation. EA is made huge

@@ -108,6 +108,16 @@ double BeamElement::EnergyForceStiffness(const Vector8& e, Vector8* force,
   return kernels_->energy_gradient_hessian(e, input_, force, stiffness);
 }
 
+void BeamElement::StrainResiduals(const Vector8& e, double* r) const {
+  ANCF_CHECK(r != nullptr);
+  kernels_->strain_residuals(e, input_, r);
+}
+
+void BeamElement::StrainResidualsJacobian(const Vector8& e, double* r, double* J) const {
+  ANCF_CHECK(r != nullptr && J != nullptr);
+  kernels_->strain_residuals_jacobian(e, input_, r, J);
+}
+
 Matrix8 BeamElement::MassMatrix() const {
   Matrix8 M;
   generated::MassMatrix(parameters_.length, parameters_.rhoA, &M);

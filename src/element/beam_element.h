@@ -54,6 +54,13 @@ class BeamElement {
   // @pre force, stiffness != nullptr. stiffness is symmetric.
   double EnergyForceStiffness(const Vector8& e, Vector8* force, Matrix8* stiffness) const;
 
+  // The energy as a sum of squares, U = |r|^2 / 2, r of size num_strain_residuals(): the
+  // strains at the quadrature points weighted by sqrt(stiffness * weight), for least-squares
+  // solvers. @pre r != nullptr (and J != nullptr: row-major num_strain_residuals() x 8).
+  int num_strain_residuals() const { return kernels_->num_strain_residuals; }
+  void StrainResiduals(const Vector8& e, double* r) const;
+  void StrainResidualsJacobian(const Vector8& e, double* r, double* J) const;
+
   // Constant mass matrix (Eq. 8), rhoA * l * [...].
   Matrix8 MassMatrix() const;
   // Consistent nodal vector of a constant load q per unit length.
