@@ -1,0 +1,592 @@
+#include "scene/scene_reader.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/input_error.h"
+
+namespace ancf {
+namespace {
+
+using Json = nlohmann::json;
+
+// Field and value names; an index into a value list is the matching enum value.
+using Names = std::initializer_list<const char*>;
+
+constexpr Names kTopFields = {"beams", "joints", "supports", "loads", "analysis", "output"};
+constexpr Names kBeamFields = {
+    "name", "start", "direction",   "end",        "length",           "elements",           "EA",
+    "EI",   "rhoA",  "formulation", "quadrature", "reference_strain", "reference_curvature"};
+constexpr Names kJointFields = {"type", "nodes"};
+constexpr Names kJointTypes = {"revolute", "rigid"};
+constexpr Names kNodeRefFields = {"beam", "node"};
+constexpr Names kSupportFields = {"type", "beam", "node", "coordinates"};
+constexpr Names kSupportTypes = {"clamp", "pin", "fixed"};
+constexpr Names kCoordinates = {"x", "y", "slope_x", "slope_y"};
+constexpr Names kLoadFields = {"type", "beam", "node", "value"};
+constexpr Names kLoadTypes = {"force", "moment", "follower", "distributed", "gravity"};
+constexpr Names kAnalysisFields = {"type",           "solver",       "control",
+                                   "load_steps",     "load_factors", "min_step",
+                                   "max_iterations", "tolerance",    "controlled"};
+constexpr Names kAnalysisTypes = {"static"};
+constexpr Names kSolvers = {"newton", "ceres"};
+constexpr Names kControls = {"load", "displacement"};
+constexpr Names kControlledFields = {"beam", "node", "coordinate", "target"};
+constexpr Names kOutputFields = {"nodes", "shape", "load_path"};
+
+// Shortest form that reads back as `value`: 0.9, not 0.90000000000000002.
+std::string Show(double value) {
+  char text[32];
+  for (int digits = 15;; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, value);
+    if (digits == 17 || std::strtod(text, nullptr) == value) return text;
+  }
+}
+
+template <typename Strings>
+std::string Join(const Strings& names) {
+  std::string out;
+  for (const auto& name : names) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
+
+// The offending value as JSON, cut short so that a misplaced object does not flood the
+// message (never inside a UTF-8 sequence).
+std::string Shown(const Json& value) {
+  constexpr size_t kMaxChars = 60;
+  std::string text = value.dump();
+  if (text.size() <= kMaxChars) return text;
+  size_t cut = kMaxChars;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "...";
+}
+
+std::string Quoted(const std::string& text) { return Json(text).dump(); }
+
+std::string FieldPath(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::string ElementPath(const std::string& parent, size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+double AsNumber(const Json& value, const std::string& path) {
+  if (!value.is_number()) throw InputError(path, "must be a number, got " + Shown(value));
+  return value.get<double>();
+}
+
+// Integral values written as 16.0 or 1e2 count: JSON numbers have no integer type.
+int AsInteger(const Json& value, const std::string& path) {
+  if (!value.is_number()) throw InputError(path, "must be an integer, got " + Shown(value));
+  const double x = value.get<double>();
+  if (x != std::floor(x)) throw InputError(path, "must be an integer, got " + Shown(value));
+  if (x < INT_MIN || x > INT_MAX) throw InputError(path, "out of range, got " + Shown(value));
+  return static_cast<int>(x);
+}
+
+std::string AsString(const Json& value, const std::string& path) {
+  if (!value.is_string()) throw InputError(path, "must be a string, got " + Shown(value));
+  return value.get<std::string>();
+}
+
+Eigen::Vector2d AsVector(const Json& value, const std::string& path) {
+  if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number()) {
+    throw InputError(path, "must be an array of 2 numbers, got " + Shown(value));
+  }
+  return Eigen::Vector2d(value[0].get<double>(), value[1].get<double>());
+}
+
+const Json& AsArray(const Json& value, const std::string& path) {
+  if (!value.is_array()) throw InputError(path, "must be an array, got " + Shown(value));
+  return value;
+}
+
+// Index of `value` in `names`; `what` names the kind of value in the error.
+int AsChoice(const Json& value, const std::string& path, const std::string& what,
+             const Names& names) {
+  const std::string text = AsString(value, path);
+  const auto found = std::find(names.begin(), names.end(), text);
+  if (found == names.end()) {
+    throw InputError(path, "unknown " + what + " " + Shown(value) + "; known: " + Join(names));
+  }
+  return static_cast<int>(found - names.begin());
+}
+
+void RequirePositive(double value, const std::string& path) {
+  if (!(value > 0)) throw InputError(path, "must be > 0, got " + Show(value));
+}
+
+void RequireAtLeast(int value, int minimum, const std::string& path) {
+  if (value < minimum) {
+    throw InputError(path,
+                     "must be >= " + std::to_string(minimum) + ", got " + std::to_string(value));
+  }
+}
+
+// A JSON object at `path` whose fields must all be `known`; typed accessors name the field
+// in every error. Accessors without a fallback are for required fields.
+class Fields {
+ public:
+  Fields(const Json& json, std::string path, const Names& known)
+      : json_(json), path_(std::move(path)) {
+    if (!json_.is_object()) throw InputError(path_, "must be an object, got " + Shown(json_));
+    for (const auto& item : json_.items()) {
+      if (std::find(known.begin(), known.end(), item.key()) == known.end()) {
+        throw InputError(PathOf(item.key()), "unknown field; known: " + Join(known));
+      }
+    }
+  }
+
+  const std::string& path() const { return path_; }
+  std::string PathOf(const std::string& key) const { return FieldPath(path_, key); }
+  bool Has(const std::string& key) const { return json_.contains(key); }
+
+  const Json& Required(const std::string& key) const {
+    const auto found = json_.find(key);
+    if (found == json_.end()) throw InputError(PathOf(key), "required field missing");
+    return *found;
+  }
+
+  // A field that this object, by its other fields, must not have.
+  void Forbid(const std::string& key, const std::string& reason) const {
+    if (Has(key)) throw InputError(PathOf(key), reason);
+  }
+
+  double Number(const std::string& key) const { return AsNumber(Required(key), PathOf(key)); }
+  double Number(const std::string& key, double fallback) const {
+    return Has(key) ? Number(key) : fallback;
+  }
+  double Positive(const std::string& key, double fallback) const {
+    const double value = Number(key, fallback);
+    RequirePositive(value, PathOf(key));
+    return value;
+  }
+  int Integer(const std::string& key, int minimum) const {
+    const int value = AsInteger(Required(key), PathOf(key));
+    RequireAtLeast(value, minimum, PathOf(key));
+    return value;
+  }
+  int Integer(const std::string& key, int minimum, int fallback) const {
+    return Has(key) ? Integer(key, minimum) : fallback;
+  }
+  std::string String(const std::string& key) const { return AsString(Required(key), PathOf(key)); }
+  std::string String(const std::string& key, const std::string& fallback) const {
+    return Has(key) ? String(key) : fallback;
+  }
+  bool Bool(const std::string& key, bool fallback) const {
+    if (!Has(key)) return fallback;
+    const Json& value = Required(key);
+    if (!value.is_boolean()) {
+      throw InputError(PathOf(key), "must be true or false, got " + Shown(value));
+    }
+    return value.get<bool>();
+  }
+  Eigen::Vector2d Vector(const std::string& key) const {
+    return AsVector(Required(key), PathOf(key));
+  }
+  int Choice(const std::string& key, const Names& names) const {
+    return AsChoice(Required(key), PathOf(key), key, names);
+  }
+  int Choice(const std::string& key, const Names& names, int fallback) const {
+    return Has(key) ? Choice(key, names) : fallback;
+  }
+  // Calls visit(element, element's path) for each element of the optional array `key`.
+  template <typename Visit>
+  void ForEach(const std::string& key, Visit visit) const {
+    if (!Has(key)) return;
+    const Json& list = AsArray(Required(key), PathOf(key));
+    for (size_t k = 0; k < list.size(); ++k) visit(list[k], ElementPath(PathOf(key), k));
+  }
+
+ private:
+  const Json& json_;
+  std::string path_;
+};
+
+// nlohmann::json keeps the last of repeated keys without a word; a repeated field is nearly
+// always a mistake (its first value silently ignored), so parse events are followed to know
+// each key's path and repeats are rejected.
+class RepeatedKeyCheck {
+ public:
+  void Event(Json::parse_event_t event, const Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+        Open(true);
+        break;
+      case Json::parse_event_t::array_start:
+        Open(false);
+        break;
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        open_.pop_back();
+        break;
+      case Json::parse_event_t::key: {
+        Container& object = open_.back();
+        object.key = parsed.get<std::string>();
+        if (!object.keys.insert(object.key).second) {
+          throw InputError(FieldPath(object.path, object.key), "field given twice");
+        }
+        break;
+      }
+      case Json::parse_event_t::value:
+        NextPath();  // counts the array element
+        break;
+    }
+  }
+
+ private:
+  struct Container {
+    std::string path;
+    bool is_object = false;
+    std::string key;             // objects: the key being read
+    std::set<std::string> keys;  // objects: keys seen so far
+    size_t next_index = 0;       // arrays
+  };
+
+  void Open(bool is_object) {
+    Container container;
+    container.path = NextPath();
+    container.is_object = is_object;
+    open_.push_back(std::move(container));
+  }
+
+  // Path of the value that starts now.
+  std::string NextPath() {
+    if (open_.empty()) return "";
+    Container& parent = open_.back();
+    if (parent.is_object) return FieldPath(parent.path, parent.key);
+    return ElementPath(parent.path, parent.next_index++);
+  }
+
+  std::vector<Container> open_;
+};
+
+Json Parse(const std::string& text, const std::string& source) {
+  RepeatedKeyCheck check;
+  try {
+    return Json::parse(text, [&check](int, Json::parse_event_t event, Json& parsed) {
+      check.Event(event, parsed);
+      return true;
+    });
+  } catch (const Json::exception& error) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep line, column and reason.
+    const std::string what = error.what();
+    const size_t tag_end = what.find("] ");
+    throw InputError(source, tag_end == std::string::npos ? what : what.substr(tag_end + 2));
+  }
+}
+
+Eigen::Vector2d NodePosition(const BeamSpec& beam, int node) {
+  return beam.start + beam.direction * (beam.length * node / beam.elements);
+}
+
+std::string ShowPoint(const Eigen::Vector2d& p) {
+  return "(" + Show(p.x()) + ", " + Show(p.y()) + ")";
+}
+
+BeamSpec ReadBeam(const Json& json, const std::string& path) {
+  const Fields f(json, path, kBeamFields);
+  BeamSpec beam;
+  beam.path = path;
+  beam.name = f.String("name");
+  if (beam.name.empty()) throw InputError(f.PathOf("name"), "must not be empty");
+  beam.start = f.Vector("start");
+  if (f.Has("direction") == f.Has("end")) {
+    throw InputError(
+        path, f.Has("end") ? "give direction or end, not both" : "direction or end required");
+  }
+  if (f.Has("direction")) {
+    const Eigen::Vector2d direction = f.Vector("direction");
+    const double norm = direction.stableNorm();
+    if (norm == 0) {
+      throw InputError(f.PathOf("direction"),
+                       "must not be zero, got " + Shown(f.Required("direction")));
+    }
+    beam.direction = direction / norm;
+    beam.length = f.Number("length");
+    RequirePositive(beam.length, f.PathOf("length"));
+  } else {
+    const Eigen::Vector2d chord = f.Vector("end") - beam.start;
+    beam.length = chord.stableNorm();
+    if (beam.length == 0) {
+      throw InputError(f.PathOf("end"), "must differ from start, got " + Shown(f.Required("end")));
+    }
+    if (!std::isfinite(beam.length)) {
+      throw InputError(f.PathOf("end"), "|end - start| overflows, got " + Shown(f.Required("end")));
+    }
+    beam.direction = chord / beam.length;
+    if (f.Has("length")) {
+      const double length = f.Number("length");
+      RequirePositive(length, f.PathOf("length"));
+      if (std::fabs(length - beam.length) > 1e-12 * beam.length) {
+        throw InputError(f.PathOf("length"),
+                         Show(length) + " disagrees with |end - start| = " + Show(beam.length));
+      }
+    }
+  }
+  beam.elements = f.Integer("elements", 1);
+  ElementParameters& section = beam.section;
+  section.length = beam.length / beam.elements;
+  section.EA = f.Number("EA");
+  section.EI = f.Number("EI");
+  section.rhoA = f.Number("rhoA", 0);
+  section.formulation = f.String("formulation", section.formulation);
+  section.quadrature = f.String("quadrature", "");
+  section.reference_strain = f.Number("reference_strain", 0);
+  section.reference_curvature = f.Number("reference_curvature", 0);
+  // Same rules and messages as every other user of the element; the result is not kept.
+  BeamElement::Create(section, path);
+  return beam;
+}
+
+int FindBeam(const Fields& f, const std::vector<BeamSpec>& beams) {
+  const std::string name = f.String("beam");
+  std::vector<std::string> names;
+  for (size_t b = 0; b < beams.size(); ++b) {
+    if (beams[b].name == name) return static_cast<int>(b);
+    names.push_back(beams[b].name);
+  }
+  throw InputError(f.PathOf("beam"), "no beam named " + Quoted(name) + "; beams: " + Join(names));
+}
+
+// "beam" and "node" of `f`; "node" is 0 .. elements, "start" or "end".
+NodeRef ReadNodeRef(const Fields& f, const std::vector<BeamSpec>& beams) {
+  NodeRef ref;
+  ref.path = f.path();
+  ref.beam = FindBeam(f, beams);
+  const BeamSpec& beam = beams[ref.beam];
+  const Json& node = f.Required("node");
+  if (node == "start") return ref;
+  if (node == "end") {
+    ref.node = beam.elements;
+    return ref;
+  }
+  if (!node.is_number() || node.get<double>() != std::floor(node.get<double>())) {
+    throw InputError(f.PathOf("node"),
+                     "must be an integer, \"start\" or \"end\", got " + Shown(node));
+  }
+  const double index = node.get<double>();
+  if (index < 0 || index > beam.elements) {
+    throw InputError(f.PathOf("node"), "beam " + Quoted(beam.name) + " has nodes 0.." +
+                                           std::to_string(beam.elements) + ", got " + Shown(node));
+  }
+  ref.node = static_cast<int>(index);
+  return ref;
+}
+
+std::string Describe(const NodeRef& ref, const std::vector<BeamSpec>& beams) {
+  return "beam " + Quoted(beams[ref.beam].name) + " node " + std::to_string(ref.node);
+}
+
+JointSpec ReadJoint(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams,
+                    double tolerance) {
+  const Fields f(json, path, kJointFields);
+  JointSpec joint;
+  joint.path = path;
+  joint.type = static_cast<JointSpec::Type>(f.Choice("type", kJointTypes));
+  const std::string nodes_path = f.PathOf("nodes");
+  const Json& nodes = AsArray(f.Required("nodes"), nodes_path);
+  if (nodes.size() != 2) {
+    throw InputError(nodes_path, "must list exactly 2 nodes, got " + std::to_string(nodes.size()));
+  }
+  joint.a = ReadNodeRef(Fields(nodes[0], ElementPath(nodes_path, 0), kNodeRefFields), beams);
+  joint.b = ReadNodeRef(Fields(nodes[1], ElementPath(nodes_path, 1), kNodeRefFields), beams);
+  if (joint.a.beam == joint.b.beam && joint.a.node == joint.b.node) {
+    throw InputError(nodes_path, "joins " + Describe(joint.a, beams) + " to itself");
+  }
+  const Eigen::Vector2d pa = NodePosition(beams[joint.a.beam], joint.a.node);
+  const Eigen::Vector2d pb = NodePosition(beams[joint.b.beam], joint.b.node);
+  if ((pa - pb).norm() > tolerance) {
+    throw InputError(nodes_path, Describe(joint.a, beams) + " is at " + ShowPoint(pa) + " but " +
+                                     Describe(joint.b, beams) + " is at " + ShowPoint(pb) +
+                                     "; joined nodes must coincide");
+  }
+  return joint;
+}
+
+SupportSpec ReadSupport(const Json& json, const std::string& path,
+                        const std::vector<BeamSpec>& beams) {
+  const Fields f(json, path, kSupportFields);
+  SupportSpec support;
+  support.path = path;
+  support.type = static_cast<SupportSpec::Type>(f.Choice("type", kSupportTypes));
+  support.node = ReadNodeRef(f, beams);
+  if (support.type != SupportSpec::Type::kFixed) {
+    f.Forbid("coordinates", "only a \"fixed\" support takes coordinates");
+    return support;
+  }
+  const std::string list_path = f.PathOf("coordinates");
+  const Json& list = AsArray(f.Required("coordinates"), list_path);
+  if (list.empty()) throw InputError(list_path, "must list at least one coordinate");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string item_path = ElementPath(list_path, k);
+    const int coordinate = AsChoice(list[k], item_path, "coordinate", kCoordinates);
+    if (std::count(support.coordinates.begin(), support.coordinates.end(), coordinate) > 0) {
+      throw InputError(item_path, "coordinate " + Shown(list[k]) + " listed twice");
+    }
+    support.coordinates.push_back(coordinate);
+  }
+  return support;
+}
+
+LoadSpec ReadLoad(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams) {
+  const Fields f(json, path, kLoadFields);
+  LoadSpec load;
+  load.path = path;
+  load.type = static_cast<LoadSpec::Type>(f.Choice("type", kLoadTypes));
+  switch (load.type) {
+    case LoadSpec::Type::kForce:
+    case LoadSpec::Type::kFollower:
+      load.node = ReadNodeRef(f, beams);
+      load.value = f.Vector("value");
+      break;
+    case LoadSpec::Type::kMoment:
+      load.node = ReadNodeRef(f, beams);
+      load.moment = f.Number("value");
+      break;
+    case LoadSpec::Type::kDistributed:
+      f.Forbid("node", "a distributed load acts on the whole beam and takes no node");
+      load.beam = FindBeam(f, beams);
+      load.value = f.Vector("value");
+      break;
+    case LoadSpec::Type::kGravity: {
+      f.Forbid("beam", "gravity acts on every beam and takes no beam");
+      f.Forbid("node", "gravity acts on every beam and takes no node");
+      load.value = f.Vector("value");
+      const bool has_mass = std::any_of(beams.begin(), beams.end(),
+                                        [](const BeamSpec& b) { return b.section.rhoA > 0; });
+      if (!has_mass) throw InputError(path, "gravity acts on rhoA, but every beam has rhoA = 0");
+      break;
+    }
+  }
+  return load;
+}
+
+std::vector<double> ReadLoadFactors(const Fields& f) {
+  const std::string path = f.PathOf("load_factors");
+  const Json& list = AsArray(f.Required("load_factors"), path);
+  if (list.empty()) throw InputError(path, "must list at least one load factor");
+  std::vector<double> factors;
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string item_path = ElementPath(path, k);
+    const double factor = AsNumber(list[k], item_path);
+    if (!(factor > 0 && factor <= 1)) {
+      throw InputError(item_path, "must be in (0, 1], got " + Show(factor));
+    }
+    if (!factors.empty() && !(factor > factors.back())) {
+      throw InputError(item_path, "must exceed the previous factor " + Show(factors.back()) +
+                                      ", got " + Show(factor));
+    }
+    factors.push_back(factor);
+  }
+  if (factors.back() != 1) {
+    throw InputError(ElementPath(path, factors.size() - 1),
+                     "the last load factor must be 1, got " + Show(factors.back()));
+  }
+  return factors;
+}
+
+StaticOptions ReadAnalysis(const Json& json, const std::vector<BeamSpec>& beams) {
+  const Fields f(json, "analysis", kAnalysisFields);
+  StaticOptions analysis;
+  analysis.path = f.path();
+  f.Choice("type", kAnalysisTypes);
+  analysis.solver = static_cast<StaticOptions::Solver>(f.Choice("solver", kSolvers, 0));
+  analysis.control = static_cast<StaticOptions::Control>(f.Choice("control", kControls, 0));
+  if (f.Has("load_factors")) {
+    f.Forbid("load_steps", "give load_steps or load_factors, not both");
+    analysis.load_factors = ReadLoadFactors(f);
+  } else {
+    analysis.load_steps = f.Integer("load_steps", 1, analysis.load_steps);
+  }
+  analysis.min_step = f.Positive("min_step", analysis.min_step);
+  analysis.max_iterations = f.Integer("max_iterations", 1, analysis.max_iterations);
+  analysis.tolerance = f.Positive("tolerance", analysis.tolerance);
+  if (analysis.control == StaticOptions::Control::kLoad) {
+    f.Forbid("controlled", "only \"displacement\" control takes a controlled node");
+    return analysis;
+  }
+  if (!f.Has("controlled")) {
+    throw InputError(f.PathOf("controlled"), "required when control is \"displacement\"");
+  }
+  const Fields controlled(f.Required("controlled"), f.PathOf("controlled"), kControlledFields);
+  analysis.controlled_node = ReadNodeRef(controlled, beams);
+  analysis.controlled_coordinate = controlled.Choice("coordinate", kCoordinates);
+  analysis.target = controlled.Number("target");
+  return analysis;
+}
+
+OutputSpec ReadOutput(const Json& json, const std::vector<BeamSpec>& beams) {
+  const Fields f(json, "output", kOutputFields);
+  OutputSpec output;
+  output.path = f.path();
+  f.ForEach("nodes", [&](const Json& node, const std::string& path) {
+    output.nodes.push_back(ReadNodeRef(Fields(node, path, kNodeRefFields), beams));
+  });
+  output.shape = f.Bool("shape", output.shape);
+  output.load_path = f.Bool("load_path", output.load_path);
+  return output;
+}
+
+}  // namespace
+
+Scene ReadSceneFile(const std::string& filename) {
+  std::ifstream in(filename, std::ios::binary);
+  if (!in) throw InputError(filename, std::string("cannot open: ") + std::strerror(errno));
+  std::string text;
+  char buffer[4096];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) text.append(buffer, in.gcount());
+  // A directory opens but does not read.
+  if (in.bad() || !in.eof()) throw InputError(filename, "cannot be read");
+  return ParseScene(text, filename);
+}
+
+Scene ParseScene(const std::string& json_text, const std::string& source) {
+  const Json root = Parse(json_text, source);
+  if (!root.is_object()) throw InputError(source, "must be an object, got " + Shown(root));
+  const Fields f(root, "", kTopFields);
+  Scene scene;
+
+  const Json& beams = AsArray(f.Required("beams"), "beams");
+  if (beams.empty()) throw InputError("beams", "at least one beam required");
+  double max_length = 0;
+  for (size_t b = 0; b < beams.size(); ++b) {
+    scene.beams.push_back(ReadBeam(beams[b], ElementPath("beams", b)));
+    const BeamSpec& beam = scene.beams.back();
+    for (size_t other = 0; other < b; ++other) {
+      if (scene.beams[other].name == beam.name) {
+        throw InputError(beam.path + ".name",
+                         Quoted(beam.name) + " is already the name of " + scene.beams[other].path);
+      }
+    }
+    max_length = std::max(max_length, beam.length);
+  }
+
+  f.ForEach("joints", [&](const Json& joint, const std::string& path) {
+    scene.joints.push_back(ReadJoint(joint, path, scene.beams, 1e-9 * max_length));
+  });
+  f.ForEach("supports", [&](const Json& support, const std::string& path) {
+    scene.supports.push_back(ReadSupport(support, path, scene.beams));
+  });
+  f.ForEach("loads", [&](const Json& load, const std::string& path) {
+    scene.loads.push_back(ReadLoad(load, path, scene.beams));
+  });
+  scene.analysis = ReadAnalysis(f.Required("analysis"), scene.beams);
+  scene.output = ReadOutput(f.Has("output") ? f.Required("output") : Json::object(), scene.beams);
+  return scene;
+}
+
+}  // namespace ancf

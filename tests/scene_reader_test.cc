@@ -1,0 +1,461 @@
+// The scene reader fills every field of a valid scene, applies the documented defaults, and
+// rejects malformed scenes with the exact path and message of the first problem.
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/input_error.h"
+#include "scene/scene_reader.h"
+
+namespace ancf {
+namespace {
+
+// Beam "a": 4 elements from (0, 0) to (1, 0); beam "b": 2 elements from (1, 0) to (1, 2).
+const std::string kBeamA =
+    R"({"name": "a", "start": [0, 0], "direction": [1, 0], "length": 1, "elements": 4,)"
+    R"( "EA": 1e7, "EI": 1})";
+const std::string kBeamB =
+    R"({"name": "b", "start": [1, 0], "direction": [0, 1], "length": 2, "elements": 2,)"
+    R"( "EA": 1e7, "EI": 1})";
+const std::string kStatic = R"({"type": "static"})";
+
+// A scene with `beams`, `analysis` and then `rest` (", ..." or empty) at the top level.
+std::string Text(const std::string& beams, const std::string& rest = "",
+                 const std::string& analysis = kStatic) {
+  return R"({"beams": [)" + beams + R"(], "analysis": )" + analysis + rest + "}";
+}
+
+// `text` with its one occurrence of `from` replaced by `to`. Tables are built before any test
+// runs, so a typo in `from` yields a text whose failure names it instead of an assertion.
+std::string With(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos) {
+    return "not exactly one \"" + from + "\" in " + text;
+  }
+  return text.replace(at, from.size(), to);
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseScene(text);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+// Every field set away from its default, every load, support and joint type.
+TEST(SceneReader, ReadsEveryField) {
+  const Scene scene = ParseScene(R"({
+    "beams": [
+      {"name": "a", "start": [0, 0], "direction": [3, 4], "length": 5, "elements": 10,
+       "EA": 1e7, "EI": 2, "rhoA": 0.5, "formulation": "gerstmayr_irschik",
+       "quadrature": "gauss_4_2", "reference_strain": 0.01, "reference_curvature": 0.2},
+      {"name": "b", "start": [3, 4], "end": [5, 4], "length": 2, "elements": 4,
+       "EA": 1e6, "EI": 1}
+    ],
+    "joints": [
+      {"type": "rigid", "nodes": [{"beam": "a", "node": "end"}, {"beam": "b", "node": 0}]}
+    ],
+    "supports": [
+      {"type": "clamp", "beam": "a", "node": "start"},
+      {"type": "pin", "beam": "b", "node": 4},
+      {"type": "fixed", "beam": "b", "node": 2, "coordinates": ["slope_y", "x"]}
+    ],
+    "loads": [
+      {"type": "force", "beam": "a", "node": 5, "value": [1, -2]},
+      {"type": "moment", "beam": "b", "node": "end", "value": 6.28},
+      {"type": "follower", "beam": "b", "node": 3, "value": [0, -1]},
+      {"type": "distributed", "beam": "a", "value": [0, -3]},
+      {"type": "gravity", "value": [0, -9.81]}
+    ],
+    "analysis": {"type": "static", "solver": "ceres", "control": "displacement",
+                 "load_factors": [0.25, 0.5, 1], "min_step": 1e-3, "max_iterations": 20,
+                 "tolerance": 1e-8,
+                 "controlled": {"beam": "b", "node": "end", "coordinate": "slope_y",
+                                "target": -0.5}},
+    "output": {"nodes": [{"beam": "a", "node": "end"}, {"beam": "b", "node": 1}],
+               "shape": false, "load_path": false}
+  })");
+
+  ASSERT_EQ(scene.beams.size(), 2u);
+  const BeamSpec& a = scene.beams[0];
+  EXPECT_EQ(a.name, "a");
+  EXPECT_EQ(a.path, "beams[0]");
+  EXPECT_EQ(a.start, Eigen::Vector2d(0, 0));
+  EXPECT_NEAR(a.direction.x(), 0.6, 1e-16);
+  EXPECT_NEAR(a.direction.y(), 0.8, 1e-16);
+  EXPECT_EQ(a.length, 5);
+  EXPECT_EQ(a.elements, 10);
+  EXPECT_EQ(a.section.length, 0.5);
+  EXPECT_EQ(a.section.EA, 1e7);
+  EXPECT_EQ(a.section.EI, 2);
+  EXPECT_EQ(a.section.rhoA, 0.5);
+  EXPECT_EQ(a.section.formulation, "gerstmayr_irschik");
+  EXPECT_EQ(a.section.quadrature, "gauss_4_2");
+  EXPECT_EQ(a.section.reference_strain, 0.01);
+  EXPECT_EQ(a.section.reference_curvature, 0.2);
+  const BeamSpec& b = scene.beams[1];
+  EXPECT_EQ(b.name, "b");
+  EXPECT_EQ(b.path, "beams[1]");
+  EXPECT_EQ(b.start, Eigen::Vector2d(3, 4));
+  EXPECT_EQ(b.direction, Eigen::Vector2d(1, 0));
+  EXPECT_EQ(b.length, 2);
+  EXPECT_EQ(b.elements, 4);
+  EXPECT_EQ(b.section.length, 0.5);
+  EXPECT_EQ(b.section.EA, 1e6);
+  EXPECT_EQ(b.section.EI, 1);
+  EXPECT_EQ(b.section.rhoA, 0);
+  EXPECT_EQ(b.section.formulation, "chord_frame");
+  EXPECT_EQ(b.section.quadrature, "");
+  EXPECT_EQ(b.section.reference_strain, 0);
+  EXPECT_EQ(b.section.reference_curvature, 0);
+
+  ASSERT_EQ(scene.joints.size(), 1u);
+  const JointSpec& joint = scene.joints[0];
+  EXPECT_EQ(joint.type, JointSpec::Type::kRigid);
+  EXPECT_EQ(joint.path, "joints[0]");
+  EXPECT_EQ(joint.a.beam, 0);
+  EXPECT_EQ(joint.a.node, 10);
+  EXPECT_EQ(joint.a.path, "joints[0].nodes[0]");
+  EXPECT_EQ(joint.b.beam, 1);
+  EXPECT_EQ(joint.b.node, 0);
+  EXPECT_EQ(joint.b.path, "joints[0].nodes[1]");
+
+  ASSERT_EQ(scene.supports.size(), 3u);
+  EXPECT_EQ(scene.supports[0].type, SupportSpec::Type::kClamp);
+  EXPECT_EQ(scene.supports[0].node.beam, 0);
+  EXPECT_EQ(scene.supports[0].node.node, 0);
+  EXPECT_EQ(scene.supports[0].node.path, "supports[0]");
+  EXPECT_TRUE(scene.supports[0].coordinates.empty());
+  EXPECT_EQ(scene.supports[0].path, "supports[0]");
+  EXPECT_EQ(scene.supports[1].type, SupportSpec::Type::kPin);
+  EXPECT_EQ(scene.supports[1].node.beam, 1);
+  EXPECT_EQ(scene.supports[1].node.node, 4);
+  EXPECT_EQ(scene.supports[2].type, SupportSpec::Type::kFixed);
+  EXPECT_EQ(scene.supports[2].node.node, 2);
+  EXPECT_EQ(scene.supports[2].coordinates, (std::vector<int>{kSlopeY, kX}));
+  EXPECT_EQ(scene.supports[2].path, "supports[2]");
+
+  ASSERT_EQ(scene.loads.size(), 5u);
+  const LoadSpec& force = scene.loads[0];
+  EXPECT_EQ(force.type, LoadSpec::Type::kForce);
+  EXPECT_EQ(force.node.beam, 0);
+  EXPECT_EQ(force.node.node, 5);
+  EXPECT_EQ(force.node.path, "loads[0]");
+  EXPECT_EQ(force.value, Eigen::Vector2d(1, -2));
+  EXPECT_EQ(force.path, "loads[0]");
+  const LoadSpec& moment = scene.loads[1];
+  EXPECT_EQ(moment.type, LoadSpec::Type::kMoment);
+  EXPECT_EQ(moment.node.beam, 1);
+  EXPECT_EQ(moment.node.node, 4);
+  EXPECT_EQ(moment.moment, 6.28);
+  const LoadSpec& follower = scene.loads[2];
+  EXPECT_EQ(follower.type, LoadSpec::Type::kFollower);
+  EXPECT_EQ(follower.node.node, 3);
+  EXPECT_EQ(follower.value, Eigen::Vector2d(0, -1));
+  const LoadSpec& distributed = scene.loads[3];
+  EXPECT_EQ(distributed.type, LoadSpec::Type::kDistributed);
+  EXPECT_EQ(distributed.beam, 0);
+  EXPECT_EQ(distributed.value, Eigen::Vector2d(0, -3));
+  const LoadSpec& gravity = scene.loads[4];
+  EXPECT_EQ(gravity.type, LoadSpec::Type::kGravity);
+  EXPECT_EQ(gravity.beam, -1);
+  EXPECT_EQ(gravity.value, Eigen::Vector2d(0, -9.81));
+  EXPECT_EQ(gravity.path, "loads[4]");
+
+  const StaticOptions& analysis = scene.analysis;
+  EXPECT_EQ(analysis.path, "analysis");
+  EXPECT_EQ(analysis.solver, StaticOptions::Solver::kCeres);
+  EXPECT_EQ(analysis.control, StaticOptions::Control::kDisplacement);
+  EXPECT_EQ(analysis.load_factors, (std::vector<double>{0.25, 0.5, 1}));
+  EXPECT_EQ(analysis.min_step, 1e-3);
+  EXPECT_EQ(analysis.max_iterations, 20);
+  EXPECT_EQ(analysis.tolerance, 1e-8);
+  EXPECT_EQ(analysis.controlled_node.beam, 1);
+  EXPECT_EQ(analysis.controlled_node.node, 4);
+  EXPECT_EQ(analysis.controlled_node.path, "analysis.controlled");
+  EXPECT_EQ(analysis.controlled_coordinate, kSlopeY);
+  EXPECT_EQ(analysis.target, -0.5);
+
+  const OutputSpec& output = scene.output;
+  EXPECT_EQ(output.path, "output");
+  ASSERT_EQ(output.nodes.size(), 2u);
+  EXPECT_EQ(output.nodes[0].beam, 0);
+  EXPECT_EQ(output.nodes[0].node, 10);
+  EXPECT_EQ(output.nodes[0].path, "output.nodes[0]");
+  EXPECT_EQ(output.nodes[1].beam, 1);
+  EXPECT_EQ(output.nodes[1].node, 1);
+  EXPECT_EQ(output.nodes[1].path, "output.nodes[1]");
+  EXPECT_FALSE(output.shape);
+  EXPECT_FALSE(output.load_path);
+}
+
+// Optional sections and fields take the defaults documented in docs/scene-format.md.
+TEST(SceneReader, AppliesDefaults) {
+  const Scene scene = ParseScene(Text(kBeamA, "", R"({"type": "static", "load_steps": 8})"));
+  EXPECT_TRUE(scene.joints.empty());
+  EXPECT_TRUE(scene.supports.empty());
+  EXPECT_TRUE(scene.loads.empty());
+  const StaticOptions& analysis = scene.analysis;
+  EXPECT_EQ(analysis.path, "analysis");
+  EXPECT_EQ(analysis.solver, StaticOptions::Solver::kNewton);
+  EXPECT_EQ(analysis.control, StaticOptions::Control::kLoad);
+  EXPECT_TRUE(analysis.load_factors.empty());
+  EXPECT_EQ(analysis.load_steps, 8);
+  EXPECT_EQ(analysis.min_step, 1e-4);
+  EXPECT_EQ(analysis.max_iterations, 50);
+  EXPECT_EQ(analysis.tolerance, 1e-10);
+  EXPECT_EQ(scene.output.path, "output");
+  EXPECT_TRUE(scene.output.nodes.empty());
+  EXPECT_TRUE(scene.output.shape);
+  EXPECT_TRUE(scene.output.load_path);
+}
+
+// A beam given by its end point takes the length |end - start|; a matching length is accepted.
+TEST(SceneReader, EndPointGivesLengthAndDirection) {
+  const std::string beam = With(kBeamA, R"("direction": [1, 0], "length": 1)",
+                                R"("end": [-3, 4], "length": 5.000000000001)");
+  const Scene scene = ParseScene(Text(beam));
+  EXPECT_EQ(scene.beams[0].length, 5);
+  EXPECT_EQ(scene.beams[0].direction, Eigen::Vector2d(-0.6, 0.8));
+}
+
+struct BadScene {
+  const char* name;
+  std::string text;
+  std::string error;
+};
+
+void PrintTo(const BadScene& c, std::ostream* out) { *out << c.name; }
+
+class SceneReaderRejects : public ::testing::TestWithParam<BadScene> {};
+
+// The first problem is reported with its JSON path, the rule and the offending value.
+TEST_P(SceneReaderRejects, WithExactMessage) {
+  EXPECT_EQ(ErrorOf(GetParam().text), GetParam().error) << GetParam().text;
+}
+
+const std::string kAB = kBeamA + ", " + kBeamB;
+const std::string kMassiveA = With(kBeamA, R"("EI": 1)", R"("EI": 1, "rhoA": 2)");
+
+// A load list holding `load`, on beams a and b.
+std::string Load(const std::string& load) { return Text(kAB, R"(, "loads": [)" + load + "]"); }
+std::string Support(const std::string& support) {
+  return Text(kAB, R"(, "supports": [)" + support + "]");
+}
+std::string Analysis(const std::string& analysis) { return Text(kAB, "", analysis); }
+
+const BadScene kBadScenes[] = {
+    {"syntax_error", "{\"beams\": [\n  {\"name\": \"a\",, }]}",
+     "scene: parse error at line 2, column 16: syntax error while parsing object key - "
+     "unexpected ','; expected string literal"},
+    {"number_overflow", Text(With(kBeamA, "1e7", "1e400")),
+     "scene: number overflow parsing '1e400'"},
+    {"repeated_field_in_array",
+     Load(R"({"type": "force", "beam": "a", "node": 1, "value": [0, 1]},)"
+          R"( {"type": "moment", "beam": "a", "type": "force"})"),
+     "loads[1].type: field given twice"},
+    {"top_level_not_object", "[1, 2]", "scene: must be an object, got [1,2]"},
+    {"unknown_top_level_field", Text(kBeamA, R"(, "beam": [])"),
+     "beam: unknown field; known: beams, joints, supports, loads, analysis, output"},
+    {"unknown_beam_field", Text(With(kBeamA, R"("EI": 1)", R"("EIx": 1)")),
+     "beams[0].EIx: unknown field; known: name, start, direction, end, length, elements, EA, "
+     "EI, rhoA, formulation, quadrature, reference_strain, reference_curvature"},
+    {"unknown_output_node_field",
+     Text(kBeamA, R"(, "output": {"nodes": [{"beam": "a", "nod": 1}]})"),
+     "output.nodes[0].nod: unknown field; known: beam, node"},
+    {"repeated_field", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "EI": 2)")),
+     "beams[0].EI: field given twice"},
+    {"wrong_type_number", Text(With(kBeamA, "1e7", R"("abc")")),
+     R"(beams[0].EA: must be a number, got "abc")"},
+    {"wrong_type_vector", Text(With(kBeamA, "[0, 0]", "[0]")),
+     "beams[0].start: must be an array of 2 numbers, got [0]"},
+    {"wrong_type_bool", Text(kBeamA, R"(, "output": {"shape": 1})"),
+     "output.shape: must be true or false, got 1"},
+    {"wrong_type_array", Text(kBeamA, R"(, "loads": {})"), "loads: must be an array, got {}"},
+    {"missing_required", Text(With(kBeamA, R"("EA": 1e7, )", "")),
+     "beams[0].EA: required field missing"},
+    {"missing_beams", R"({"analysis": {"type": "static"}})", "beams: required field missing"},
+    {"missing_analysis", R"({"beams": [)" + kBeamA + "]}", "analysis: required field missing"},
+    {"empty_beams", Text(""), "beams: at least one beam required"},
+    {"empty_name", Text(With(kBeamA, R"("a")", R"("")")), "beams[0].name: must not be empty"},
+    {"duplicate_beam_name", Text(kBeamA + ", " + With(kBeamB, R"("b")", R"("a")")),
+     R"(beams[1].name: "a" is already the name of beams[0])"},
+    {"length_zero", Text(With(kBeamA, R"("length": 1)", R"("length": 0)")),
+     "beams[0].length: must be > 0, got 0"},
+    {"length_disagrees_with_end",
+     Text(With(kBeamA, R"("direction": [1, 0], "length": 1)", R"("end": [3, 4], "length": 4)")),
+     "beams[0].length: 4 disagrees with |end - start| = 5"},
+    {"direction_and_end", Text(With(kBeamA, R"("length": 1)", R"("end": [1, 0])")),
+     "beams[0]: give direction or end, not both"},
+    {"neither_direction_nor_end", Text(With(kBeamA, R"("direction": [1, 0], )", "")),
+     "beams[0]: direction or end required"},
+    {"zero_direction", Text(With(kBeamA, "[1, 0]", "[0, 0]")),
+     "beams[0].direction: must not be zero, got [0,0]"},
+    {"end_at_start", Text(With(kBeamA, R"("direction": [1, 0], "length": 1)", R"("end": [0, 0])")),
+     "beams[0].end: must differ from start, got [0,0]"},
+    {"end_too_far",
+     Text(With(kBeamA, R"("start": [0, 0], "direction": [1, 0], "length": 1)",
+               R"("start": [-1e308, 0], "end": [1e308, 0])")),
+     "beams[0].end: |end - start| overflows, got [1e+308,0]"},
+    {"elements_zero", Text(With(kBeamA, R"("elements": 4)", R"("elements": 0)")),
+     "beams[0].elements: must be >= 1, got 0"},
+    {"elements_fractional", Text(With(kBeamA, R"("elements": 4)", R"("elements": 2.5)")),
+     "beams[0].elements: must be an integer, got 2.5"},
+    {"EI_negative", Text(With(kBeamA, R"("EI": 1)", R"("EI": -1)")),
+     "beams[0].EI: must be >= 0, got -1"},
+    {"unknown_formulation", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "formulation": "euler")")),
+     R"(beams[0].formulation: unknown formulation "euler"; known: chord_frame, )"
+     "gerstmayr_irschik, berzeri_shabana"},
+    {"node_out_of_range", Support(R"({"type": "clamp", "beam": "a", "node": 5})"),
+     R"(supports[0].node: beam "a" has nodes 0..4, got 5)"},
+    {"node_negative", Load(R"({"type": "force", "beam": "b", "node": -1, "value": [0, 1]})"),
+     R"(loads[0].node: beam "b" has nodes 0..2, got -1)"},
+    {"node_name_unknown", Load(R"({"type": "force", "beam": "a", "node": "tip", "value": [0, 1]})"),
+     R"(loads[0].node: must be an integer, "start" or "end", got "tip")"},
+    {"unknown_beam", Load(R"({"type": "moment", "beam": "x", "node": "end", "value": 1})"),
+     R"(loads[0].beam: no beam named "x"; beams: a, b)"},
+    {"joint_nodes_apart",
+     Text(kAB, R"(, "joints": [{"type": "revolute", "nodes": [{"beam": "a", "node": "end"},)"
+               R"( {"beam": "b", "node": 1}]}])"),
+     R"(joints[0].nodes: beam "a" node 4 is at (1, 0) but beam "b" node 1 is at (1, 1); )"
+     "joined nodes must coincide"},
+    {"joint_three_nodes",
+     Text(kAB, R"(, "joints": [{"type": "rigid", "nodes": [{"beam": "a", "node": "end"},)"
+               R"( {"beam": "b", "node": 0}, {"beam": "b", "node": 0}]}])"),
+     "joints[0].nodes: must list exactly 2 nodes, got 3"},
+    {"joint_unknown_type", Text(kAB, R"(, "joints": [{"type": "weld", "nodes": []}])"),
+     R"(joints[0].type: unknown type "weld"; known: revolute, rigid)"},
+    {"fixed_without_coordinates", Support(R"({"type": "fixed", "beam": "a", "node": 0})"),
+     "supports[0].coordinates: required field missing"},
+    {"fixed_bad_coordinate",
+     Support(R"({"type": "fixed", "beam": "a", "node": 0, "coordinates": ["x", "z"]})"),
+     R"(supports[0].coordinates[1]: unknown coordinate "z"; known: x, y, slope_x, slope_y)"},
+    {"fixed_repeated_coordinate",
+     Support(R"({"type": "fixed", "beam": "a", "node": 0, "coordinates": ["y", "y"]})"),
+     R"(supports[0].coordinates[1]: coordinate "y" listed twice)"},
+    {"clamp_with_coordinates",
+     Support(R"({"type": "clamp", "beam": "a", "node": 0, "coordinates": ["x"]})"),
+     R"(supports[0].coordinates: only a "fixed" support takes coordinates)"},
+    {"moment_vector", Load(R"({"type": "moment", "beam": "a", "node": "end", "value": [0, 1]})"),
+     "loads[0].value: must be a number, got [0,1]"},
+    {"distributed_with_node",
+     Load(R"({"type": "distributed", "beam": "a", "node": 1, "value": [0, 1]})"),
+     "loads[0].node: a distributed load acts on the whole beam and takes no node"},
+    {"gravity_with_beam",
+     Text(kMassiveA, R"(, "loads": [{"type": "gravity", "beam": "a", "value": [0, -9.81]}])"),
+     "loads[0].beam: gravity acts on every beam and takes no beam"},
+    {"gravity_without_mass", Load(R"({"type": "gravity", "value": [0, -9.81]})"),
+     "loads[0]: gravity acts on rhoA, but every beam has rhoA = 0"},
+    {"analysis_not_static", Analysis(R"({"type": "dynamic"})"),
+     R"(analysis.type: unknown type "dynamic"; known: static)"},
+    {"unknown_analysis_field", Analysis(R"({"type": "static", "steps": 4})"),
+     "analysis.steps: unknown field; known: type, solver, control, load_steps, load_factors, "
+     "min_step, max_iterations, tolerance, controlled"},
+    {"unknown_solver", Analysis(R"({"type": "static", "solver": "lbfgs"})"),
+     R"(analysis.solver: unknown solver "lbfgs"; known: newton, ceres)"},
+    {"load_steps_zero", Analysis(R"({"type": "static", "load_steps": 0})"),
+     "analysis.load_steps: must be >= 1, got 0"},
+    {"load_factors_and_steps",
+     Analysis(R"({"type": "static", "load_steps": 2, "load_factors": [1]})"),
+     "analysis.load_steps: give load_steps or load_factors, not both"},
+    {"load_factors_not_increasing",
+     Analysis(R"({"type": "static", "load_factors": [0.5, 0.5, 1]})"),
+     "analysis.load_factors[1]: must exceed the previous factor 0.5, got 0.5"},
+    {"load_factors_not_ending_at_1", Analysis(R"({"type": "static", "load_factors": [0.5, 0.9]})"),
+     "analysis.load_factors[1]: the last load factor must be 1, got 0.9"},
+    {"load_factor_zero", Analysis(R"({"type": "static", "load_factors": [0, 1]})"),
+     "analysis.load_factors[0]: must be in (0, 1], got 0"},
+    {"max_iterations_zero", Analysis(R"({"type": "static", "max_iterations": 0})"),
+     "analysis.max_iterations: must be >= 1, got 0"},
+    {"tolerance_negative", Analysis(R"({"type": "static", "tolerance": -1e-10})"),
+     "analysis.tolerance: must be > 0, got -1e-10"},
+    {"displacement_control_without_controlled",
+     Analysis(R"({"type": "static", "control": "displacement"})"),
+     R"(analysis.controlled: required when control is "displacement")"},
+    {"load_control_with_controlled",
+     Analysis(R"({"type": "static", "controlled": {"beam": "a", "node": "end",)"
+              R"( "coordinate": "y", "target": 1}})"),
+     R"(analysis.controlled: only "displacement" control takes a controlled node)"},
+    {"controlled_bad_coordinate",
+     Analysis(R"({"type": "static", "control": "displacement", "controlled": {"beam": "a",)"
+              R"( "node": "end", "coordinate": "z", "target": 1}})"),
+     R"(analysis.controlled.coordinate: unknown coordinate "z"; known: x, y, slope_x, slope_y)"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Malformed, SceneReaderRejects, ::testing::ValuesIn(kBadScenes),
+                         [](const ::testing::TestParamInfo<BadScene>& info) {
+                           return std::string(info.param.name);
+                         });
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "scene_reader_test_" + name;
+}
+
+// Files are read whole; errors in reading or parsing them carry the file name as path.
+TEST(SceneReader, ReadsFiles) {
+  const std::string good = TempPath("good.json");
+  std::ofstream(good) << Text(kBeamA);
+  EXPECT_EQ(ReadSceneFile(good).beams.at(0).name, "a");
+
+  const std::string bad = TempPath("bad.json");
+  std::ofstream(bad) << "{";
+  try {
+    ReadSceneFile(bad);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), bad);
+  }
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
+
+  const std::string missing = TempPath("missing.json");
+  try {
+    ReadSceneFile(missing);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()), missing + ": cannot open: No such file or directory");
+  }
+  try {
+    ReadSceneFile(::testing::TempDir());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()), ::testing::TempDir() + ": cannot be read");
+  }
+}
+
+// Every ```json block of the format reference is a valid scene, so the documentation cannot
+// drift from the reader.
+TEST(SceneReader, DocumentedExamplesParse) {
+  const std::string source = __FILE__;
+  const std::string doc = source.substr(0, source.rfind("/tests/")) + "/docs/scene-format.md";
+  std::ifstream in(doc);
+  ASSERT_TRUE(in) << doc;
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string markdown = text.str();
+  int examples = 0;
+  for (size_t at = markdown.find("```json\n"); at != std::string::npos;
+       at = markdown.find("```json\n", at)) {
+    const size_t begin = at + 8;
+    const size_t end = markdown.find("```", begin);
+    ASSERT_NE(end, std::string::npos);
+    try {
+      ParseScene(markdown.substr(begin, end - begin), doc);
+    } catch (const InputError& error) {
+      ADD_FAILURE() << "example " << examples << ": " << error.what();
+    }
+    ++examples;
+    at = end + 3;
+  }
+  EXPECT_GE(examples, 1);
+}
+
+}  // namespace
+}  // namespace ancf
