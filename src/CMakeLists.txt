@@ -1,7 +1,22 @@
-# Runtime libraries, one per layer; data flows element -> (model, solvers: later) -> cli.
+# Runtime libraries, one per layer; data flows scene -> model -> assembly -> solvers -> cli.
 add_library(ancf_element STATIC element/beam_element.cc)
 target_include_directories(ancf_element PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ancf_element PUBLIC ancf_generated Eigen3::Eigen)
 
+find_package(nlohmann_json 3 REQUIRED)
+add_library(ancf_scene STATIC scene/scene_reader.cc)
+target_link_libraries(ancf_scene PUBLIC ancf_element PRIVATE nlohmann_json::nlohmann_json)
+
+find_package(Ceres REQUIRED)
+add_library(ancf_static STATIC
+  model/model.cc
+  loads/nodal_loads.cc
+  assembly/static_system.cc
+  solvers/static_solver.cc
+  solvers/newton_solver.cc
+  solvers/ceres_solver.cc
+  output/static_output.cc)
+target_link_libraries(ancf_static PUBLIC ancf_scene PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
+
 add_executable(ancf cli/ancf_main.cc)
-target_link_libraries(ancf PRIVATE ancf_element)
+target_link_libraries(ancf PRIVATE ancf_static)

@@ -3,10 +3,10 @@ include(GoogleTest)
 
 # One executable per suite; each test case is a CTest test.
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
-              element_validation)
+              element_validation scene_reader static_solver static_extreme)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${suite}_test PRIVATE ancf_element GTest::gtest_main)
+  target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
   gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60)
 endforeach()
 
@@ -32,3 +32,11 @@ set_tests_properties(cli_demo PROPERTIES
   PASS_REGULAR_EXPRESSION "berzeri_shabana \\(gauss_5_3\\).*strain energy U = [0-9]")
 add_test(NAME cli_rejects_unknown_command COMMAND ancf frobnicate)
 set_tests_properties(cli_rejects_unknown_command PROPERTIES WILL_FAIL TRUE)
+
+# Every scene in scenes/ runs through the command-line tool and must converge (exit 0).
+file(GLOB ANCF_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json)
+foreach(scene IN LISTS ANCF_SCENES)
+  get_filename_component(name ${scene} NAME_WE)
+  add_test(NAME scene_${name}
+           COMMAND ancf static ${scene} -o ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name})
+endforeach()

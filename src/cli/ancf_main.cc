@@ -1,11 +1,13 @@
 // ancf: command-line front end of the planar ANCF toolkit.
 //
-//   ancf demo     prints the mass matrix of one element and, for every generated
-//                 formulation, the strain energy, internal force and tangent stiffness of
-//                 the same strongly deformed element
-//   ancf --help   this text
+//   ancf static SCENE.json [-o DIR]   static equilibrium along the scene's load path; writes
+//                                     DIR/summary.json, shape.csv, load_path.csv
+//   ancf demo                         mass matrix and element energy / force / stiffness of
+//                                     a deformed element for every formulation
+//   ancf --help                       this text
 //
-// Bad input prints "error: <path>: <problem>" and exits with status 2.
+// Exit status: 0 converged, 1 the solve stopped early (its results are still written),
+// 2 bad input: "error: <path>: <problem>".
 
 #include <cstdio>
 #include <cstring>
@@ -16,6 +18,10 @@
 
 #include "common/input_error.h"
 #include "element/beam_element.h"
+#include "model/model.h"
+#include "output/static_output.h"
+#include "scene/scene_reader.h"
+#include "solvers/static_solver.h"
 
 namespace {
 
@@ -23,9 +29,14 @@ constexpr const char* kUsage =
     "usage: ancf <command>\n"
     "\n"
     "commands:\n"
-    "  demo     mass matrix and energy / force / stiffness of a deformed element,\n"
-    "           for every formulation\n"
-    "  --help   this text\n";
+    "  static SCENE.json [-o DIR]  static equilibrium of the scene (docs/scene-format.md);\n"
+    "                              results in DIR (default: SCENE.out next to the scene):\n"
+    "                              summary.json, shape.csv, load_path.csv\n"
+    "  demo                        mass matrix and energy / force / stiffness of a deformed\n"
+    "                              element, for every formulation\n"
+    "  --help                      this text\n"
+    "\n"
+    "exit status: 0 converged, 1 stopped early (results written), 2 bad input\n";
 
 // A fixed, strongly deformed element: rigid placement at 0.3 rad, stretched ~3 %,
 // end slopes turned by about +-0.25 rad.
@@ -64,6 +75,44 @@ int Demo() {
   return 0;
 }
 
+// Steps: read the scene, build the model, check the output folder, solve, write, report.
+int Static(int argc, char** argv) {
+  if (argc < 3) throw ancf::InputError("command line", "static needs a scene file");
+  const std::string scene_file = argv[2];
+  std::string directory;
+  for (int k = 3; k < argc; ++k) {
+    const std::string arg = argv[k];
+    if ((arg == "-o" || arg == "--output") && k + 1 < argc) {
+      directory = argv[++k];
+    } else {
+      throw ancf::InputError("command line", "unknown argument \"" + arg + "\"");
+    }
+  }
+  if (directory.empty()) {
+    const size_t dot = scene_file.rfind(".json");
+    directory = (dot == std::string::npos ? scene_file : scene_file.substr(0, dot)) + ".out";
+  }
+  const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
+  const ancf::Model model = ancf::Model::Build(scene);
+  ancf::PrepareOutputDirectory(directory);
+  const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
+  ancf::WriteStaticResults(model, summary, directory);
+
+  std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.num_dofs()
+            << " dofs\n" << summary.BriefReport() << "\n";
+  const std::vector<ancf::NodeHistory> tracked = ancf::TrackNodes(model, summary);
+  std::cout.precision(10);
+  for (const ancf::NodeHistory& h : tracked) {
+    std::cout << "  " << scene.beams[h.node.beam].name << " node " << h.node.node
+              << ": displacement (" << h.displacement.back().x() << ", " << h.displacement.back().y()
+              << "), rotation " << h.rotation.back() << " rad\n";
+  }
+  const std::vector<double> reactions = ancf::DrivenReactions(model, summary);
+  if (!reactions.empty()) std::cout << "  reaction at the driven coordinate: " << reactions.back() << "\n";
+  std::cout << "  results in " << directory << "/\n";
+  return summary.usable() ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,6 +123,7 @@ int main(int argc, char** argv) {
   try {
     const std::string command = argv[1];
     if (command == "demo") return Demo();
+    if (command == "static") return Static(argc, argv);
     std::fprintf(stderr, "error: unknown command \"%s\"\n\n%s", argv[1], kUsage);
     return 2;
   } catch (const ancf::InputError& error) {

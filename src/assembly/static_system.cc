@@ -1,0 +1,200 @@
+#include "assembly/static_system.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/input_error.h"
+#include "loads/nodal_loads.h"
+
+namespace ancf {
+namespace {
+
+}  // namespace
+
+template <int N>
+Eigen::Matrix<double, N, 1> StaticSystem::Local(const Gather& g, const Slots& slots,
+                                                const Eigen::VectorXd& q, double lambda) {
+  Eigen::Matrix<double, N, 1> x = g.offset + lambda * g.offset_rate;
+  if (slots.selection) {
+    for (int r = 0; r < N; ++r) {
+      if (slots.local[r] >= 0) x(r) += q(g.dofs[slots.local[r]]);
+    }
+    return x;
+  }
+  for (int j = 0; j < static_cast<int>(g.dofs.size()); ++j) x += g.T.col(j) * q(g.dofs[j]);
+  return x;
+}
+
+StaticSystem::StaticSystem(const Model& model) : model_(model) {
+  std::vector<Eigen::Triplet<double>> entries;
+  auto add = [&](const Gather& g) {
+    for (int i : g.dofs) {
+      for (int j : g.dofs) entries.emplace_back(i, j, 0.0);
+    }
+  };
+  for (const ModelElement& e : model.elements()) add(e.gather);
+  for (const NodalLoad& load : model.nodal_loads()) {
+    if (load.type != LoadSpec::Type::kForce) add(load.gather);
+    if (load.type == LoadSpec::Type::kFollower) symmetric_ = false;
+  }
+  for (int d = 0; d < model.num_dofs(); ++d) entries.emplace_back(d, d, 0.0);
+  pattern_.resize(model.num_dofs(), model.num_dofs());
+  pattern_.setFromTriplets(entries.begin(), entries.end());
+  pattern_.makeCompressed();
+  for (const ModelElement& e : model.elements()) element_slots_.push_back(MakeSlots(e.gather));
+  for (const NodalLoad& load : model.nodal_loads()) load_slots_.push_back(MakeSlots(load.gather));
+}
+
+StaticSystem::Slots StaticSystem::MakeSlots(const Gather& g) const {
+  Slots s;
+  const int m = static_cast<int>(g.dofs.size());
+  s.value_index.resize(m * m);
+  for (int j = 0; j < m; ++j) {
+    const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[g.dofs[j]];
+    const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[g.dofs[j] + 1];
+    for (int i = 0; i < m; ++i) {
+      const int* found = std::lower_bound(begin, end, g.dofs[i]);
+      ANCF_CHECK(found != end && *found == g.dofs[i]);
+      s.value_index[i + m * j] = static_cast<int>(found - pattern_.innerIndexPtr());
+    }
+  }
+  s.local.assign(g.T.rows(), -1);
+  for (int r = 0; r < g.T.rows(); ++r) {
+    int nonzeros = 0;
+    for (int c = 0; c < m; ++c) {
+      if (g.T(r, c) == 0) continue;
+      ++nonzeros;
+      if (g.T(r, c) == 1) s.local[r] = c;
+    }
+    if (nonzeros > 1 || (nonzeros == 1 && s.local[r] < 0)) s.selection = false;
+  }
+  return s;
+}
+
+double StaticSystem::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
+                              SparseMatrix* tangent) const {
+  ANCF_CHECK(residual != nullptr);
+  residual->setZero(num_dofs());
+  double* values = nullptr;
+  if (tangent != nullptr) {
+    if (tangent->nonZeros() != pattern_.nonZeros()) *tangent = pattern_;
+    values = tangent->valuePtr();
+    std::fill(values, values + tangent->nonZeros(), 0.0);
+  }
+  double force_scale = 0;
+  // Adds a local force g (and stiffness k) on gather rows into R (and K).
+  auto scatter = [&](const Gather& gather, const Slots& slots, const auto& g, const auto* k) {
+    const int rows = static_cast<int>(gather.raw.size());
+    const int m = static_cast<int>(gather.dofs.size());
+    if (slots.selection) {
+      for (int r = 0; r < rows; ++r) {
+        if (slots.local[r] >= 0) (*residual)(gather.dofs[slots.local[r]]) += g(r);
+      }
+      if (k == nullptr || values == nullptr) return;
+      for (int c = 0; c < rows; ++c) {
+        const int lc = slots.local[c];
+        if (lc < 0) continue;
+        for (int r = 0; r < rows; ++r) {
+          const int lr = slots.local[r];
+          if (lr >= 0) values[slots.value_index[lr + m * lc]] += (*k)(r, c);
+        }
+      }
+      return;
+    }
+    const Eigen::VectorXd gq = gather.T.transpose() * g;
+    for (int i = 0; i < m; ++i) (*residual)(gather.dofs[i]) += gq(i);
+    if (k == nullptr || values == nullptr) return;
+    const Eigen::MatrixXd kq = gather.T.transpose() * (*k) * gather.T;
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) values[slots.value_index[i + m * j]] += kq(i, j);
+    }
+  };
+
+  const std::vector<ModelElement>& elements = model_.elements();
+  for (size_t n = 0; n < elements.size(); ++n) {
+    const ModelElement& e = elements[n];
+    const Vector8 x = Local<8>(e.gather, element_slots_[n], q, lambda);
+    Vector8 force;
+    if (values != nullptr) {
+      Matrix8 stiffness;
+      e.element.EnergyForceStiffness(x, &force, &stiffness);
+      scatter(e.gather, element_slots_[n], force, &stiffness);
+    } else {
+      e.element.EnergyForce(x, &force);
+      scatter(e.gather, element_slots_[n], force, static_cast<const Matrix8*>(nullptr));
+    }
+    force_scale = std::max(force_scale, force.cwiseAbs().maxCoeff());
+  }
+
+  const std::vector<NodalLoad>& loads = model_.nodal_loads();
+  for (size_t n = 0; n < loads.size(); ++n) {
+    const NodalLoad& load = loads[n];
+    const Eigen::Vector4d node = Local<4>(load.gather, load_slots_[n], q, lambda);
+    Eigen::Vector4d Q;
+    Eigen::Matrix4d Q_D_x;
+    NodalLoadForce(load.type, load.value, load.moment, node, &Q, &Q_D_x);
+    const Eigen::Vector4d g = -lambda * Q;
+    const Eigen::Matrix4d k = -lambda * Q_D_x;
+    scatter(load.gather, load_slots_[n], g, load.type == LoadSpec::Type::kForce ? nullptr : &k);
+    force_scale = std::max(force_scale, g.cwiseAbs().maxCoeff());
+  }
+
+  const Eigen::VectorXd& distributed = model_.distributed_load();
+  if (distributed.size() > 0) {
+    for (int v = 0; v < model_.num_raw(); ++v) {
+      const double f = -lambda * distributed(v);
+      if (f == 0) continue;
+      for (const auto& [dof, coef] : model_.raw(v).terms) (*residual)(dof) += coef * f;
+      force_scale = std::max(force_scale, std::abs(f));
+    }
+  }
+  return force_scale;
+}
+
+Eigen::VectorXd StaticSystem::RawResidual(const Eigen::VectorXd& q, double lambda) const {
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(model_.num_raw());
+  const Eigen::VectorXd x = model_.Expand(q, lambda);
+  for (const ModelElement& e : model_.elements()) {
+    Vector8 xe, force;
+    for (int c = 0; c < 8; ++c) xe(c) = x(e.gather.raw[c]);
+    e.element.EnergyForce(xe, &force);
+    for (int c = 0; c < 8; ++c) r(e.gather.raw[c]) += force(c);
+  }
+  for (const NodalLoad& load : model_.nodal_loads()) {
+    Eigen::Vector4d Q;
+    Eigen::Matrix4d unused;
+    NodalLoadForce(load.type, load.value, load.moment, x.segment<4>(load.node_raw), &Q, &unused);
+    r.segment<4>(load.node_raw) -= lambda * Q;
+  }
+  if (model_.distributed_load().size() > 0) r -= lambda * model_.distributed_load();
+  return r;
+}
+
+double StaticSystem::StrainEnergy(const Eigen::VectorXd& q, double lambda) const {
+  double U = 0;
+  const std::vector<ModelElement>& elements = model_.elements();
+  for (size_t n = 0; n < elements.size(); ++n) {
+    U += elements[n].element.Energy(Local<8>(elements[n].gather, element_slots_[n], q, lambda));
+  }
+  return U;
+}
+
+double StaticSystem::TotalPotential(const Eigen::VectorXd& q, double lambda,
+                                    const Eigen::VectorXd& x_start) const {
+  ANCF_CHECK(symmetric_);
+  const Eigen::VectorXd x = model_.Expand(q, lambda);
+  double work = 0;
+  for (const NodalLoad& load : model_.nodal_loads()) {
+    const int v = load.node_raw;
+    if (load.type == LoadSpec::Type::kForce) {
+      work += load.value.dot(x.segment<2>(v) - x_start.segment<2>(v));
+    } else {
+      const Eigen::Vector2d s0 = x_start.segment<2>(v + 2), s = x.segment<2>(v + 2);
+      work += load.moment * std::atan2(s0.x() * s.y() - s0.y() * s.x(), s0.dot(s));
+    }
+  }
+  if (model_.distributed_load().size() > 0) work += model_.distributed_load().dot(x - x_start);
+  return StrainEnergy(q, lambda) - lambda * work;
+}
+
+}  // namespace ancf

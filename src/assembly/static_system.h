@@ -1,0 +1,72 @@
+#pragma once
+
+// Equilibrium of a Model in its free coordinates q at load factor lambda:
+//
+//     R(q, lambda) = T^T ( f_int(x) - lambda Q(x) ),    K = dR/dq,    x = x(q, lambda),
+//
+// with f_int = dU/dx assembled from the generated element kernels and Q the loads. Each
+// element kernel runs once per evaluation. The sparsity pattern of K is fixed at
+// construction, and every kernel output has a precomputed slot in it, so assembly is a
+// scatter with no search (and no allocation, except for coordinates that a rotated clamp or
+// an angled rigid joint writes as combinations of several dofs).
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "model/model.h"
+
+namespace ancf {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+class StaticSystem {
+ public:
+  explicit StaticSystem(const Model& model);
+
+  const Model& model() const { return model_; }
+  int num_dofs() const { return model_.num_dofs(); }
+  // True when no load makes K unsymmetric (follower forces do).
+  bool symmetric() const { return symmetric_; }
+
+  // R and, unless tangent is null, K (with the pattern of pattern()). Returns the force
+  // scale: the largest entry of any element's internal force or of lambda Q, the size
+  // against which R's round-off is judged. @pre residual != nullptr.
+  double Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
+                  SparseMatrix* tangent) const;
+
+  // f_int - lambda Q in raw coordinates: at a supported or driven coordinate, the reaction
+  // that the constraint exerts on the node it names.
+  Eigen::VectorXd RawResidual(const Eigen::VectorXd& q, double lambda) const;
+
+  // Elastic strain energy U(x(q, lambda)).
+  double StrainEnergy(const Eigen::VectorXd& q, double lambda) const;
+
+  // Total potential U - W of a conservative scene (symmetric()), up to a constant: the work
+  // W of the loads is measured from the raw state x_start, moments through the slopes' turn
+  // from there (so any winding is fine as long as each slope turns less than pi from
+  // x_start). R is its gradient in q.
+  double TotalPotential(const Eigen::VectorXd& q, double lambda, const Eigen::VectorXd& x_start) const;
+
+  const SparseMatrix& pattern() const { return pattern_; }
+
+ private:
+  struct Slots {
+    std::vector<int> value_index;  // dofs.size()^2, column-major: slot of (dofs[i], dofs[j])
+    std::vector<int> local;        // per raw row: local dof index if T is a 0/1 selection, else -1
+    bool selection = true;         // every row of T has at most one entry, equal to 1
+  };
+  Slots MakeSlots(const Gather& g) const;
+  template <int N>
+  static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots,
+                                           const Eigen::VectorXd& q, double lambda);
+
+  const Model& model_;
+  SparseMatrix pattern_;
+  std::vector<Slots> element_slots_;
+  std::vector<Slots> load_slots_;
+  bool symmetric_ = true;
+};
+
+}  // namespace ancf

@@ -1,0 +1,288 @@
+#include "model/model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "common/input_error.h"
+
+namespace ancf {
+namespace {
+
+// One linear equation sum a_i x_{v_i} = b0 + lambda b1 on raw coordinates.
+struct Constraint {
+  std::vector<std::pair<int, double>> terms;
+  double b0 = 0, b1 = 0;
+  std::string path;
+  std::string what;
+};
+
+// A raw coordinate during elimination, in terms of the still-free raw coordinates.
+struct Linear {
+  std::map<int, double> terms;
+  double c0 = 0, c1 = 0;
+};
+
+// Gauss-Jordan elimination of the constraints, one at a time, each solved for its free
+// coordinate with the largest coefficient (partial pivoting; ties to the lowest index).
+// Constraints touch a few coordinates each, and `users` keeps the substitution local.
+class Eliminator {
+ public:
+  explicit Eliminator(int n) : expr_(n), users_(n), free_(n, true) {
+    for (int v = 0; v < n; ++v) {
+      expr_[v].terms[v] = 1;
+      users_[v].insert(v);
+    }
+  }
+
+  void Apply(const Constraint& c, double length_scale) {
+    Linear sum;
+    double largest = 0;
+    for (const auto& [v, a] : c.terms) {
+      largest = std::max(largest, std::abs(a));
+      for (const auto& [f, coef] : expr_[v].terms) sum.terms[f] += a * coef;
+      sum.c0 += a * expr_[v].c0;
+      sum.c1 += a * expr_[v].c1;
+    }
+    const double rhs0 = c.b0 - sum.c0, rhs1 = c.b1 - sum.c1;
+    int pivot = -1;
+    double pivot_coef = 0;
+    for (auto it = sum.terms.begin(); it != sum.terms.end();) {
+      if (std::abs(it->second) <= 1e-13 * largest) {
+        it = sum.terms.erase(it);
+        continue;
+      }
+      if (std::abs(it->second) > std::abs(pivot_coef)) {
+        pivot = it->first;
+        pivot_coef = it->second;
+      }
+      ++it;
+    }
+    if (pivot < 0) {
+      const double tolerance = 1e-9 * std::max(1.0, length_scale) * largest;
+      if (std::abs(rhs0) <= tolerance && std::abs(rhs1) <= tolerance) return;  // redundant
+      throw InputError(c.path, c.what + " conflicts with the supports, joints or driven "
+                                        "coordinate before it");
+    }
+    Linear solved;
+    for (const auto& [f, coef] : sum.terms) {
+      if (f != pivot) solved.terms[f] = -coef / pivot_coef;
+    }
+    solved.c0 = rhs0 / pivot_coef;
+    solved.c1 = rhs1 / pivot_coef;
+    free_[pivot] = false;
+    std::set<int> dependents = std::move(users_[pivot]);
+    users_[pivot].clear();
+    dependents.insert(pivot);
+    for (int d : dependents) {
+      Linear& target = expr_[d];
+      double k = 1;
+      if (d != pivot) {
+        k = target.terms.at(pivot);
+        target.terms.erase(pivot);
+      } else {
+        target = Linear();
+      }
+      for (const auto& [f, coef] : solved.terms) {
+        target.terms[f] += k * coef;
+        users_[f].insert(d);
+      }
+      target.c0 += k * solved.c0;
+      target.c1 += k * solved.c1;
+    }
+  }
+
+  const Linear& expr(int v) const { return expr_[v]; }
+  bool free(int v) const { return free_[v]; }
+
+ private:
+  std::vector<Linear> expr_;
+  std::vector<std::set<int>> users_;
+  std::vector<bool> free_;
+};
+
+const char* kCoordinateNames[4] = {"x", "y", "slope_x", "slope_y"};
+
+Eigen::Vector2d NodePosition(const BeamSpec& beam, int node) {
+  return beam.start + beam.direction * (beam.length * node / beam.elements);
+}
+
+}  // namespace
+
+Model Model::Build(const Scene& scene) {
+  Model model;
+  model.scene_ = scene;
+  int n = 0;
+  for (const BeamSpec& beam : scene.beams) {
+    model.beam_offset_.push_back(n);
+    n += 4 * (beam.elements + 1);
+  }
+  model.length_scale_ = 0;
+  for (const BeamSpec& beam : scene.beams) model.length_scale_ = std::max(model.length_scale_, beam.length);
+  model.reference_.resize(n);
+  for (size_t b = 0; b < scene.beams.size(); ++b) {
+    const BeamSpec& beam = scene.beams[b];
+    for (int node = 0; node <= beam.elements; ++node) {
+      const int v = model.RawIndex(b, node, 0);
+      model.reference_.segment<2>(v) = NodePosition(beam, node);
+      model.reference_.segment<2>(v + 2) = beam.direction;
+    }
+  }
+
+  std::vector<Constraint> constraints;
+  auto fix = [&](int v, const std::string& path, const std::string& what) {
+    constraints.push_back({{{v, 1.0}}, model.reference_(v), 0.0, path, what});
+  };
+  for (const JointSpec& joint : scene.joints) {
+    const int a = model.RawIndex(joint.a, 0), b = model.RawIndex(joint.b, 0);
+    for (int c = 0; c < 2; ++c) {
+      constraints.push_back({{{b + c, 1.0}, {a + c, -1.0}}, 0, 0, joint.path, "the joint"});
+    }
+    if (joint.type == JointSpec::Type::kRigid) {
+      const Eigen::Vector2d ta = scene.beams[joint.a.beam].direction;
+      const Eigen::Vector2d tb = scene.beams[joint.b.beam].direction;
+      const double phi = std::atan2(ta.x() * tb.y() - ta.y() * tb.x(), ta.dot(tb));
+      const double c = std::cos(phi), s = std::sin(phi);
+      constraints.push_back({{{b + 2, 1.0}, {a + 2, -c}, {a + 3, s}}, 0, 0, joint.path, "the joint"});
+      constraints.push_back({{{b + 3, 1.0}, {a + 2, -s}, {a + 3, -c}}, 0, 0, joint.path, "the joint"});
+    }
+  }
+  for (const SupportSpec& support : scene.supports) {
+    const int v = model.RawIndex(support.node, 0);
+    switch (support.type) {
+      case SupportSpec::Type::kClamp: {
+        fix(v, support.path, "the clamp");
+        fix(v + 1, support.path, "the clamp");
+        const Eigen::Vector2d t = model.reference_.segment<2>(v + 2);
+        constraints.push_back({{{v + 2, -t.y()}, {v + 3, t.x()}}, 0, 0, support.path, "the clamp"});
+        break;
+      }
+      case SupportSpec::Type::kPin:
+        fix(v, support.path, "the pin");
+        fix(v + 1, support.path, "the pin");
+        break;
+      case SupportSpec::Type::kFixed:
+        for (int c : support.coordinates) {
+          fix(v + c, support.path, std::string("fixing ") + kCoordinateNames[c]);
+        }
+        break;
+    }
+  }
+  const StaticOptions& analysis = scene.analysis;
+  if (analysis.control == StaticOptions::Control::kDisplacement) {
+    const int v = model.RawIndex(analysis.controlled_node, analysis.controlled_coordinate);
+    constraints.push_back({{{v, 1.0}}, model.reference_(v), analysis.target - model.reference_(v),
+                           analysis.path + ".controlled", "the driven coordinate"});
+  }
+
+  Eliminator eliminator(n);
+  for (const Constraint& c : constraints) eliminator.Apply(c, model.length_scale_);
+  std::vector<int> dof_of(n, -1);
+  for (int v = 0; v < n; ++v) {
+    if (eliminator.free(v)) {
+      dof_of[v] = model.num_dofs_++;
+      model.dof_raw_.push_back(v);
+    }
+  }
+  model.raw_.resize(n);
+  for (int v = 0; v < n; ++v) {
+    const Linear& e = eliminator.expr(v);
+    CoordinateMap& map = model.raw_[v];
+    for (const auto& [f, coef] : e.terms) map.terms.emplace_back(dof_of[f], coef);
+    map.offset = e.c0;
+    map.offset_rate = e.c1;
+  }
+
+  for (size_t b = 0; b < scene.beams.size(); ++b) {
+    const BeamSpec& beam = scene.beams[b];
+    ElementParameters section = beam.section;
+    section.length = beam.length / beam.elements;
+    const BeamElement element = BeamElement::Create(section, beam.path);
+    for (int k = 0; k < beam.elements; ++k) {
+      std::vector<int> raw;
+      for (int c = 0; c < 8; ++c) raw.push_back(model.RawIndex(b, k + c / 4, c % 4));
+      model.elements_.push_back({static_cast<int>(b), k, element, model.MakeGather(raw)});
+    }
+  }
+
+  for (const LoadSpec& load : scene.loads) {
+    switch (load.type) {
+      case LoadSpec::Type::kForce:
+      case LoadSpec::Type::kMoment:
+      case LoadSpec::Type::kFollower: {
+        const int v = model.RawIndex(load.node, 0);
+        model.nodal_loads_.push_back(
+            {load.type, v, load.value, load.moment, model.MakeGather({v, v + 1, v + 2, v + 3}), load.path});
+        break;
+      }
+      case LoadSpec::Type::kDistributed:
+      case LoadSpec::Type::kGravity: {
+        if (model.distributed_load_.size() == 0) model.distributed_load_ = Eigen::VectorXd::Zero(n);
+        for (const ModelElement& e : model.elements_) {
+          if (load.type == LoadSpec::Type::kDistributed && e.beam != load.beam) continue;
+          const Eigen::Vector2d q = load.type == LoadSpec::Type::kGravity
+                                        ? Eigen::Vector2d(e.element.parameters().rhoA * load.value)
+                                        : load.value;
+          const Vector8 Q = e.element.DistributedLoad(q);
+          for (int c = 0; c < 8; ++c) model.distributed_load_(e.gather.raw[c]) += Q(c);
+        }
+        break;
+      }
+    }
+  }
+  return model;
+}
+
+Gather Model::MakeGather(const std::vector<int>& raw) const {
+  Gather g;
+  g.raw = raw;
+  std::set<int> dofs;
+  for (int v : raw) {
+    for (const auto& term : raw_[v].terms) dofs.insert(term.first);
+  }
+  g.dofs.assign(dofs.begin(), dofs.end());
+  const int rows = static_cast<int>(raw.size()), cols = static_cast<int>(g.dofs.size());
+  g.T = Eigen::MatrixXd::Zero(rows, cols);
+  g.offset.resize(rows);
+  g.offset_rate.resize(rows);
+  for (int i = 0; i < rows; ++i) {
+    const CoordinateMap& map = raw_[raw[i]];
+    for (const auto& [dof, coef] : map.terms) {
+      const int j = static_cast<int>(std::lower_bound(g.dofs.begin(), g.dofs.end(), dof) - g.dofs.begin());
+      g.T(i, j) = coef;
+    }
+    g.offset(i) = map.offset;
+    g.offset_rate(i) = map.offset_rate;
+  }
+  return g;
+}
+
+Eigen::VectorXd Model::ReferenceDofs() const {
+  Eigen::VectorXd q(num_dofs_);
+  for (int d = 0; d < num_dofs_; ++d) q(d) = reference_(dof_raw_[d]);
+  return q;
+}
+
+Eigen::VectorXd Model::Expand(const Eigen::VectorXd& q, double lambda) const {
+  Eigen::VectorXd x(num_raw());
+  for (int v = 0; v < num_raw(); ++v) {
+    const CoordinateMap& map = raw_[v];
+    double value = map.offset + lambda * map.offset_rate;
+    for (const auto& [dof, coef] : map.terms) value += coef * q(dof);
+    x(v) = value;
+  }
+  return x;
+}
+
+std::string Model::DescribeRaw(int v) const {
+  const int b = static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) -
+                                 beam_offset_.begin()) - 1;
+  std::ostringstream out;
+  out << "beam \"" << scene_.beams[b].name << "\" node " << (v - beam_offset_[b]) / 4 << " "
+      << kCoordinateNames[(v - beam_offset_[b]) % 4];
+  return out.str();
+}
+
+}  // namespace ancf

@@ -1,0 +1,102 @@
+#pragma once
+
+// The discrete model of a scene: beams meshed into elements, every node's 4 coordinates
+// (x, y, slope_x, slope_y) in one "raw" vector x, and the linear constraints (supports,
+// joints, a driven coordinate) eliminated so that
+//
+//     x(q, lambda) = T q + x0 + lambda x1,
+//
+// with q the free coordinates ("dofs"). Every constraint here is linear (Eq. 14, clamps,
+// prescribed coordinates), so elimination is exact and costs nothing per iteration; the
+// driven coordinate of displacement control sits in x1.
+//
+// Build with Model::Build(scene); it throws InputError naming the scene field when the
+// constraints conflict.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "element/beam_element.h"
+#include "scene/scene.h"
+
+namespace ancf {
+
+// A raw coordinate written in the dofs: x_v = sum coef * q[dof] + offset + lambda * offset_rate.
+struct CoordinateMap {
+  std::vector<std::pair<int, double>> terms;  // (dof, coefficient)
+  double offset = 0;
+  double offset_rate = 0;
+};
+
+// A group of raw coordinates that one kernel reads (an element's 8, a node's slope), with
+// the dofs they depend on and the local map: x_local = T_local q[dofs] + offsets.
+struct Gather {
+  std::vector<int> raw;                    // raw coordinate indices
+  std::vector<int> dofs;                   // distinct dofs, ascending
+  Eigen::MatrixXd T;                       // raw.size() x dofs.size()
+  Eigen::VectorXd offset, offset_rate;     // raw.size()
+};
+
+struct ModelElement {
+  int beam = 0;
+  int index = 0;  // within the beam
+  BeamElement element;
+  Gather gather;  // the element's 8 raw coordinates, Eq. 3-4 order
+};
+
+struct NodalLoad {
+  LoadSpec::Type type;  // kForce, kMoment or kFollower
+  int node_raw = 0;     // raw index of the node's x coordinate
+  Eigen::Vector2d value = Eigen::Vector2d::Zero();
+  double moment = 0;
+  Gather gather;        // the node's 4 raw coordinates
+  std::string path;
+};
+
+class Model {
+ public:
+  static Model Build(const Scene& scene);
+
+  const Scene& scene() const { return scene_; }
+  int num_raw() const { return static_cast<int>(raw_.size()); }
+  int num_dofs() const { return num_dofs_; }
+  const std::vector<ModelElement>& elements() const { return elements_; }
+  const std::vector<NodalLoad>& nodal_loads() const { return nodal_loads_; }
+  // Constant consistent load vector (distributed loads and gravity) in raw coordinates,
+  // at load factor 1; empty when the scene has none.
+  const Eigen::VectorXd& distributed_load() const { return distributed_load_; }
+
+  // Raw index of coordinate c of beam node `ref`.
+  int RawIndex(const NodeRef& ref, int c) const { return beam_offset_[ref.beam] + 4 * ref.node + c; }
+  int RawIndex(int beam, int node, int c) const { return beam_offset_[beam] + 4 * node + c; }
+  const CoordinateMap& raw(int v) const { return raw_[v]; }
+  // Reference (unloaded) raw coordinates and the dofs there.
+  const Eigen::VectorXd& reference() const { return reference_; }
+  Eigen::VectorXd ReferenceDofs() const;
+  // x(q, lambda).
+  Eigen::VectorXd Expand(const Eigen::VectorXd& q, double lambda) const;
+  // Raw coordinate that a dof stands for (its own value), for scaling and messages.
+  int DofRaw(int dof) const { return dof_raw_[dof]; }
+  // "beam \"name\" node 3 slope_x", for messages.
+  std::string DescribeRaw(int v) const;
+  // Size of the structure: the largest beam length (scales position tolerances).
+  double length_scale() const { return length_scale_; }
+  // The map from the dofs to the given raw coordinates.
+  Gather MakeGather(const std::vector<int>& raw) const;
+
+ private:
+  Scene scene_;
+  std::vector<int> beam_offset_;
+  std::vector<CoordinateMap> raw_;
+  std::vector<int> dof_raw_;
+  int num_dofs_ = 0;
+  Eigen::VectorXd reference_;
+  std::vector<ModelElement> elements_;
+  std::vector<NodalLoad> nodal_loads_;
+  Eigen::VectorXd distributed_load_;
+  double length_scale_ = 1;
+};
+
+}  // namespace ancf

@@ -1,0 +1,160 @@
+#include "output/static_output.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "assembly/static_system.h"
+#include "common/input_error.h"
+
+namespace ancf {
+namespace {
+
+const char* kCoordinateNames[4] = {"x", "y", "slope_x", "slope_y"};
+
+std::string NodeLabel(const Model& model, const NodeRef& ref) {
+  return model.scene().beams[ref.beam].name + "_" + std::to_string(ref.node);
+}
+
+}  // namespace
+
+std::vector<NodeHistory> TrackNodes(const Model& model, const StaticSummary& summary) {
+  std::vector<NodeHistory> out;
+  for (const NodeRef& ref : model.scene().output.nodes) {
+    NodeHistory history{ref, {}, {}};
+    const int v = model.RawIndex(ref, 0);
+    const Eigen::Vector2d s_ref = model.reference().segment<2>(v + 2);
+    Eigen::Vector2d s_previous = s_ref;
+    double angle = 0;
+    for (const PathPoint& point : summary.path) {
+      const Eigen::VectorXd x = model.Expand(point.q, point.load_factor);
+      const Eigen::Vector2d s = x.segment<2>(v + 2);
+      // Each step turns a slope by less than pi, so summing the turns unwraps the angle.
+      angle += std::atan2(s_previous.x() * s.y() - s_previous.y() * s.x(), s_previous.dot(s));
+      s_previous = s;
+      history.displacement.push_back(x.segment<2>(v) - model.reference().segment<2>(v));
+      history.rotation.push_back(angle);
+    }
+    out.push_back(history);
+  }
+  return out;
+}
+
+std::vector<double> DrivenReactions(const Model& model, const StaticSummary& summary) {
+  std::vector<double> out;
+  const StaticOptions& analysis = model.scene().analysis;
+  if (analysis.control != StaticOptions::Control::kDisplacement) return out;
+  const StaticSystem system(model);
+  const int v = model.RawIndex(analysis.controlled_node, analysis.controlled_coordinate);
+  for (const PathPoint& point : summary.path) {
+    out.push_back(system.RawResidual(point.q, point.load_factor)(v));
+  }
+  return out;
+}
+
+void PrepareOutputDirectory(const std::string& directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) throw InputError("output", "cannot create directory \"" + directory + "\": " + error.message());
+  const std::string probe = directory + "/.ancf_write_test";
+  {
+    std::ofstream file(probe);
+    if (!file) throw InputError("output", "cannot write in directory \"" + directory + "\": " + std::strerror(errno));
+  }
+  std::filesystem::remove(probe, error);
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    file << text;
+    file.flush();
+    if (!file) throw std::runtime_error("cannot write " + temporary);
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error("cannot rename " + temporary + " to " + path + ": " + std::strerror(errno));
+  }
+}
+
+void WriteStaticResults(const Model& model, const StaticSummary& summary,
+                        const std::string& directory) {
+  const Scene& scene = model.scene();
+  const std::vector<NodeHistory> tracked = TrackNodes(model, summary);
+  const std::vector<double> reactions = DrivenReactions(model, summary);
+  const Eigen::VectorXd x = model.Expand(summary.q(), summary.load_factor);
+
+  nlohmann::ordered_json json;
+  json["status"] = StatusName(summary.status);
+  json["usable"] = summary.usable();
+  json["message"] = summary.message;
+  json["solver"] = summary.solver;
+  json["load_factor"] = summary.load_factor;
+  json["steps"] = summary.steps;
+  json["rejected_steps"] = summary.rejected_steps;
+  json["iterations"] = summary.iterations;
+  json["residual_norm"] = summary.residual_norm;
+  json["force_scale"] = summary.force_scale;
+  json["wall_time_s"] = summary.wall_time_seconds;
+  json["dofs"] = model.num_dofs();
+  json["elements"] = model.elements().size();
+  json["nodes"] = nlohmann::json::array();
+  for (const NodeHistory& h : tracked) {
+    const int v = model.RawIndex(h.node, 0);
+    json["nodes"].push_back({{"beam", scene.beams[h.node.beam].name},
+                             {"node", h.node.node},
+                             {"position", {x(v), x(v + 1)}},
+                             {"displacement", {h.displacement.back().x(), h.displacement.back().y()}},
+                             {"rotation", h.rotation.back()}});
+  }
+  if (!reactions.empty()) json["reaction"] = reactions.back();
+  WriteFileAtomically(directory + "/summary.json", json.dump(2) + "\n");
+
+  std::ostringstream out;
+  out << std::setprecision(17);
+  if (scene.output.shape) {
+    out << "beam,node,x,y,slope_x,slope_y\n";
+    for (size_t b = 0; b < scene.beams.size(); ++b) {
+      for (int node = 0; node <= scene.beams[b].elements; ++node) {
+        const int v = model.RawIndex(static_cast<int>(b), node, 0);
+        out << scene.beams[b].name << "," << node;
+        for (int c = 0; c < 4; ++c) out << "," << x(v + c);
+        out << "\n";
+      }
+    }
+    WriteFileAtomically(directory + "/shape.csv", out.str());
+  }
+  if (scene.output.load_path) {
+    out.str("");
+    out << "step,load_factor,iterations,residual_norm";
+    for (const NodeHistory& h : tracked) {
+      const std::string label = NodeLabel(model, h.node);
+      out << "," << label << "_ux," << label << "_uy," << label << "_rotation";
+    }
+    if (!reactions.empty()) {
+      out << ",reaction_" << NodeLabel(model, scene.analysis.controlled_node) << "_"
+          << kCoordinateNames[scene.analysis.controlled_coordinate];
+    }
+    out << "\n";
+    for (size_t k = 0; k < summary.path.size(); ++k) {
+      const PathPoint& point = summary.path[k];
+      out << k << "," << point.load_factor << "," << point.iterations << "," << point.residual_norm;
+      for (const NodeHistory& h : tracked) {
+        out << "," << h.displacement[k].x() << "," << h.displacement[k].y() << "," << h.rotation[k];
+      }
+      if (!reactions.empty()) out << "," << reactions[k];
+      out << "\n";
+    }
+    WriteFileAtomically(directory + "/load_path.csv", out.str());
+  }
+}
+
+}  // namespace ancf

@@ -1,0 +1,43 @@
+#pragma once
+
+// Result files of a static solve (docs/static-solver.md, "Outputs"):
+//   summary.json    status, figures, tracked nodes (position, displacement, rotation),
+//                   and the reaction at a driven coordinate
+//   shape.csv       every node's coordinates in the last converged state
+//   load_path.csv   one row per converged step: load factor, iterations, residual, and the
+//                   tracked nodes' displacements and rotations (and the reaction)
+// Every file is written to a temporary name and renamed into place, so a reader never sees
+// half a file, and a failed solve still leaves complete files for what it computed.
+
+#include <string>
+
+#include "model/model.h"
+#include "solvers/static_solver.h"
+
+namespace ancf {
+
+// A tracked node's state along the path.
+struct NodeHistory {
+  NodeRef node;
+  std::vector<Eigen::Vector2d> displacement;  // per path point
+  std::vector<double> rotation;               // tangent-angle change, unwrapped [rad]
+};
+
+// Displacement and continuous rotation of each output node at each path point.
+std::vector<NodeHistory> TrackNodes(const Model& model, const StaticSummary& summary);
+
+// The reaction at the driven coordinate (displacement control) at each path point; empty
+// under load control.
+std::vector<double> DrivenReactions(const Model& model, const StaticSummary& summary);
+
+// Throws InputError("output", ...) when `directory` cannot be created or written: checked
+// before solving, so a long run never ends with nowhere to put its results.
+void PrepareOutputDirectory(const std::string& directory);
+
+void WriteStaticResults(const Model& model, const StaticSummary& summary,
+                        const std::string& directory);
+
+// Writes `text` to `path` atomically (temporary file + rename). Throws std::runtime_error.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace ancf

@@ -1,0 +1,124 @@
+// Newton-Raphson on the exact tangent, with the sparse factorization's symbolic analysis done
+// once and reused for every iteration and step.
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <sstream>
+
+#include "assembly/static_system.h"
+#include "solvers/static_solver.h"
+
+namespace ancf {
+namespace {
+
+class NewtonStepSolver : public StepSolver {
+ public:
+  NewtonStepSolver(const Model& model, const StaticOptions& options)
+      : system_(model), options_(options), scale_(model.num_dofs()) {
+    // Steps are measured in units of the structure's size for positions, 1 for slopes.
+    for (int d = 0; d < model.num_dofs(); ++d) {
+      scale_(d) = model.DofRaw(d) % 4 < 2 ? model.length_scale() : 1.0;
+    }
+  }
+
+  const char* name() const override { return "newton"; }
+
+  Result Solve(double lambda, Eigen::VectorXd* q) override {
+    Result result;
+    Eigen::VectorXd R, step;
+    for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
+      result.force_scale = system_.Evaluate(*q, lambda, &R, &K_);
+      result.residual_norm = R.lpNorm<Eigen::Infinity>();
+      if (!std::isfinite(result.residual_norm)) return Fail(StaticSummary::Status::kNonFinite, "the residual is not finite", &result);
+      if (result.residual_norm <= options_.tolerance * result.force_scale) {
+        result.status = StaticSummary::Status::kConverged;
+        return result;
+      }
+      if (!Factorize(&result)) return result;
+      step = system_.symmetric() ? Eigen::VectorXd(ldlt_.solve(-R)) : Eigen::VectorXd(lu_.solve(-R));
+      if (!step.allFinite()) {
+        return Fail(StaticSummary::Status::kSingular, "the Newton step is not finite: singular tangent", &result);
+      }
+      *q += step;
+      result.iterations = iteration;
+      if (step.cwiseQuotient(scale_).lpNorm<Eigen::Infinity>() <= options_.tolerance) {
+        result.force_scale = system_.Evaluate(*q, lambda, &R, nullptr);
+        result.residual_norm = R.lpNorm<Eigen::Infinity>();
+        if (!std::isfinite(result.residual_norm)) return Fail(StaticSummary::Status::kNonFinite, "the residual is not finite", &result);
+        result.status = StaticSummary::Status::kConverged;
+        return result;
+      }
+    }
+    std::ostringstream message;
+    message << "Newton did not converge in " << options_.max_iterations
+            << " iterations (residual " << result.residual_norm << ")";
+    return Fail(StaticSummary::Status::kNotConverged, message.str(), &result);
+  }
+
+ private:
+  static Result Fail(StaticSummary::Status status, const std::string& message, Result* result) {
+    result->status = status;
+    result->message = message;
+    return *result;
+  }
+
+  // Factorizes K_; on a zero pivot names the coordinate it belongs to.
+  bool Factorize(Result* result) {
+    if (!analyzed_) {
+      if (system_.symmetric()) {
+        ldlt_.analyzePattern(K_);
+      } else {
+        lu_.analyzePattern(K_);
+      }
+      analyzed_ = true;
+    }
+    if (!system_.symmetric()) {
+      lu_.factorize(K_);
+      if (lu_.info() == Eigen::Success) return true;
+      Fail(StaticSummary::Status::kSingular,
+           "the tangent is singular (" + lu_.lastErrorMessage() +
+               "): the structure is a mechanism or lacks supports",
+           result);
+      return false;
+    }
+    ldlt_.factorize(K_);
+    int worst = -1;
+    double worst_ratio = 1e-14;  // round-off pivots of an exact mechanism are ~eps * K_ii
+    if (ldlt_.info() == Eigen::Success) {
+      const Eigen::VectorXd D = ldlt_.vectorD();
+      const auto& p_inverse = ldlt_.permutationPinv().indices();
+      for (int i = 0; i < D.size(); ++i) {
+        const int dof = p_inverse(i);
+        const double ratio = std::abs(D(i)) / std::max(std::abs(K_.coeff(dof, dof)), 1e-300);
+        if (ratio < worst_ratio) {
+          worst_ratio = ratio;
+          worst = dof;
+        }
+      }
+      if (worst < 0) return true;
+    }
+    std::string where;
+    if (worst >= 0) where = " at " + system_.model().DescribeRaw(system_.model().DofRaw(worst));
+    Fail(StaticSummary::Status::kSingular,
+         "the tangent is singular" + where + ": the structure is a mechanism or lacks supports",
+         result);
+    return false;
+  }
+
+  StaticSystem system_;
+  const StaticOptions options_;
+  Eigen::VectorXd scale_;
+  SparseMatrix K_;
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
+  bool analyzed_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<StepSolver> MakeNewtonStepSolver(const Model& model, const StaticOptions& options) {
+  return std::make_unique<NewtonStepSolver>(model, options);
+}
+
+}  // namespace ancf

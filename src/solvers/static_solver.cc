@@ -1,0 +1,108 @@
+#include "solvers/static_solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "solvers/ceres_solver.h"
+
+namespace ancf {
+namespace {
+
+// The load factors each path must land on exactly.
+std::vector<double> Targets(const StaticOptions& options) {
+  if (!options.load_factors.empty()) return options.load_factors;
+  std::vector<double> targets;
+  for (int k = 1; k <= options.load_steps; ++k) {
+    targets.push_back(k == options.load_steps ? 1.0 : static_cast<double>(k) / options.load_steps);
+  }
+  return targets;
+}
+
+constexpr int kEasyStep = 4;  // iterations at or below which the next step may double
+constexpr double kMaxExtrapolation = 2;  // the predictor's reach, in previous steps
+
+}  // namespace
+
+const char* StatusName(StaticSummary::Status status) {
+  switch (status) {
+    case StaticSummary::Status::kConverged: return "converged";
+    case StaticSummary::Status::kNotConverged: return "not_converged";
+    case StaticSummary::Status::kSingular: return "singular";
+    case StaticSummary::Status::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+std::string StaticSummary::BriefReport() const {
+  std::ostringstream out;
+  out << solver << ": " << StatusName(status) << (message.empty() ? "" : " (" + message + ")")
+      << "\n  load factor " << load_factor << ", " << steps << " steps (" << rejected_steps
+      << " rejected), " << iterations << " iterations, residual " << residual_norm
+      << " (force scale " << force_scale << "), " << wall_time_seconds * 1e3 << " ms";
+  return out.str();
+}
+
+StaticSummary SolveStatic(const Model& model, const StaticOptions& options, StepSolver* solver) {
+  const auto start = std::chrono::steady_clock::now();
+  StaticSummary summary;
+  summary.solver = solver->name();
+  summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+
+  const std::vector<double> targets = Targets(options);
+  size_t next = 0;
+  double lambda = 0;
+  double step = targets[0];
+  Eigen::VectorXd previous_q = summary.path.back().q;
+  double previous_step = 0;
+  while (next < targets.size()) {
+    // Land exactly on the target rather than a rounding error short of it.
+    const double trial = lambda + step >= targets[next] * (1 - 1e-12) ? targets[next] : lambda + step;
+    const double increment = trial - lambda;
+    // Secant predictor from the last two converged points, unless it would extrapolate far.
+    Eigen::VectorXd q = summary.path.back().q;
+    if (previous_step > 0 && increment <= kMaxExtrapolation * previous_step) {
+      q += (q - previous_q) * (increment / previous_step);
+    }
+    const StepSolver::Result result = solver->Solve(trial, &q);
+    summary.iterations += result.iterations;
+    if (result.status == StaticSummary::Status::kConverged) {
+      previous_q = summary.path.back().q;
+      previous_step = increment;
+      lambda = trial;
+      summary.path.push_back({lambda, result.iterations, result.residual_norm, q});
+      summary.residual_norm = result.residual_norm;
+      summary.force_scale = result.force_scale;
+      ++summary.steps;
+      if (lambda == targets[next]) ++next;
+      if (result.iterations <= kEasyStep) step *= 2;
+      continue;
+    }
+    ++summary.rejected_steps;
+    step = increment / 2;
+    if (step < options.min_step) {
+      std::ostringstream message;
+      message << result.message << "; a step to load factor " << trial
+              << " failed at the smallest step " << options.min_step << ", last converged load factor "
+              << lambda;
+      summary.status = result.status;
+      summary.message = message.str();
+      break;
+    }
+  }
+  if (next == targets.size()) summary.status = StaticSummary::Status::kConverged;
+  summary.load_factor = lambda;
+  summary.wall_time_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+StaticSummary SolveStatic(const Model& model, const StaticOptions& options) {
+  std::unique_ptr<StepSolver> solver = options.solver == StaticOptions::Solver::kCeres
+                                           ? MakeCeresStepSolver(model, options)
+                                           : MakeNewtonStepSolver(model, options);
+  return SolveStatic(model, options, solver.get());
+}
+
+}  // namespace ancf

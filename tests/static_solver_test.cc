@@ -1,0 +1,154 @@
+// Static equilibrium against the closed-form references of ../shared/reference/benchmarks.md
+// (S1: elastica under a tip load; S2: tip moment rolling the beam into circles).
+//
+// Tolerances come from the mesh-convergence study (docs/static-study.md): the largest error
+// measured at 64 elements over the load path, times two. EA L^2/EI = 1e7 keeps the axial
+// effect (~alpha / 1e7 of L) below every tolerance used against the inextensible reference.
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "model/model.h"
+#include "solvers/static_solver.h"
+#include "static_test_scenes.h"
+
+namespace ancf {
+namespace {
+
+// S1 reference, alpha = 1..10: u/L, w/L, tip rotation.
+constexpr double kS1[10][3] = {
+    {0.05643323628, 0.3017207738, 0.4613519497}, {0.1606417208, 0.4934574804, 0.7817498316},
+    {0.2544201846, 0.6032534411, 0.9860169467}, {0.3289412422, 0.6699641813, 1.121239347},
+    {0.3876283607, 0.7137915236, 1.215368118},  {0.4345888287, 0.7445711489, 1.283697286},
+    {0.4729274284, 0.7673690997, 1.334959857},  {0.5048277321, 0.7849823750, 1.374431507},
+    {0.5318205627, 0.7990555275, 1.405465334},  {0.5549955978, 0.8106090249, 1.430285539}};
+
+struct Tip {
+  Eigen::Vector2d displacement;
+  double rotation;  // unwrapped along the path
+};
+
+// Tip displacement and continuous tip rotation at every path point.
+std::vector<Tip> TipPath(const Model& model, const StaticSummary& summary) {
+  const int v = model.RawIndex(testing::Tip(model.scene()), 0);
+  std::vector<Tip> out;
+  Eigen::Vector2d s_previous(1, 0);
+  double angle = 0;
+  for (const PathPoint& p : summary.path) {
+    const Eigen::VectorXd x = model.Expand(p.q, p.load_factor);
+    const Eigen::Vector2d s = x.segment<2>(v + 2);
+    angle += std::atan2(s_previous.x() * s.y() - s_previous.y() * s.x(), s_previous.dot(s));
+    s_previous = s;
+    out.push_back({x.segment<2>(v) - model.reference().segment<2>(v), angle});
+  }
+  return out;
+}
+
+StaticSummary Solve(const Scene& scene, const Model& model) { return SolveStatic(model, scene.analysis); }
+
+struct Case {
+  const char* formulation;
+  double s1_tolerance;        // u, w [L] and rotation [rad], alpha = 1..10
+  double s2_position_k1;      // tip position error [L] for k <= 1
+  double s2_rotation_k1;      // [rad]
+  double s2_position_k2;      // k = 2
+  double s2_rotation_k2;
+};
+
+// Measured at 64 elements (max over the path): chord_frame S1 1.8e-4, S2 k=1 3.2e-3 / 2.0e-2
+// rad, k=2 1.2e-2 / 0.16 rad; gerstmayr_irschik 1.0e-6, 3.9e-7 / 2.5e-6, 6.4e-6 / 8.0e-5;
+// berzeri_shabana 5.9e-7, 7.5e-6 / 4.7e-5, 2.5e-5 / 3.2e-4.
+const Case kCases[] = {
+    {"chord_frame", 4e-4, 7e-3, 4e-2, 2.5e-2, 0.32},
+    {"gerstmayr_irschik", 2e-6, 1e-6, 5e-6, 1.3e-5, 1.6e-4},
+    {"berzeri_shabana", 1.2e-6, 1.5e-5, 1e-4, 5e-5, 6.4e-4},
+};
+
+class Reference : public ::testing::TestWithParam<Case> {};
+
+// S1 at alpha = 1, 2, ..., 10 as ten load steps of one path, 64 elements.
+TEST_P(Reference, TipLoadMatchesElastica) {
+  const Case& c = GetParam();
+  Scene scene = testing::S1(c.formulation, 64, 10.0, 10);
+  const Model model = Model::Build(scene);
+  const StaticSummary summary = Solve(scene, model);
+  ASSERT_TRUE(summary.usable()) << summary.BriefReport();
+  const std::vector<Tip> path = TipPath(model, summary);
+  ASSERT_EQ(path.size(), 11u);
+  for (int alpha = 1; alpha <= 10; ++alpha) {
+    const Tip& tip = path[alpha];
+    EXPECT_NEAR(-tip.displacement.x(), kS1[alpha - 1][0], c.s1_tolerance) << "alpha " << alpha;
+    EXPECT_NEAR(-tip.displacement.y(), kS1[alpha - 1][1], c.s1_tolerance) << "alpha " << alpha;
+    EXPECT_NEAR(-tip.rotation, kS1[alpha - 1][2], c.s1_tolerance) << "alpha " << alpha;
+  }
+}
+
+// S2 up to two full turns (k = 2) in 16 steps, checked at k = 0.25, 0.5, 1 and 2.
+TEST_P(Reference, TipMomentRollsIntoCircles) {
+  const Case& c = GetParam();
+  Scene scene = testing::S2(c.formulation, 64, 2.0, 16);
+  const Model model = Model::Build(scene);
+  const StaticSummary summary = Solve(scene, model);
+  ASSERT_TRUE(summary.usable()) << summary.BriefReport();
+  const std::vector<Tip> path = TipPath(model, summary);
+  for (int step : {2, 4, 8, 16}) {
+    const double k = step / 8.0;
+    const double a = 2 * M_PI * k;
+    const Eigen::Vector2d exact(std::sin(a) / a - 1, (1 - std::cos(a)) / a);  // displacement
+    const bool two_turns = k > 1;
+    EXPECT_LE((path[step].displacement - exact).norm(), two_turns ? c.s2_position_k2 : c.s2_position_k1)
+        << "k = " << k;
+    EXPECT_NEAR(path[step].rotation, a, two_turns ? c.s2_rotation_k2 : c.s2_rotation_k1) << "k = " << k;
+  }
+}
+
+// Halving the elements divides the S1 error at alpha = 3 by at least 4 (chord_frame measured
+// 6.6 and 5.3 from 16 to 64 elements, about second order; the Gauss formulations 20 or more).
+TEST_P(Reference, ConvergesUnderMeshRefinement) {
+  const Case& c = GetParam();
+  double errors[3];
+  int k = 0;
+  for (int n : {16, 32, 64}) {
+    Scene scene = testing::S1(c.formulation, n, 3.0, 1);
+    const Model model = Model::Build(scene);
+    const StaticSummary summary = Solve(scene, model);
+    ASSERT_TRUE(summary.usable()) << summary.BriefReport();
+    errors[k++] = std::abs(-TipPath(model, summary).back().displacement.y() - kS1[2][1]);
+  }
+  const double order_1 = std::log2(errors[0] / errors[1]), order_2 = std::log2(errors[1] / errors[2]);
+  RecordProperty("observed_orders", std::to_string(order_1) + " " + std::to_string(order_2));
+  std::printf("%s: S1 alpha=3 errors %.3e %.3e %.3e (16, 32, 64), observed orders %.2f %.2f\n",
+              c.formulation, errors[0], errors[1], errors[2], order_1, order_2);
+  EXPECT_GE(errors[0] / errors[1], 4.0);
+  EXPECT_GE(errors[1] / errors[2], 4.0);
+}
+
+// Ceres (energy as a sum of squares, LM) and Newton find the same equilibrium. Ceres stops
+// on its parameter tolerance with the last digits still moving (measured differences
+// ~1e-8 L), so they are compared to 1e-6 L.
+TEST_P(Reference, CeresAgreesWithNewton) {
+  const Case& c = GetParam();
+  for (bool moment : {false, true}) {
+    Scene scene = moment ? testing::S2(c.formulation, 32, 1.0, 8) : testing::S1(c.formulation, 32, 3.0, 1);
+    const Model model = Model::Build(scene);
+    const StaticSummary newton = Solve(scene, model);
+    scene.analysis.solver = StaticOptions::Solver::kCeres;
+    const StaticSummary ceres = SolveStatic(model, scene.analysis);
+    ASSERT_TRUE(newton.usable()) << newton.BriefReport();
+    ASSERT_TRUE(ceres.usable()) << ceres.BriefReport();
+    const Tip a = TipPath(model, newton).back(), b = TipPath(model, ceres).back();
+    EXPECT_LE((a.displacement - b.displacement).norm(), 1e-6) << (moment ? "S2" : "S1");
+    EXPECT_NEAR(a.rotation, b.rotation, 1e-6) << (moment ? "S2" : "S1");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formulations, Reference, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return std::string(info.param.formulation);
+                         });
+
+}  // namespace
+}  // namespace ancf

@@ -1,0 +1,63 @@
+#pragma once
+
+// Scenes for the static tests, built in code: the cantilevers of
+// ../shared/reference/benchmarks.md (S1 tip load, S2 tip moment).
+
+#include <string>
+
+#include "scene/scene.h"
+
+namespace ancf::testing {
+
+// A cantilever of length L along +x, clamped at the start, `elements` elements.
+inline Scene Cantilever(const std::string& formulation, int elements, double EA, double EI,
+                        double L = 1.0) {
+  Scene scene;
+  BeamSpec beam;
+  beam.name = "cantilever";
+  beam.length = L;
+  beam.elements = elements;
+  beam.section.EA = EA;
+  beam.section.EI = EI;
+  beam.section.formulation = formulation;
+  beam.path = "beams[0]";
+  scene.beams.push_back(beam);
+  SupportSpec clamp;
+  clamp.node = {0, 0, "supports[0]"};
+  clamp.path = "supports[0]";
+  scene.supports.push_back(clamp);
+  scene.analysis.path = "analysis";
+  return scene;
+}
+
+inline NodeRef Tip(const Scene& scene) { return {0, scene.beams[0].elements, "tip"}; }
+
+// S1: dead tip load P = alpha_max EI / L^2 downward, in `steps` equal load steps.
+inline Scene S1(const std::string& formulation, int elements, double alpha_max, int steps,
+                double EA_L2_over_EI = 1e7) {
+  Scene scene = Cantilever(formulation, elements, EA_L2_over_EI, 1.0);
+  LoadSpec load;
+  load.type = LoadSpec::Type::kForce;
+  load.node = Tip(scene);
+  load.value = Eigen::Vector2d(0, -alpha_max);
+  load.path = "loads[0]";
+  scene.loads.push_back(load);
+  scene.analysis.load_steps = steps;
+  return scene;
+}
+
+// S2: tip moment M = 2 pi k_max EI / L, in `steps` equal load steps.
+inline Scene S2(const std::string& formulation, int elements, double k_max, int steps,
+                double EA_L2_over_EI = 1e7) {
+  Scene scene = Cantilever(formulation, elements, EA_L2_over_EI, 1.0);
+  LoadSpec load;
+  load.type = LoadSpec::Type::kMoment;
+  load.node = Tip(scene);
+  load.moment = 2 * M_PI * k_max;
+  load.path = "loads[0]";
+  scene.loads.push_back(load);
+  scene.analysis.load_steps = steps;
+  return scene;
+}
+
+}  // namespace ancf::testing
