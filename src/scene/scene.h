@@ -74,6 +74,19 @@ struct LoadSpec {
 // drives coordinate `controlled_coordinate` of `controlled_node` from its reference value
 // to `target` as ref + lambda (target - ref), and reports the reaction there: the way past
 // limit points of the load-displacement curve.
+// How Ceres is set up (solver "ceres" only; docs/static-solver.md has the measurements that
+// chose the defaults). Energy form: residuals are the strain residuals and the load
+// potential, so J^T J is the material stiffness. Equilibrium form: the residual is R and
+// its Jacobian the exact tangent K, so J^T J = K^2 (the condition number squared).
+struct CeresOptions {
+  enum class Form { kEnergy, kEquilibrium };
+  enum class LinearSolver { kSparseNormalCholesky, kDenseQr, kDenseNormalCholesky, kCgnr };
+  enum class TrustRegion { kLevenbergMarquardt, kDogleg };
+  Form form = Form::kEnergy;
+  LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
+  TrustRegion trust_region = TrustRegion::kLevenbergMarquardt;
+};
+
 struct StaticOptions {
   enum class Solver { kNewton, kCeres };
   enum class Control { kLoad, kDisplacement };
@@ -82,11 +95,12 @@ struct StaticOptions {
   std::vector<double> load_factors;  // increasing, ending at 1; empty: uniform load_steps
   int load_steps = 1;
   double min_step = 1e-4;           // smallest load-factor (or displacement-fraction) step
-  int max_iterations = 50;          // per step, Newton iterations or Ceres iterations / 10
+  int max_iterations = 50;          // per step, Newton iterations or Ceres iterations / 20
   double tolerance = 1e-10;         // relative: see docs/static-solver.md
   NodeRef controlled_node;          // displacement control
   int controlled_coordinate = kY;   // displacement control
   double target = 0;                // displacement control: final value of the coordinate
+  CeresOptions ceres;
   std::string path;
 };
 

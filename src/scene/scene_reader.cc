@@ -39,7 +39,13 @@ constexpr Names kLoadFields = {"type", "beam", "node", "value"};
 constexpr Names kLoadTypes = {"force", "moment", "follower", "distributed", "gravity"};
 constexpr Names kAnalysisFields = {"type",           "solver",       "control",
                                    "load_steps",     "load_factors", "min_step",
-                                   "max_iterations", "tolerance",    "controlled"};
+                                   "max_iterations", "tolerance",    "controlled",
+                                   "ceres"};
+constexpr Names kCeresFields = {"form", "linear_solver", "trust_region"};
+constexpr Names kCeresForms = {"energy", "equilibrium"};
+constexpr Names kCeresLinearSolvers = {"sparse_normal_cholesky", "dense_qr",
+                                       "dense_normal_cholesky", "cgnr"};
+constexpr Names kCeresTrustRegions = {"levenberg_marquardt", "dogleg"};
 constexpr Names kAnalysisTypes = {"static"};
 constexpr Names kSolvers = {"newton", "ceres"};
 constexpr Names kControls = {"load", "displacement"};
@@ -515,6 +521,21 @@ StaticOptions ReadAnalysis(const Json& json, const std::vector<BeamSpec>& beams)
   analysis.min_step = f.Positive("min_step", analysis.min_step);
   analysis.max_iterations = f.Integer("max_iterations", 1, analysis.max_iterations);
   analysis.tolerance = f.Positive("tolerance", analysis.tolerance);
+  if (analysis.solver != StaticOptions::Solver::kCeres) {
+    f.Forbid("ceres", "only the \"ceres\" solver takes ceres options");
+  } else if (f.Has("ceres")) {
+    const Fields ceres(f.Required("ceres"), f.PathOf("ceres"), kCeresFields);
+    analysis.ceres.form = static_cast<CeresOptions::Form>(ceres.Choice("form", kCeresForms, 0));
+    analysis.ceres.linear_solver = static_cast<CeresOptions::LinearSolver>(
+        ceres.Choice("linear_solver", kCeresLinearSolvers, 0));
+    analysis.ceres.trust_region =
+        static_cast<CeresOptions::TrustRegion>(ceres.Choice("trust_region", kCeresTrustRegions, 0));
+    if (analysis.ceres.trust_region == CeresOptions::TrustRegion::kDogleg &&
+        analysis.ceres.linear_solver == CeresOptions::LinearSolver::kCgnr) {
+      throw InputError(ceres.PathOf("trust_region"),
+                       "dogleg needs a factorizing linear solver, not \"cgnr\"");
+    }
+  }
   if (analysis.control == StaticOptions::Control::kLoad) {
     f.Forbid("controlled", "only \"displacement\" control takes a controlled node");
     return analysis;

@@ -160,15 +160,124 @@ class NodeLoadCost : public GatherCost {
   double C_ = 0;
 };
 
+// Equilibrium form: R and K assembled once per evaluation point by the callback (each
+// element kernel runs once, however many residual blocks read its output); each node's
+// residual block copies its rows of R and K.
+class AssembleAtEvaluationPoint : public ceres::EvaluationCallback {
+ public:
+  AssembleAtEvaluationPoint(const StaticSystem& system, const Eigen::VectorXd& q, const StepState& state)
+      : system_(system), q_(q), state_(state) {}
+
+  void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override {
+    if (!new_evaluation_point && (have_tangent_ || !evaluate_jacobians)) return;
+    system_.Evaluate(q_, state_.lambda, &R_, evaluate_jacobians ? &K_ : nullptr);
+    have_tangent_ = evaluate_jacobians;
+  }
+
+  const Eigen::VectorXd& R() const { return R_; }
+  const SparseMatrix& K() const { return K_; }
+
+ private:
+  const StaticSystem& system_;
+  const Eigen::VectorXd& q_;
+  const StepState& state_;
+  Eigen::VectorXd R_;
+  SparseMatrix K_;
+  bool have_tangent_ = false;
+};
+
+class NodeEquilibriumCost : public ceres::CostFunction {
+ public:
+  // Rows: the dofs of parameter block `block`; columns: every block coupled to it in K.
+  NodeEquilibriumCost(int block, const BlockLayout& layout, const SparseMatrix& pattern,
+                      const AssembleAtEvaluationPoint& assembled)
+      : first_(layout.block_start[block]), assembled_(assembled) {
+    const int rows = layout.block_size[block];
+    set_num_residuals(rows);
+    // K is symmetric in pattern: the columns coupled to these rows are the rows of these columns.
+    for (int r = 0; r < rows; ++r) {
+      for (SparseMatrix::InnerIterator it(pattern, first_ + r); it; ++it) {
+        const int b = layout.block_of_dof[it.row()];
+        if (std::find(blocks_.begin(), blocks_.end(), b) == blocks_.end()) blocks_.push_back(b);
+      }
+    }
+    std::sort(blocks_.begin(), blocks_.end());
+    for (int b : blocks_) mutable_parameter_block_sizes()->push_back(layout.block_size[b]);
+    // Each (row, column) of the Jacobian and where K keeps it: K is read column by column.
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const int width = layout.block_size[blocks_[k]];
+      for (int c = 0; c < width; ++c) {
+        const int column = layout.block_start[blocks_[k]] + c;
+        for (SparseMatrix::InnerIterator it(pattern, column); it; ++it) {
+          if (it.row() < first_ || it.row() >= first_ + rows) continue;
+          entries_.push_back({static_cast<int>(k), static_cast<int>((it.row() - first_) * width + c),
+                              static_cast<int>(&it.value() - pattern.valuePtr())});
+        }
+      }
+    }
+  }
+
+  const std::vector<int>& blocks() const { return blocks_; }
+
+  bool Evaluate(double const* const*, double* residuals, double** jacobians) const override {
+    for (int r = 0; r < num_residuals(); ++r) residuals[r] = assembled_.R()(first_ + r);
+    if (jacobians == nullptr) return true;
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      if (jacobians[k] != nullptr) {
+        std::fill(jacobians[k], jacobians[k] + num_residuals() * parameter_block_sizes()[k], 0.0);
+      }
+    }
+    const double* values = assembled_.K().valuePtr();
+    for (const Entry& e : entries_) {
+      if (jacobians[e.block] != nullptr) jacobians[e.block][e.offset] = values[e.value];
+    }
+    return true;
+  }
+
+ private:
+  struct Entry {
+    int block, offset, value;
+  };
+  int first_;
+  const AssembleAtEvaluationPoint& assembled_;
+  std::vector<int> blocks_;
+  std::vector<Entry> entries_;
+};
+
+ceres::LinearSolverType LinearSolverOf(CeresOptions::LinearSolver solver) {
+  switch (solver) {
+    case CeresOptions::LinearSolver::kSparseNormalCholesky: return ceres::SPARSE_NORMAL_CHOLESKY;
+    case CeresOptions::LinearSolver::kDenseQr: return ceres::DENSE_QR;
+    case CeresOptions::LinearSolver::kDenseNormalCholesky: return ceres::DENSE_NORMAL_CHOLESKY;
+    case CeresOptions::LinearSolver::kCgnr: return ceres::CGNR;
+  }
+  return ceres::SPARSE_NORMAL_CHOLESKY;
+}
+
 class CeresStepSolver : public StepSolver {
  public:
   CeresStepSolver(const Model& model, const StaticOptions& options)
       : model_(model), options_(options), system_(model), layout_(MakeLayout(model)),
         q_(model.ReferenceDofs()) {
     problem_options_.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    const bool equilibrium = options.ceres.form == CeresOptions::Form::kEquilibrium;
+    if (equilibrium) {
+      assembled_ = std::make_unique<AssembleAtEvaluationPoint>(system_, q_, state_);
+      problem_options_.evaluation_callback = assembled_.get();
+    }
     problem_ = std::make_unique<ceres::Problem>(problem_options_);
     for (size_t b = 0; b < layout_.block_start.size(); ++b) {
       problem_->AddParameterBlock(q_.data() + layout_.block_start[b], layout_.block_size[b]);
+    }
+    ConfigureSolver(options);
+    if (equilibrium) {
+      for (size_t b = 0; b < layout_.block_start.size(); ++b) {
+        auto* cost = new NodeEquilibriumCost(static_cast<int>(b), layout_, system_.pattern(), *assembled_);
+        std::vector<double*> blocks;
+        for (int k : cost->blocks()) blocks.push_back(q_.data() + layout_.block_start[k]);
+        problem_->AddResidualBlock(cost, nullptr, blocks);
+      }
+      return;
     }
     for (const ModelElement& element : model.elements()) {
       AddResidual(new ElementCost(element, layout_, state_));
@@ -200,13 +309,6 @@ class CeresStepSolver : public StepSolver {
       node_raw_.push_back(node_raw);
       AddResidual(node_costs_.back());
     }
-
-    solver_options_.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    solver_options_.max_num_iterations = 20 * options.max_iterations;
-    solver_options_.parameter_tolerance = options.tolerance;
-    solver_options_.function_tolerance = 1e-16;
-    solver_options_.logging_type = ceres::SILENT;
-    solver_options_.num_threads = 1;
   }
 
   const char* name() const override { return "ceres"; }
@@ -221,10 +323,13 @@ class CeresStepSolver : public StepSolver {
     }
     Eigen::VectorXd R;
     const double start_scale = system_.Evaluate(q_, lambda, &R, nullptr);
-    solver_options_.gradient_tolerance = options_.tolerance * start_scale;
+    // Energy form: the gradient is R itself, in force units. Equilibrium form: K R, which
+    // has no natural scale, so only the step and cost tolerances stop it.
+    solver_options_.gradient_tolerance =
+        options_.ceres.form == CeresOptions::Form::kEnergy ? options_.tolerance * start_scale : 0.0;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options_, problem_.get(), &summary);
-    result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
     *q = q_;
     result.force_scale = system_.Evaluate(q_, lambda, &R, nullptr);
     result.residual_norm = R.lpNorm<Eigen::Infinity>();
@@ -241,6 +346,22 @@ class CeresStepSolver : public StepSolver {
   }
 
  private:
+  void ConfigureSolver(const StaticOptions& options) {
+    solver_options_.linear_solver_type = LinearSolverOf(options.ceres.linear_solver);
+    solver_options_.trust_region_strategy_type =
+        options.ceres.trust_region == CeresOptions::TrustRegion::kDogleg ? ceres::DOGLEG
+                                                                         : ceres::LEVENBERG_MARQUARDT;
+    solver_options_.max_num_iterations = kIterationsPerNewton * options.max_iterations;
+    solver_options_.parameter_tolerance = options.tolerance;
+    solver_options_.function_tolerance = 1e-16;
+    solver_options_.logging_type = ceres::SILENT;
+    solver_options_.num_threads = 1;
+  }
+
+  // Ceres' budget per step, in units of the options' Newton iterations: LM needs ~500
+  // iterations at EA L^2/EI = 1e9 where Newton needs 8 (docs/static-solver.md).
+  static constexpr int kIterationsPerNewton = 20;
+
   void AddResidual(GatherCost* cost) {
     std::vector<double*> blocks;
     for (int b : cost->blocks()) blocks.push_back(q_.data() + layout_.block_start[b]);
@@ -253,6 +374,7 @@ class CeresStepSolver : public StepSolver {
   BlockLayout layout_;
   Eigen::VectorXd q_;  // parameter block storage
   StepState state_;
+  std::unique_ptr<AssembleAtEvaluationPoint> assembled_;  // equilibrium form only
   ceres::Problem::Options problem_options_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<std::unique_ptr<Gather>> gathers_;

@@ -83,16 +83,21 @@ class NewtonStepSolver : public StepSolver {
       return false;
     }
     ldlt_.factorize(K_);
+    // A pivot at round-off marks a singular tangent. Measured: an exact mechanism leaves
+    // pivots of 1e-21..5e-18 of the largest diagonal entry (or ~eps of its own); the
+    // smallest legitimate ones, at EA L^2/EI = 1e9 or 10 000 elements, are 4e-14.
     int worst = -1;
-    double worst_ratio = 1e-14;  // round-off pivots of an exact mechanism are ~eps * K_ii
     if (ldlt_.info() == Eigen::Success) {
       const Eigen::VectorXd D = ldlt_.vectorD();
       const auto& p_inverse = ldlt_.permutationPinv().indices();
+      const double largest = K_.diagonal().cwiseAbs().maxCoeff();
+      double worst_ratio = 1;
       for (int i = 0; i < D.size(); ++i) {
         const int dof = p_inverse(i);
-        const double ratio = std::abs(D(i)) / std::max(std::abs(K_.coeff(dof, dof)), 1e-300);
-        if (ratio < worst_ratio) {
-          worst_ratio = ratio;
+        const double own = std::abs(D(i)) / std::max(std::abs(K_.coeff(dof, dof)), 1e-300);
+        const double global = std::abs(D(i)) / largest;
+        if ((own < kOwnPivotRatio || global < kGlobalPivotRatio) && own < worst_ratio) {
+          worst_ratio = own;
           worst = dof;
         }
       }
@@ -105,6 +110,9 @@ class NewtonStepSolver : public StepSolver {
          result);
     return false;
   }
+
+  static constexpr double kOwnPivotRatio = 1e-14;
+  static constexpr double kGlobalPivotRatio = 1e-15;
 
   StaticSystem system_;
   const StaticOptions options_;

@@ -86,6 +86,10 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, Step
       message << result.message << "; a step to load factor " << trial
               << " failed at the smallest step " << options.min_step << ", last converged load factor "
               << lambda;
+      if (result.status == StaticSummary::Status::kSingular && lambda > 0) {
+        message << " (a tangent that turns singular along the path marks a limit or bifurcation "
+                   "point: displacement control can pass a limit point)";
+      }
       summary.status = result.status;
       summary.message = message.str();
       break;

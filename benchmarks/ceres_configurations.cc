@@ -1,0 +1,102 @@
+// Which Ceres configuration the static solver should use: one run over the forms, linear
+// solvers and trust-region strategies on the S1 cantilever (alpha = 3, 32 elements,
+// gerstmayr_irschik, one load step) from EA L^2/EI = 1e3 to 1e9, against Newton.
+//
+//   build/benchmarks/ancf_ceres_configurations > table.md     (about a minute)
+//
+// Prints a markdown table: status, Ceres iterations, wall time, and the tip-deflection
+// difference from Newton. docs/static-solver.md quotes its latest output.
+
+#include <cmath>
+#include <cstdio>
+
+#include "model/model.h"
+#include "solvers/static_solver.h"
+
+namespace {
+
+using ancf::CeresOptions;
+
+ancf::Scene Cantilever(double ratio) {
+  ancf::Scene scene;
+  ancf::BeamSpec beam;
+  beam.name = "cantilever";
+  beam.length = 1;
+  beam.elements = 32;
+  beam.section.EA = ratio;
+  beam.section.EI = 1;
+  beam.section.formulation = "gerstmayr_irschik";
+  beam.path = "beams[0]";
+  scene.beams.push_back(beam);
+  ancf::SupportSpec clamp;
+  clamp.node = {0, 0, "supports[0]"};
+  scene.supports.push_back(clamp);
+  ancf::LoadSpec load;
+  load.node = {0, 32, "loads[0]"};
+  load.value = Eigen::Vector2d(0, -3);
+  scene.loads.push_back(load);
+  return scene;
+}
+
+struct Configuration {
+  const char* name;
+  CeresOptions options;
+};
+
+}  // namespace
+
+int main() {
+  using F = CeresOptions::Form;
+  using L = CeresOptions::LinearSolver;
+  using T = CeresOptions::TrustRegion;
+  const Configuration configurations[] = {
+      {"energy, sparse_normal_cholesky, LM (default)", {F::kEnergy, L::kSparseNormalCholesky, T::kLevenbergMarquardt}},
+      {"energy, dense_qr, LM", {F::kEnergy, L::kDenseQr, T::kLevenbergMarquardt}},
+      {"energy, dense_normal_cholesky, LM", {F::kEnergy, L::kDenseNormalCholesky, T::kLevenbergMarquardt}},
+      {"energy, cgnr, LM", {F::kEnergy, L::kCgnr, T::kLevenbergMarquardt}},
+      {"energy, sparse_normal_cholesky, dogleg", {F::kEnergy, L::kSparseNormalCholesky, T::kDogleg}},
+      {"equilibrium, sparse_normal_cholesky, LM", {F::kEquilibrium, L::kSparseNormalCholesky, T::kLevenbergMarquardt}},
+      {"equilibrium, dense_qr, LM", {F::kEquilibrium, L::kDenseQr, T::kLevenbergMarquardt}},
+      {"equilibrium, sparse_normal_cholesky, dogleg", {F::kEquilibrium, L::kSparseNormalCholesky, T::kDogleg}},
+  };
+  const double ratios[] = {1e3, 1e5, 1e7, 1e9};
+  std::printf("| configuration |");
+  for (double r : ratios) std::printf(" EA L²/EI = %.0e |", r);
+  std::printf("\n|---|");
+  for (size_t k = 0; k < sizeof ratios / sizeof *ratios; ++k) std::printf("---|");
+  std::printf("\n");
+  double w_newton[4];
+  double t_newton[4];
+  int it_newton[4];
+  for (int k = 0; k < 4; ++k) {
+    const ancf::Scene scene = Cantilever(ratios[k]);
+    const ancf::Model model = ancf::Model::Build(scene);
+    const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
+    w_newton[k] = -model.Expand(summary.q(), 1.0)(model.RawIndex(0, 32, 1));
+    t_newton[k] = summary.wall_time_seconds;
+    it_newton[k] = summary.iterations;
+  }
+  std::printf("| Newton (reference) |");
+  for (int k = 0; k < 4; ++k) std::printf(" %d it, %.2f ms |", it_newton[k], t_newton[k] * 1e3);
+  std::printf("\n");
+  for (const Configuration& c : configurations) {
+    std::printf("| %s |", c.name);
+    for (int k = 0; k < 4; ++k) {
+      ancf::Scene scene = Cantilever(ratios[k]);
+      scene.analysis.solver = ancf::StaticOptions::Solver::kCeres;
+      scene.analysis.ceres = c.options;
+      scene.analysis.min_step = 1;  // one attempt: measure the configuration, not the cut-backs
+      const ancf::Model model = ancf::Model::Build(scene);
+      const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
+      if (!summary.usable()) {
+        std::printf(" no convergence (%d it, %.0f ms) |", summary.iterations, summary.wall_time_seconds * 1e3);
+        continue;
+      }
+      const double w = -model.Expand(summary.q(), 1.0)(model.RawIndex(0, 32, 1));
+      std::printf(" %d it, %.1f ms, Δw %.0e |", summary.iterations, summary.wall_time_seconds * 1e3,
+                  std::abs(w - w_newton[k]));
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+}
