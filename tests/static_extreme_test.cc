@@ -130,9 +130,8 @@ TEST(StaticExtreme, DisplacementControlReportsTheReaction) {
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const StaticSystem system(model);
-  const Eigen::VectorXd reaction = system.RawResidual(summary.q(), 1.0);
   // The force the constraint applies on the tip: the tip load that gives this deflection.
-  EXPECT_NEAR(reaction(model.RawIndex(testing::Tip(scene), kY)), -3.0, 1e-5);
+  EXPECT_NEAR(system.DrivenReaction(summary.q(), 1.0), -3.0, 1e-5);
   EXPECT_NEAR(-TipDisplacement(model, summary).x(), kU3, 1e-6);
 }
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "assembly/static_system.h"
 #include "model/model.h"
 #include "solvers/static_solver.h"
 
@@ -161,5 +162,84 @@ TEST(StaticStructures, ClampOnARotatedBeam) {
   EXPECT_NEAR(-d.dot(n), 0.6032534411, 5e-4);
 }
 
+// The von Mises truss: two straight bars pinned at (+-a, 0), joined by a revolute joint at
+// the apex (0, h). With no transverse load the bars stay straight, in uniform stretch, which
+// the cubic Hermite field represents exactly, so for gerstmayr_irschik (engineering strain
+// |r'| - 1) the load that holds the apex at depth v is the truss formula
+//     P(v) = -2 EA (L/L0 - 1) (h - v) / L,   L = sqrt(a^2 + (h - v)^2),
+// through its limit point and the snap to the mirrored state. Displacement control on the
+// apex height follows the whole curve; load control beyond the limit load stops there.
+Scene VonMisesTruss() {
+  const double a = 1.0, h = 0.2;
+  Scene scene;
+  scene.beams.push_back(Beam("left", {-a, 0}, {a, h}, std::hypot(a, h), 4, 0));
+  scene.beams.push_back(Beam("right", {a, 0}, {-a, h}, std::hypot(a, h), 4, 1));
+  for (BeamSpec& beam : scene.beams) {
+    beam.section.EA = 1e3;
+    beam.section.EI = 10;  // Euler load 95 >> the largest bar force, 20: no buckling
+  }
+  for (int b = 0; b < 2; ++b) {
+    SupportSpec pin;
+    pin.type = SupportSpec::Type::kPin;
+    pin.node = {b, 0, "supports"};
+    scene.supports.push_back(pin);
+  }
+  JointSpec apex;
+  apex.a = {0, 4, "joints[0]"};
+  apex.b = {1, 4, "joints[0]"};
+  scene.joints.push_back(apex);
+  return scene;
+}
+
+double TrussLoad(double v) {
+  const double a = 1.0, h = 0.2, EA = 1e3, L0 = std::hypot(a, h), L = std::hypot(a, h - v);
+  return -2 * EA * (L / L0 - 1) * (h - v) / L;  // downward load holding the apex at depth v
+}
+
+TEST(StaticStructures, DisplacementControlPassesTheSnapThroughLimitPoint) {
+  Scene scene = VonMisesTruss();
+  scene.analysis.control = StaticOptions::Control::kDisplacement;
+  scene.analysis.controlled_node = {0, 4, "analysis.controlled"};
+  scene.analysis.controlled_coordinate = kY;
+  scene.analysis.target = -0.2;  // the mirror image: through the flat state and back
+  scene.analysis.load_steps = 40;
+  const Model model = Model::Build(scene);
+  const StaticSummary summary = SolveStatic(model, scene.analysis);
+  ASSERT_TRUE(summary.usable()) << summary.BriefReport();
+  const StaticSystem system(model);
+  const int apex_y = model.RawIndex(0, 4, kY);
+  double largest = 0;
+  for (const PathPoint& point : summary.path) {
+    const double v = 0.2 - model.Expand(point.q, point.load_factor)(apex_y);
+    const double P = -system.DrivenReaction(point.q, point.load_factor);
+    largest = std::max(largest, P);
+    // Exact up to the solver's convergence and round-off in forces of size EA eps.
+    EXPECT_NEAR(P, TrussLoad(v), 1e-9) << "v = " << v;
+  }
+  // The path went over the limit load (P_max = 2.9605 at v = 0.085) and past the snap.
+  EXPECT_GT(largest, 2.95);
+  EXPECT_LT(TrussLoad(0.3), 0.0);
+}
+
+// Load control with a dead load above the limit load: past the limit point the path jumps
+// to the snapped branch, as the physical dead load would, and the equilibrium it lands on
+// satisfies the truss equation there (measured: the apex drops from v = 0.08 to 0.43 in the
+// step to P = 3.0).
+TEST(StaticStructures, LoadControlSnapsToTheFarBranch) {
+  Scene scene = VonMisesTruss();
+  LoadSpec load;
+  load.node = {0, 4, "loads[0]"};
+  load.value = Eigen::Vector2d(0, -4.0);  // above P_max = 2.9605
+  scene.loads.push_back(load);
+  scene.analysis.load_steps = 10;
+  const Model model = Model::Build(scene);
+  const StaticSummary summary = SolveStatic(model, scene.analysis);
+  ASSERT_TRUE(summary.usable()) << summary.BriefReport();
+  const double v = 0.2 - model.Expand(summary.q(), 1.0)(model.RawIndex(0, 4, kY));
+  EXPECT_GT(v, 0.4);  // beyond the mirrored state (v = 0.4): on the far branch
+  EXPECT_NEAR(TrussLoad(v), 4.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace ancf
+

@@ -170,6 +170,17 @@ Eigen::VectorXd StaticSystem::RawResidual(const Eigen::VectorXd& q, double lambd
   return r;
 }
 
+double StaticSystem::DrivenReaction(const Eigen::VectorXd& q, double lambda) const {
+  const StaticOptions& analysis = model_.scene().analysis;
+  ANCF_CHECK(analysis.control == StaticOptions::Control::kDisplacement);
+  const int driven = model_.RawIndex(analysis.controlled_node, analysis.controlled_coordinate);
+  const double travel = model_.raw(driven).offset_rate;  // target - reference, nonzero
+  const Eigen::VectorXd r = RawResidual(q, lambda);
+  double reaction = 0;
+  for (int v = 0; v < model_.num_raw(); ++v) reaction += r(v) * model_.raw(v).offset_rate / travel;
+  return reaction;
+}
+
 double StaticSystem::StrainEnergy(const Eigen::VectorXd& q, double lambda) const {
   double U = 0;
   const std::vector<ModelElement>& elements = model_.elements();

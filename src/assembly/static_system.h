@@ -40,6 +40,12 @@ class StaticSystem {
   // that the constraint exerts on the node it names.
   Eigen::VectorXd RawResidual(const Eigen::VectorXd& q, double lambda) const;
 
+  // Displacement control: the force the driven constraint applies, conjugate to the driven
+  // coordinate (the load that would hold it there). It sums the raw residual over every raw
+  // coordinate the drive moves, so a node shared through a joint counts all its beams.
+  // @pre the scene uses displacement control.
+  double DrivenReaction(const Eigen::VectorXd& q, double lambda) const;
+
   // Elastic strain energy U(x(q, lambda)).
   double StrainEnergy(const Eigen::VectorXd& q, double lambda) const;
 

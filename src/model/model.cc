@@ -173,6 +173,12 @@ Model Model::Build(const Scene& scene) {
   const StaticOptions& analysis = scene.analysis;
   if (analysis.control == StaticOptions::Control::kDisplacement) {
     const int v = model.RawIndex(analysis.controlled_node, analysis.controlled_coordinate);
+    if (analysis.target == model.reference_(v)) {
+      std::ostringstream value;
+      value << analysis.target;
+      throw InputError(analysis.path + ".controlled.target",
+                       "equals the coordinate's reference value " + value.str() + ": nothing to drive");
+    }
     constraints.push_back({{{v, 1.0}}, model.reference_(v), analysis.target - model.reference_(v),
                            analysis.path + ".controlled", "the driven coordinate"});
   }

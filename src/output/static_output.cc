@@ -53,10 +53,7 @@ std::vector<double> DrivenReactions(const Model& model, const StaticSummary& sum
   const StaticOptions& analysis = model.scene().analysis;
   if (analysis.control != StaticOptions::Control::kDisplacement) return out;
   const StaticSystem system(model);
-  const int v = model.RawIndex(analysis.controlled_node, analysis.controlled_coordinate);
-  for (const PathPoint& point : summary.path) {
-    out.push_back(system.RawResidual(point.q, point.load_factor)(v));
-  }
+  for (const PathPoint& point : summary.path) out.push_back(system.DrivenReaction(point.q, point.load_factor));
   return out;
 }
 
