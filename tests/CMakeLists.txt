@@ -41,3 +41,17 @@ foreach(scene IN LISTS ANCF_SCENES)
   add_test(NAME scene_${name}
            COMMAND ancf static ${scene} -o ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name})
 endforeach()
+
+# The command line fails loudly and keeps what it computed: bad input exits 2 naming the
+# field; a solve that stops at a limit point exits 1 with complete result files; an output
+# folder that cannot be written is refused before solving.
+add_test(NAME cli_static_bad_input
+         COMMAND sh -c "$<TARGET_FILE:ancf> static ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.json -o ${CMAKE_CURRENT_BINARY_DIR}/bad; echo exit=$?")
+set_tests_properties(cli_static_bad_input PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: beams\\[0\\]\\.EI: must be >= 0, got -1.*exit=2")
+add_test(NAME cli_static_failure_keeps_results
+         COMMAND sh -c "rm -rf ${CMAKE_CURRENT_BINARY_DIR}/limit; $<TARGET_FILE:ancf> static ${CMAKE_CURRENT_SOURCE_DIR}/data/limit_point_scene.json -o ${CMAKE_CURRENT_BINARY_DIR}/limit; test $? -eq 1 && grep -q '\"status\": \"singular\"' ${CMAKE_CURRENT_BINARY_DIR}/limit/summary.json && test $(wc -l < ${CMAKE_CURRENT_BINARY_DIR}/limit/load_path.csv) -gt 2 && test -s ${CMAKE_CURRENT_BINARY_DIR}/limit/shape.csv")
+add_test(NAME cli_static_unwritable_output
+         COMMAND sh -c "$<TARGET_FILE:ancf> static ${PROJECT_SOURCE_DIR}/scenes/s1_tip_load_chord_frame.json -o /proc/ancf-cannot-write; echo exit=$?")
+set_tests_properties(cli_static_unwritable_output PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: output: cannot create directory \"/proc/ancf-cannot-write\".*exit=2")
