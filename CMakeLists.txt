@@ -26,6 +26,8 @@ if(ANCF_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 include(cmake/FindSympyPython.cmake)
 

@@ -67,8 +67,30 @@ void EnergyForceStiffness(benchmark::State& state, const BeamElement& element) {
   SetFlopRate(state, element.kernels().flops[2]);
 }
 
-// Registers BM_<formulation>_<rule>/{Energy, EnergyForce, EnergyForceStiffness} for every
-// generated formulation, so a new formulation is benchmarked without editing this file.
+void StrainResiduals(benchmark::State& state, const BeamElement& element) {
+  Vector8 e = State();
+  double r[generated::kMaxStrainResiduals];
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(e);
+    element.StrainResiduals(e, r);
+    benchmark::ClobberMemory();
+  }
+  SetFlopRate(state, element.kernels().flops[3]);
+}
+
+void StrainResidualsJacobian(benchmark::State& state, const BeamElement& element) {
+  Vector8 e = State();
+  double r[generated::kMaxStrainResiduals], J[8 * generated::kMaxStrainResiduals];
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(e);
+    element.StrainResidualsJacobian(e, r, J);
+    benchmark::ClobberMemory();
+  }
+  SetFlopRate(state, element.kernels().flops[4]);
+}
+
+// Registers BM_<formulation>_<rule>/<variant> for every generated formulation and kernel
+// variant, so a new formulation is benchmarked without editing this file.
 const bool kRegistered = [] {
   for (const auto& [formulation, rule] : AvailableFormulations()) {
     const std::string name = "BM_" + formulation + "_" + rule + "/";
@@ -76,6 +98,9 @@ const bool kRegistered = [] {
     benchmark::RegisterBenchmark((name + "Energy").c_str(), Energy, element);
     benchmark::RegisterBenchmark((name + "EnergyForce").c_str(), EnergyForce, element);
     benchmark::RegisterBenchmark((name + "EnergyForceStiffness").c_str(), EnergyForceStiffness,
+                                 element);
+    benchmark::RegisterBenchmark((name + "StrainResiduals").c_str(), StrainResiduals, element);
+    benchmark::RegisterBenchmark((name + "StrainResidualsJacobian").c_str(), StrainResidualsJacobian,
                                  element);
   }
   return true;

@@ -3,11 +3,9 @@ add_library(ancf_element STATIC element/beam_element.cc)
 target_include_directories(ancf_element PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ancf_element PUBLIC ancf_generated Eigen3::Eigen)
 
-find_package(nlohmann_json 3 REQUIRED)
 add_library(ancf_scene STATIC scene/scene_reader.cc)
 target_link_libraries(ancf_scene PUBLIC ancf_element PRIVATE nlohmann_json::nlohmann_json)
 
-find_package(Ceres REQUIRED)
 add_library(ancf_static STATIC
   model/model.cc
   loads/nodal_loads.cc
