@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "model/model.h"
+#include "output/static_output.h"
 #include "solvers/static_solver.h"
 #include "static_test_scenes.h"
 
@@ -31,18 +32,13 @@ struct Tip {
   double rotation;  // unwrapped along the path
 };
 
-// Tip displacement and continuous tip rotation at every path point.
+// Tip displacement and continuous tip rotation at every path point, as the outputs report
+// them (output/static_output.h; the tip is the test scenes' output node).
 std::vector<Tip> TipPath(const Model& model, const StaticSummary& summary) {
-  const int v = model.RawIndex(testing::Tip(model.scene()), 0);
+  const NodeHistory history = ComputeResults(model, summary).tracked.at(0);
   std::vector<Tip> out;
-  Eigen::Vector2d s_previous(1, 0);
-  double angle = 0;
-  for (const PathPoint& p : summary.path) {
-    const Eigen::VectorXd x = model.Expand(p.q, p.load_factor);
-    const Eigen::Vector2d s = x.segment<2>(v + 2);
-    angle += std::atan2(s_previous.x() * s.y() - s_previous.y() * s.x(), s_previous.dot(s));
-    s_previous = s;
-    out.push_back({x.segment<2>(v) - model.reference().segment<2>(v), angle});
+  for (size_t k = 0; k < history.rotation.size(); ++k) {
+    out.push_back({history.displacement[k], history.rotation[k]});
   }
   return out;
 }

@@ -9,7 +9,8 @@
 
 namespace ancf::testing {
 
-// A cantilever of length L along +x, clamped at the start, `elements` elements.
+// A cantilever of length L along +x, clamped at the start, `elements` elements; the tip is
+// the one output node.
 inline Scene Cantilever(const std::string& formulation, int elements, double EA, double EI,
                         double L = 1.0) {
   Scene scene;
@@ -27,6 +28,7 @@ inline Scene Cantilever(const std::string& formulation, int elements, double EA,
   clamp.path = "supports[0]";
   scene.supports.push_back(clamp);
   scene.analysis.path = "analysis";
+  scene.output.nodes.push_back({0, elements, "output.nodes[0]"});  // the tip
   return scene;
 }
 

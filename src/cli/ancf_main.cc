@@ -96,19 +96,20 @@ int Static(int argc, char** argv) {
   const ancf::Model model = ancf::Model::Build(scene);
   ancf::PrepareOutputDirectory(directory);
   const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
-  ancf::WriteStaticResults(model, summary, directory);
+  const ancf::StaticResults results = ancf::ComputeResults(model, summary);
+  ancf::WriteStaticResults(model, summary, results, directory);
 
   std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.num_dofs()
             << " dofs\n" << summary.BriefReport() << "\n";
-  const std::vector<ancf::NodeHistory> tracked = ancf::TrackNodes(model, summary);
   std::cout.precision(10);
-  for (const ancf::NodeHistory& h : tracked) {
+  for (const ancf::NodeHistory& h : results.tracked) {
     std::cout << "  " << scene.beams[h.node.beam].name << " node " << h.node.node
               << ": displacement (" << h.displacement.back().x() << ", " << h.displacement.back().y()
               << "), rotation " << h.rotation.back() << " rad\n";
   }
-  const std::vector<double> reactions = ancf::DrivenReactions(model, summary);
-  if (!reactions.empty()) std::cout << "  reaction at the driven coordinate: " << reactions.back() << "\n";
+  if (!results.reactions.empty()) {
+    std::cout << "  reaction at the driven coordinate: " << results.reactions.back() << "\n";
+  }
   std::cout << "  results in " << directory << "/\n";
   return summary.usable() ? 0 : 1;
 }

@@ -26,8 +26,8 @@ std::string NodeLabel(const Model& model, const NodeRef& ref) {
 
 }  // namespace
 
-std::vector<NodeHistory> TrackNodes(const Model& model, const StaticSummary& summary) {
-  std::vector<NodeHistory> out;
+StaticResults ComputeResults(const Model& model, const StaticSummary& summary) {
+  StaticResults results;
   for (const NodeRef& ref : model.scene().output.nodes) {
     NodeHistory history{ref, {}, {}};
     const int v = model.RawIndex(ref, 0);
@@ -43,18 +43,15 @@ std::vector<NodeHistory> TrackNodes(const Model& model, const StaticSummary& sum
       history.displacement.push_back(x.segment<2>(v) - model.reference().segment<2>(v));
       history.rotation.push_back(angle);
     }
-    out.push_back(history);
+    results.tracked.push_back(history);
   }
-  return out;
-}
-
-std::vector<double> DrivenReactions(const Model& model, const StaticSummary& summary) {
-  std::vector<double> out;
-  const StaticOptions& analysis = model.scene().analysis;
-  if (analysis.control != StaticOptions::Control::kDisplacement) return out;
-  const StaticSystem system(model);
-  for (const PathPoint& point : summary.path) out.push_back(system.DrivenReaction(point.q, point.load_factor));
-  return out;
+  if (model.scene().analysis.control == StaticOptions::Control::kDisplacement) {
+    const StaticSystem system(model);
+    for (const PathPoint& point : summary.path) {
+      results.reactions.push_back(system.DrivenReaction(point.q, point.load_factor));
+    }
+  }
+  return results;
 }
 
 void PrepareOutputDirectory(const std::string& directory) {
@@ -83,10 +80,10 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
 }
 
 void WriteStaticResults(const Model& model, const StaticSummary& summary,
-                        const std::string& directory) {
+                        const StaticResults& results, const std::string& directory) {
   const Scene& scene = model.scene();
-  const std::vector<NodeHistory> tracked = TrackNodes(model, summary);
-  const std::vector<double> reactions = DrivenReactions(model, summary);
+  const std::vector<NodeHistory>& tracked = results.tracked;
+  const std::vector<double>& reactions = results.reactions;
   const Eigen::VectorXd x = model.Expand(summary.q(), summary.load_factor);
 
   nlohmann::ordered_json json;

@@ -23,19 +23,22 @@ struct NodeHistory {
   std::vector<double> rotation;               // tangent-angle change, unwrapped [rad]
 };
 
-// Displacement and continuous rotation of each output node at each path point.
-std::vector<NodeHistory> TrackNodes(const Model& model, const StaticSummary& summary);
+// What the result files and the report show, computed once from a summary.
+struct StaticResults {
+  std::vector<NodeHistory> tracked;  // every output node, along the path
+  std::vector<double> reactions;     // at the driven coordinate per path point; empty under load control
+};
 
-// The reaction at the driven coordinate (displacement control) at each path point; empty
-// under load control.
-std::vector<double> DrivenReactions(const Model& model, const StaticSummary& summary);
+// Displacement and continuous rotation of each output node at each path point, and the
+// reaction under displacement control.
+StaticResults ComputeResults(const Model& model, const StaticSummary& summary);
 
 // Throws InputError("output", ...) when `directory` cannot be created or written: checked
 // before solving, so a long run never ends with nowhere to put its results.
 void PrepareOutputDirectory(const std::string& directory);
 
 void WriteStaticResults(const Model& model, const StaticSummary& summary,
-                        const std::string& directory);
+                        const StaticResults& results, const std::string& directory);
 
 // Writes `text` to `path` atomically (temporary file + rename). Throws std::runtime_error.
 void WriteFileAtomically(const std::string& path, const std::string& text);
