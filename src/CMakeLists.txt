@@ -10,6 +10,8 @@ add_library(ancf_static STATIC
   model/model.cc
   loads/nodal_loads.cc
   assembly/static_system.cc
+  assembly/mass_matrix.cc
+  solvers/modes.cc
   solvers/static_solver.cc
   solvers/newton_solver.cc
   solvers/ceres_solver.cc

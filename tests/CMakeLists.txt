@@ -4,7 +4,7 @@ include(GoogleTest)
 # One executable per suite; each test case is a CTest test.
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
               element_validation scene_reader static_solver static_extreme
-              static_structures)
+              static_structures modes)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
@@ -34,13 +34,21 @@ set_tests_properties(cli_demo PROPERTIES
 add_test(NAME cli_rejects_unknown_command COMMAND ancf frobnicate)
 set_tests_properties(cli_rejects_unknown_command PROPERTIES WILL_FAIL TRUE)
 
-# Every scene in scenes/ runs through the command-line tool and must converge (exit 0).
+# Every scene in scenes/ runs through the command-line tool (the command its analysis type
+# names) and must converge (exit 0).
 file(GLOB ANCF_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json)
 foreach(scene IN LISTS ANCF_SCENES)
   get_filename_component(name ${scene} NAME_WE)
+  file(READ ${scene} text)
+  set(command static)
+  if(text MATCHES "\"type\": *\"modes\"")
+    set(command modes)
+  endif()
   add_test(NAME scene_${name}
-           COMMAND ancf static ${scene} -o ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name})
+           COMMAND ancf ${command} ${scene} -o ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name})
 endforeach()
+# S3: the first clamped-free frequency is (beta_1 L)^2 = 3.5160153 (16 elements: 1.3e-7 off).
+set_tests_properties(scene_s3_clamped_free_modes PROPERTIES PASS_REGULAR_EXPRESSION "mode 1: omega 3\\.51601")
 
 # The command line fails loudly and keeps what it computed: bad input exits 2 naming the
 # field; a solve that stops at a limit point exits 1 with complete result files; an output

@@ -354,10 +354,10 @@ const BadScene kBadScenes[] = {
     {"gravity_without_mass", Load(R"({"type": "gravity", "value": [0, -9.81]})"),
      "loads[0]: gravity acts on rhoA, but every beam has rhoA = 0"},
     {"analysis_not_static", Analysis(R"({"type": "dynamic"})"),
-     R"(analysis.type: unknown type "dynamic"; known: static)"},
+     R"(analysis.type: unknown type "dynamic"; known: static, modes)"},
     {"unknown_analysis_field", Analysis(R"({"type": "static", "steps": 4})"),
      "analysis.steps: unknown field; known: type, solver, control, load_steps, load_factors, "
-     "min_step, max_iterations, tolerance, controlled, ceres"},
+     "min_step, max_iterations, tolerance, controlled, ceres, modes"},
     {"unknown_solver", Analysis(R"({"type": "static", "solver": "lbfgs"})"),
      R"(analysis.solver: unknown solver "lbfgs"; known: newton, ceres)"},
     {"load_steps_zero", Analysis(R"({"type": "static", "load_steps": 0})"),

@@ -2,6 +2,9 @@
 //
 //   ancf static SCENE.json [-o DIR]   static equilibrium along the scene's load path; writes
 //                                     DIR/summary.json, shape.csv, load_path.csv
+//   ancf modes SCENE.json [-o DIR]    vibration modes about the reference, or about the
+//                                     equilibrium under the scene's loads; DIR/modes.csv,
+//                                     mode_shapes.csv, modes.json
 //   ancf demo                         mass matrix and element energy / force / stiffness of
 //                                     a deformed element for every formulation
 //   ancf --help                       this text
@@ -9,6 +12,8 @@
 // Exit status: 0 converged, 1 the solve stopped early (its results are still written),
 // 2 bad input: "error: <path>: <problem>".
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -21,6 +26,7 @@
 #include "model/model.h"
 #include "output/static_output.h"
 #include "scene/scene_reader.h"
+#include "solvers/modes.h"
 #include "solvers/static_solver.h"
 
 namespace {
@@ -32,6 +38,9 @@ constexpr const char* kUsage =
     "  static SCENE.json [-o DIR]  static equilibrium of the scene (docs/scene-format.md);\n"
     "                              results in DIR (default: SCENE.out next to the scene):\n"
     "                              summary.json, shape.csv, load_path.csv\n"
+    "  modes SCENE.json [-o DIR]   vibration frequencies and shapes (analysis type \"modes\"),\n"
+    "                              about the equilibrium under the scene's loads if it has\n"
+    "                              any: modes.csv, mode_shapes.csv, modes.json\n"
     "  demo                        mass matrix and energy / force / stiffness of a deformed\n"
     "                              element, for every formulation\n"
     "  --help                      this text\n"
@@ -75,23 +84,33 @@ int Demo() {
   return 0;
 }
 
-// Steps: read the scene, build the model, check the output folder, solve, write, report.
-int Static(int argc, char** argv) {
-  if (argc < 3) throw ancf::InputError("command line", "static needs a scene file");
-  const std::string scene_file = argv[2];
-  std::string directory;
+// The scene file and output folder of "ancf <command> SCENE.json [-o DIR]".
+struct Arguments {
+  std::string scene_file;
+  std::string directory;  // default: SCENE.out next to the scene
+};
+
+Arguments ParseArguments(int argc, char** argv) {
+  if (argc < 3) throw ancf::InputError("command line", std::string(argv[1]) + " needs a scene file");
+  Arguments args{argv[2], ""};
   for (int k = 3; k < argc; ++k) {
     const std::string arg = argv[k];
     if ((arg == "-o" || arg == "--output") && k + 1 < argc) {
-      directory = argv[++k];
+      args.directory = argv[++k];
     } else {
       throw ancf::InputError("command line", "unknown argument \"" + arg + "\"");
     }
   }
-  if (directory.empty()) {
-    const size_t dot = scene_file.rfind(".json");
-    directory = (dot == std::string::npos ? scene_file : scene_file.substr(0, dot)) + ".out";
+  if (args.directory.empty()) {
+    const size_t dot = args.scene_file.rfind(".json");
+    args.directory = (dot == std::string::npos ? args.scene_file : args.scene_file.substr(0, dot)) + ".out";
   }
+  return args;
+}
+
+// Steps: read the scene, build the model, check the output folder, solve, write, report.
+int Static(int argc, char** argv) {
+  const auto [scene_file, directory] = ParseArguments(argc, argv);
   const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
   const ancf::Model model = ancf::Model::Build(scene);
   ancf::PrepareOutputDirectory(directory);
@@ -114,6 +133,40 @@ int Static(int argc, char** argv) {
   return summary.usable() ? 0 : 1;
 }
 
+// Steps: read the scene, build the model, check the output folder, reach the state (the
+// load path if the scene has loads), compute the modes, write, report.
+int Modes(int argc, char** argv) {
+  const auto [scene_file, directory] = ParseArguments(argc, argv);
+  const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
+  if (scene.analysis.type != ancf::StaticOptions::Type::kModes) {
+    throw ancf::InputError("analysis.type", "ancf modes needs \"modes\", got \"static\"");
+  }
+  const ancf::Model model = ancf::Model::Build(scene);
+  ancf::PrepareOutputDirectory(directory);
+  ancf::StaticSummary summary;
+  if (scene.loads.empty()) {
+    summary.status = ancf::StaticSummary::Status::kConverged;
+    summary.solver = "none (unloaded reference)";
+    summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+  } else {
+    summary = ancf::SolveStatic(model, scene.analysis);
+    ancf::WriteStaticResults(model, summary, ancf::ComputeResults(model, summary), directory);
+    std::cout << summary.BriefReport() << "\n";
+    if (!summary.usable()) return 1;
+  }
+  const ancf::Modes modes = ancf::ComputeModes(model, summary.q(), summary.load_factor);
+  ancf::WriteModes(model, summary, modes.omega, modes.shapes, scene.analysis.modes, directory);
+  std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor "
+            << summary.load_factor << "\n";
+  std::cout.precision(10);
+  for (int k = 0; k < std::min<int>(scene.analysis.modes, modes.omega.size()); ++k) {
+    std::cout << "  mode " << k + 1 << ": omega " << modes.omega(k) << " rad/time, "
+              << modes.omega(k) / (2 * M_PI) << " cycles/time\n";
+  }
+  std::cout << "  results in " << directory << "/\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,6 +178,7 @@ int main(int argc, char** argv) {
     const std::string command = argv[1];
     if (command == "demo") return Demo();
     if (command == "static") return Static(argc, argv);
+    if (command == "modes") return Modes(argc, argv);
     std::fprintf(stderr, "error: unknown command \"%s\"\n\n%s", argv[1], kUsage);
     return 2;
   } catch (const ancf::InputError& error) {

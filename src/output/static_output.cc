@@ -151,4 +151,39 @@ void WriteStaticResults(const Model& model, const StaticSummary& summary,
   }
 }
 
+void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::VectorXd& omega,
+                const Eigen::MatrixXd& shapes, int count, const std::string& directory) {
+  const Scene& scene = model.scene();
+  count = std::min<int>(count, static_cast<int>(omega.size()));
+  std::ostringstream out;
+  out << std::setprecision(17) << "mode,omega,frequency\n";
+  nlohmann::ordered_json json;
+  json["status"] = StatusName(summary.status);
+  json["about_load_factor"] = summary.load_factor;
+  json["omega"] = nlohmann::json::array();
+  for (int k = 0; k < count; ++k) {
+    out << k + 1 << "," << omega(k) << "," << omega(k) / (2 * M_PI) << "\n";
+    json["omega"].push_back(omega(k));
+  }
+  WriteFileAtomically(directory + "/modes.csv", out.str());
+  out.str("");
+  out << "mode,beam,node,x,y,slope_x,slope_y\n";
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.num_raw());
+    for (int v = 0; v < model.num_raw(); ++v) {
+      for (const auto& [dof, coef] : model.raw(v).terms) x(v) += coef * shapes(dof, k);
+    }
+    for (size_t b = 0; b < scene.beams.size(); ++b) {
+      for (int node = 0; node <= scene.beams[b].elements; ++node) {
+        const int v = model.RawIndex(static_cast<int>(b), node, 0);
+        out << k + 1 << "," << scene.beams[b].name << "," << node;
+        for (int c = 0; c < 4; ++c) out << "," << x(v + c);
+        out << "\n";
+      }
+    }
+  }
+  WriteFileAtomically(directory + "/mode_shapes.csv", out.str());
+  WriteFileAtomically(directory + "/modes.json", json.dump(2) + "\n");
+}
+
 }  // namespace ancf

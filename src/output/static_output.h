@@ -40,6 +40,12 @@ void PrepareOutputDirectory(const std::string& directory);
 void WriteStaticResults(const Model& model, const StaticSummary& summary,
                         const StaticResults& results, const std::string& directory);
 
+// modes.csv (mode, omega [rad/time], frequency [1/time]) and mode_shapes.csv (per mode and
+// node, the M-normalized shape in raw coordinates), and the frequencies in summary.json
+// beside the static figures. `count` lowest modes.
+void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::VectorXd& omega,
+                const Eigen::MatrixXd& shapes, int count, const std::string& directory);
+
 // Writes `text` to `path` atomically (temporary file + rename). Throws std::runtime_error.
 void WriteFileAtomically(const std::string& path, const std::string& text);
 

@@ -88,8 +88,13 @@ struct CeresOptions {
 };
 
 struct StaticOptions {
+  // static: the load path. modes: the load path too (when the scene has loads), then the
+  // `modes` lowest vibration modes about the state reached (ancf modes).
+  enum class Type { kStatic, kModes };
   enum class Solver { kNewton, kCeres };
   enum class Control { kLoad, kDisplacement };
+  Type type = Type::kStatic;
+  int modes = 10;  // modes analysis: how many frequencies to report
   Solver solver = Solver::kNewton;
   Control control = Control::kLoad;
   std::vector<double> load_factors;  // increasing, ending at 1; empty: uniform load_steps

@@ -40,13 +40,13 @@ constexpr Names kLoadTypes = {"force", "moment", "follower", "distributed", "gra
 constexpr Names kAnalysisFields = {"type",           "solver",       "control",
                                    "load_steps",     "load_factors", "min_step",
                                    "max_iterations", "tolerance",    "controlled",
-                                   "ceres"};
+                                   "ceres",          "modes"};
 constexpr Names kCeresFields = {"form", "linear_solver", "trust_region"};
 constexpr Names kCeresForms = {"energy", "equilibrium"};
 constexpr Names kCeresLinearSolvers = {"sparse_normal_cholesky", "dense_qr",
                                        "dense_normal_cholesky", "cgnr"};
 constexpr Names kCeresTrustRegions = {"levenberg_marquardt", "dogleg"};
-constexpr Names kAnalysisTypes = {"static"};
+constexpr Names kAnalysisTypes = {"static", "modes"};
 constexpr Names kSolvers = {"newton", "ceres"};
 constexpr Names kControls = {"load", "displacement"};
 constexpr Names kControlledFields = {"beam", "node", "coordinate", "target"};
@@ -509,7 +509,12 @@ StaticOptions ReadAnalysis(const Json& json, const std::vector<BeamSpec>& beams)
   const Fields f(json, "analysis", kAnalysisFields);
   StaticOptions analysis;
   analysis.path = f.path();
-  f.Choice("type", kAnalysisTypes);
+  analysis.type = static_cast<StaticOptions::Type>(f.Choice("type", kAnalysisTypes));
+  if (analysis.type == StaticOptions::Type::kModes) {
+    analysis.modes = f.Integer("modes", 1, analysis.modes);
+  } else {
+    f.Forbid("modes", "only a \"modes\" analysis takes a mode count");
+  }
   analysis.solver = static_cast<StaticOptions::Solver>(f.Choice("solver", kSolvers, 0));
   analysis.control = static_cast<StaticOptions::Control>(f.Choice("control", kControls, 0));
   if (f.Has("load_factors")) {

@@ -7,7 +7,7 @@
 // field ("beams[0].EI", "loads[2].node", "analysis.controlled") and whose message names the
 // offending value, e.g. `beams[0].EA: must be a number, got "abc"`.
 //
-// Only static scenes ("analysis": {"type": "static"}) are accepted for now.
+// Analyses accepted: "static" and "modes" (docs/scene-format.md).
 
 #include <string>
 

@@ -1,0 +1,22 @@
+#include "assembly/mass_matrix.h"
+
+#include <vector>
+
+namespace ancf {
+
+SparseMatrix AssembleMassMatrix(const Model& model) {
+  std::vector<Eigen::Triplet<double>> entries;
+  for (const ModelElement& e : model.elements()) {
+    const Eigen::MatrixXd M = e.gather.T.transpose() * e.element.MassMatrix() * e.gather.T;
+    for (int j = 0; j < M.cols(); ++j) {
+      for (int i = 0; i < M.rows(); ++i) {
+        if (M(i, j) != 0) entries.emplace_back(e.gather.dofs[i], e.gather.dofs[j], M(i, j));
+      }
+    }
+  }
+  SparseMatrix M(model.num_dofs(), model.num_dofs());
+  M.setFromTriplets(entries.begin(), entries.end());  // sums the shared nodes' entries
+  return M;
+}
+
+}  // namespace ancf

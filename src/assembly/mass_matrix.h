@@ -1,0 +1,14 @@
+#pragma once
+
+// The constant mass matrix of a Model in its free coordinates, M_q = sum_k T_k^T M_e T_k
+// (Eq. 7-8 per element, assembled as in the finite element method). It depends on nothing
+// that changes during a run: assemble it once. Static solves never call this.
+
+#include "assembly/static_system.h"
+#include "model/model.h"
+
+namespace ancf {
+
+SparseMatrix AssembleMassMatrix(const Model& model);
+
+}  // namespace ancf

@@ -1,0 +1,120 @@
+// Small vibrations about the straight reference against Euler-Bernoulli theory (S3 of
+// ../shared/reference/benchmarks.md): omega_n = (beta_n L)^2 sqrt(EI / (rhoA L^4)).
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "common/input_error.h"
+#include "model/model.h"
+#include "solvers/modes.h"
+#include "solvers/static_solver.h"
+#include "static_test_scenes.h"
+
+namespace ancf {
+namespace {
+
+enum class Supports { kClampedFree, kFreeFree, kPinnedPinned };
+
+struct Case {
+  const char* name;
+  Supports supports;
+  double beta_L[4];
+  int rigid_modes;
+};
+
+const Case kCases[] = {
+    {"clamped_free", Supports::kClampedFree, {1.87510406871, 4.69409113297, 7.85475743824, 10.9955407349}, 0},
+    {"free_free", Supports::kFreeFree, {4.73004074486, 7.85320462410, 10.9956078380, 14.1371654913}, 3},
+    {"pinned_pinned", Supports::kPinnedPinned, {M_PI, 2 * M_PI, 3 * M_PI, 4 * M_PI}, 0},
+};
+
+Scene Beam(const std::string& formulation, int elements, Supports supports) {
+  // L = 1, EI = 1, rhoA = 1: omega_n = (beta_n L)^2. EA = 1e6 puts the first axial mode
+  // (pi/2 sqrt(EA/rhoA) = 1571) above the fourth bending mode (clamped-free: 121).
+  Scene scene = testing::Cantilever(formulation, elements, 1e6, 1.0);
+  scene.beams[0].section.rhoA = 1.0;
+  scene.supports.clear();
+  if (supports == Supports::kClampedFree) {
+    scene.supports.push_back({SupportSpec::Type::kClamp, {0, 0, "supports[0]"}, {}, "supports[0]"});
+  } else if (supports == Supports::kPinnedPinned) {
+    scene.supports.push_back({SupportSpec::Type::kPin, {0, 0, "supports[0]"}, {}, "supports[0]"});
+    scene.supports.push_back({SupportSpec::Type::kPin, {0, elements, "supports[1]"}, {}, "supports[1]"});
+  }
+  return scene;
+}
+
+class Frequencies : public ::testing::TestWithParam<Case> {};
+
+// Consistent-mass cubic Hermite elements converge at h^4 in the frequencies: the relative
+// error measured here is 6.9e-4 (beta_n h)^4 for every mode, support and formulation (about
+// the straight state their tangents are the same Hermite bending matrix), so the bound is
+// 1e-3 (beta_n L / N)^4. Rigid modes come out at sqrt(eps |M^-1 K|) ~ 2e-4, bound 1e-2.
+TEST_P(Frequencies, MatchEulerBernoulli) {
+  const Case& c = GetParam();
+  for (const char* formulation : {"chord_frame", "gerstmayr_irschik", "berzeri_shabana"}) {
+    const Model model = Model::Build(Beam(formulation, 16, c.supports));
+    const Modes modes = ComputeModes(model, model.ReferenceDofs(), 0.0);
+    for (int k = 0; k < c.rigid_modes; ++k) EXPECT_LT(modes.omega(k), 1e-2) << "rigid mode " << k;
+    for (int n = 0; n < 4; ++n) {
+      const double exact = c.beta_L[n] * c.beta_L[n];
+      const double error = std::abs(modes.omega(c.rigid_modes + n) - exact) / exact;
+      std::printf("%s %s mode %d: omega %.10f, exact %.10f, relative error %.2e\n", c.name,
+                  formulation, n + 1, modes.omega(c.rigid_modes + n), exact, error);
+      EXPECT_LT(error, 1e-3 * std::pow(c.beta_L[n] / 16, 4)) << formulation << " mode " << n + 1;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(S3, Frequencies, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+
+// Halving the elements divides the fourth clamped-free frequency's error by about 16.
+TEST(Modes, ConvergeAtFourthOrder) {
+  double errors[2];
+  for (int k = 0; k < 2; ++k) {
+    const Model model = Model::Build(Beam("gerstmayr_irschik", 8 << k, Supports::kClampedFree));
+    const double exact = std::pow(10.9955407349, 2);
+    errors[k] = std::abs(ComputeModes(model, model.ReferenceDofs(), 0.0).omega(3) - exact) / exact;
+  }
+  std::printf("clamped-free mode 4: errors %.3e (8), %.3e (16), order %.2f\n", errors[0], errors[1],
+              std::log2(errors[0] / errors[1]));
+  EXPECT_GT(errors[0] / errors[1], 12.0);
+  EXPECT_LT(errors[0] / errors[1], 20.0);
+}
+
+// Tension stiffens the bending modes: a pinned-pinned string-beam under axial tension N has
+// omega_1^2 = (pi/L)^4 EI/rhoA + (pi/L)^2 N/rhoA (exact for a sinusoidal mode).
+TEST(Modes, AxialTensionStiffensBending) {
+  Scene scene = Beam("gerstmayr_irschik", 16, Supports::kPinnedPinned);
+  scene.supports[1].type = SupportSpec::Type::kFixed;  // right end: y fixed, x free
+  scene.supports[1].coordinates = {kY};
+  LoadSpec pull;
+  pull.node = {0, 16, "loads[0]"};
+  pull.value = Eigen::Vector2d(20.0, 0);  // N = 20 EI/L^2
+  scene.loads.push_back(pull);
+  const Model model = Model::Build(scene);
+  const StaticSummary stretched = SolveStatic(model, scene.analysis);
+  ASSERT_TRUE(stretched.usable()) << stretched.BriefReport();
+  const Modes modes = ComputeModes(model, stretched.q(), 1.0);
+  // The string stretches by N/EA = 2e-5: the length and rhoA per length change at that order.
+  const double exact = std::sqrt(std::pow(M_PI, 4) + M_PI * M_PI * 20.0);
+  EXPECT_NEAR(modes.omega(0), exact, 1e-4 * exact);
+}
+
+TEST(Modes, NeedMass) {
+  Scene scene = Beam("chord_frame", 4, Supports::kClampedFree);
+  scene.beams[0].section.rhoA = 0;
+  const Model model = Model::Build(scene);
+  try {
+    ComputeModes(model, model.ReferenceDofs(), 0.0);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()), "beams[0].rhoA: vibration modes need mass: must be > 0, got 0");
+  }
+}
+
+}  // namespace
+}  // namespace ancf
