@@ -12,6 +12,7 @@ add_library(ancf_static STATIC
   assembly/static_system.cc
   assembly/mass_matrix.cc
   solvers/modes.cc
+  solvers/generalized_alpha.cc
   solvers/static_solver.cc
   solvers/newton_solver.cc
   solvers/ceres_solver.cc

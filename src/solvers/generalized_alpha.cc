@@ -1,0 +1,116 @@
+#include "solvers/generalized_alpha.h"
+
+#include <Eigen/SparseCholesky>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "assembly/mass_matrix.h"
+#include "assembly/static_system.h"
+#include "common/input_error.h"
+
+namespace ancf {
+
+DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOptions& options,
+                                         const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                                         const std::function<void(const DynamicState&)>& observe) {
+  const auto start = std::chrono::steady_clock::now();
+  for (const BeamSpec& beam : model.scene().beams) {
+    if (!(beam.section.rhoA > 0)) throw InputError(beam.path + ".rhoA", "dynamics needs mass: must be > 0, got 0");
+  }
+  const StaticSystem system(model);
+  if (!system.symmetric()) throw InputError("loads", "follower loads are not supported in dynamics yet");
+
+  const double rho = options.rho_infinity;
+  const double alpha_m = (2 * rho - 1) / (rho + 1), alpha_f = rho / (rho + 1);
+  const double gamma = 0.5 + alpha_f - alpha_m, beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+  const double beta_prime = beta * (1 - alpha_f) / (1 - alpha_m);
+
+  // M in K's pattern (M's entries are a subset), so the iteration matrix is a value-wise sum.
+  const SparseMatrix M = SparseMatrix(system.pattern() * 0.0 + AssembleMassMatrix(model));
+  ANCF_CHECK(M.nonZeros() == system.pattern().nonZeros());
+  Eigen::VectorXd scale(model.num_dofs());
+  for (int d = 0; d < model.num_dofs(); ++d) scale(d) = model.DofRaw(d) % 4 < 2 ? model.length_scale() : 1.0;
+
+  DynamicSummary summary;
+  DynamicState state;
+  state.q = q0;
+  state.v = v0;
+  Eigen::VectorXd R, r, dq;
+  SparseMatrix K, S;
+  system.Evaluate(q0, 1.0, &R, &K);
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+  ldlt.compute(M);
+  state.qdd = ldlt.solve(-R);
+  state.a = state.qdd;
+  ldlt.analyzePattern(K);  // the iteration matrix's pattern, from now on
+  observe(state);
+
+  double h = options.time_step;
+  while (state.t < options.end_time * (1 - 1e-12)) {
+    const double step = std::min(h, options.end_time - state.t);
+    const double c = step * step * beta_prime;  // dq / dqdd_{n+1}
+    DynamicState next = state;
+    next.t = state.t + step;
+    bool converged = false;
+    std::string failure;
+    // Predictor: q''_{n+1} = q''_n.
+    auto update = [&](const Eigen::VectorXd& qdd) {
+      next.qdd = qdd;
+      next.a = (alpha_f * state.qdd - alpha_m * state.a + (1 - alpha_f) * qdd) / (1 - alpha_m);
+      next.q = state.q + step * state.v + step * step * ((0.5 - beta) * state.a + beta * next.a);
+      next.v = state.v + step * ((1 - gamma) * state.a + gamma * next.a);
+    };
+    update(state.qdd);
+    int iteration = 0;
+    for (iteration = 1; iteration <= options.max_iterations; ++iteration) {
+      system.Evaluate(next.q, 1.0, &R, &K);
+      r = M * next.qdd + R;
+      if (!r.allFinite()) {
+        failure = "the residual is not finite";
+        break;
+      }
+      S = K * c;
+      Eigen::Map<Eigen::VectorXd>(S.valuePtr(), S.nonZeros()) += Eigen::Map<const Eigen::VectorXd>(M.valuePtr(), M.nonZeros());
+      ldlt.factorize(S);
+      if (ldlt.info() != Eigen::Success) {
+        failure = "the iteration matrix M + h^2 beta' K is singular";
+        break;
+      }
+      dq = ldlt.solve(-c * r);
+      if (!dq.allFinite()) {
+        failure = "the Newton step is not finite";
+        break;
+      }
+      update(next.qdd + dq / c);
+      if (dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>() <= options.tolerance) {
+        converged = true;
+        break;
+      }
+    }
+    summary.iterations += std::min(iteration, options.max_iterations);
+    if (!converged) {
+      ++summary.rejected_steps;
+      h = step / 2;
+      if (h < options.min_time_step) {
+        std::ostringstream message;
+        message << (failure.empty() ? "Newton did not converge" : failure) << " at t = " << state.t
+                << " with the smallest step " << options.min_time_step;
+        summary.message = message.str();
+        summary.status = StaticSummary::Status::kNotConverged;
+        break;
+      }
+      continue;
+    }
+    state = next;
+    ++summary.steps;
+    observe(state);
+    if (iteration <= 3 && h < options.time_step) h = std::min(2 * h, options.time_step);
+  }
+  if (state.t >= options.end_time * (1 - 1e-12)) summary.status = StaticSummary::Status::kConverged;
+  summary.time_reached = state.t;
+  summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace ancf

@@ -1,0 +1,144 @@
+// Generalized-alpha time integration on the dynamic reference problems of
+// ../shared/reference/benchmarks.md: D1 (flexible pendulum: energy) and D3 (free spinning
+// beam: momentum).
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "assembly/mass_matrix.h"
+#include "assembly/static_system.h"
+#include "model/model.h"
+#include "solvers/generalized_alpha.h"
+
+namespace ancf {
+namespace {
+
+// D1: L = 1.2, EA = 1260, EI = 8.505e-3, rhoA = 5540 * 0.0018, pinned at one end, straight
+// and horizontal at rest, gravity 9.81 down.
+Scene Pendulum(int elements) {
+  Scene scene;
+  BeamSpec beam;
+  beam.name = "pendulum";
+  beam.length = 1.2;
+  beam.elements = elements;
+  beam.section.EA = 0.7e6 * 0.0018;
+  beam.section.EI = 0.7e6 * 1.215e-8;
+  beam.section.rhoA = 5540 * 0.0018;
+  beam.section.formulation = "gerstmayr_irschik";
+  beam.path = "beams[0]";
+  scene.beams.push_back(beam);
+  SupportSpec pin;
+  pin.type = SupportSpec::Type::kPin;
+  pin.node = {0, 0, "supports[0]"};
+  scene.supports.push_back(pin);
+  LoadSpec gravity;
+  gravity.type = LoadSpec::Type::kGravity;
+  gravity.value = Eigen::Vector2d(0, -9.81);
+  scene.loads.push_back(gravity);
+  return scene;
+}
+
+// Kinetic + strain + gravity energy; the potential is measured from the reference state.
+double TotalEnergy(const Model& model, const StaticSystem& system, const SparseMatrix& M,
+                   const DynamicState& s) {
+  return 0.5 * s.v.dot(M * s.v) + system.TotalPotential(s.q, 1.0, model.reference());
+}
+
+// The total energy of the pendulum stays within 1e-3 of the largest kinetic energy over 1 s
+// (h = 5e-4, 8 elements; measured 5.3e-5 with rho_inf = 1, no numerical dissipation, where
+// the drift is the trapezoidal rule's error on nonlinear forces; 7.2e-5 with rho_inf = 0.6,
+// whose dissipation acts on modes this step resolves only at second order).
+TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
+  const Model model = Model::Build(Pendulum(8));
+  const StaticSystem system(model);
+  const SparseMatrix M = AssembleMassMatrix(model);
+  for (double rho : {1.0, 0.6}) {
+    DynamicOptions options;
+    options.end_time = 1.0;
+    options.time_step = 5e-4;
+    options.rho_infinity = rho;
+    double E0 = 0, drift = 0, largest_kinetic = 0;
+    bool first = true;
+    const DynamicSummary summary = IntegrateGeneralizedAlpha(
+        model, options, model.ReferenceDofs(), Eigen::VectorXd::Zero(model.num_dofs()),
+        [&](const DynamicState& s) {
+          const double E = TotalEnergy(model, system, M, s);
+          if (first) E0 = E;
+          first = false;
+          drift = std::max(drift, std::abs(E - E0));
+          largest_kinetic = std::max(largest_kinetic, 0.5 * s.v.dot(M * s.v));
+        });
+    ASSERT_TRUE(summary.usable()) << summary.message;
+    std::printf("rho_inf %.1f: %d steps, %d iterations, energy drift %.3e of the largest kinetic energy %.4f, %.1f ms\n",
+                rho, summary.steps, summary.iterations, drift / largest_kinetic, largest_kinetic,
+                summary.wall_time_seconds * 1e3);
+    EXPECT_GT(largest_kinetic, 10.0);  // it really swings: m g L/2 = 70 J available
+    EXPECT_LT(drift / largest_kinetic, 1e-3) << "rho_inf " << rho;
+  }
+}
+
+// D3: a free beam spinning at omega about its midpoint, no loads. Linear momentum M v summed
+// per direction is conserved to round-off by any Newmark-type update (the internal forces sum
+// to zero); the energy stays bounded.
+TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
+  Scene scene;
+  BeamSpec beam;
+  beam.name = "spinner";
+  beam.start = Eigen::Vector2d(-0.5, 0);
+  beam.length = 1.0;
+  beam.elements = 8;
+  beam.section.EA = 1e4;
+  beam.section.EI = 10;
+  beam.section.rhoA = 1;
+  beam.section.formulation = "gerstmayr_irschik";
+  scene.beams.push_back(beam);
+  const Model model = Model::Build(scene);
+  const StaticSystem system(model);
+  const SparseMatrix M = AssembleMassMatrix(model);
+  // Rigid spin: position velocity omega k x r, slope velocity omega k x s; plus a drift (0.3, -0.2).
+  const double omega = 6.0;
+  Eigen::VectorXd v0(model.num_dofs());
+  const Eigen::VectorXd x = model.reference();
+  for (int d = 0; d < model.num_dofs(); ++d) {
+    const int raw = model.DofRaw(d), c = raw % 4, base = raw - c;
+    const Eigen::Vector2d p = x.segment<2>(base + (c < 2 ? 0 : 2));
+    const Eigen::Vector2d spin(-omega * p.y(), omega * p.x());
+    v0(d) = spin(c % 2) + (c < 2 ? (c == 0 ? 0.3 : -0.2) : 0.0);
+  }
+  Eigen::VectorXd ones_x = Eigen::VectorXd::Zero(model.num_dofs()), ones_y = ones_x;
+  for (int d = 0; d < model.num_dofs(); ++d) {
+    if (model.DofRaw(d) % 4 == 0) ones_x(d) = 1;
+    if (model.DofRaw(d) % 4 == 1) ones_y(d) = 1;
+  }
+  DynamicOptions options;
+  options.end_time = 2.0;  // about two turns
+  options.time_step = 1e-3;
+  options.rho_infinity = 0.9;
+  Eigen::Vector2d p0;
+  double E0 = 0, momentum_error = 0, energy_drift = 0;
+  bool first = true;
+  const DynamicSummary summary = IntegrateGeneralizedAlpha(model, options, model.ReferenceDofs(), v0,
+      [&](const DynamicState& s) {
+        const Eigen::VectorXd Mv = M * s.v;
+        const Eigen::Vector2d p(ones_x.dot(Mv), ones_y.dot(Mv));
+        const double E = 0.5 * s.v.dot(Mv) + system.StrainEnergy(s.q, 1.0);
+        if (first) {
+          p0 = p;
+          E0 = E;
+          first = false;
+        }
+        momentum_error = std::max(momentum_error, (p - p0).norm());
+        energy_drift = std::max(energy_drift, std::abs(E - E0) / E0);
+      });
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  std::printf("spin: momentum (%.3f, %.3f), error %.2e; energy drift %.2e\n", p0.x(), p0.y(), momentum_error, energy_drift);
+  EXPECT_NEAR(p0.x(), 0.3, 1e-12);  // total mass 1
+  EXPECT_NEAR(p0.y(), -0.2, 1e-12);
+  EXPECT_LT(momentum_error, 1e-11);
+  EXPECT_LT(energy_drift, 1e-2);
+}
+
+}  // namespace
+}  // namespace ancf
