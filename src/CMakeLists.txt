@@ -16,7 +16,8 @@ add_library(ancf_static STATIC
   solvers/static_solver.cc
   solvers/newton_solver.cc
   solvers/ceres_solver.cc
-  output/static_output.cc)
+  output/static_output.cc
+  output/dynamic_output.cc)
 target_link_libraries(ancf_static PUBLIC ancf_scene PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 
 add_executable(ancf cli/ancf_main.cc)

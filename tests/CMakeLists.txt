@@ -43,6 +43,8 @@ foreach(scene IN LISTS ANCF_SCENES)
   set(command static)
   if(text MATCHES "\"type\": *\"modes\"")
     set(command modes)
+  elseif(text MATCHES "\"type\": *\"dynamic\"")
+    set(command dynamic)
   endif()
   add_test(NAME scene_${name}
            COMMAND ancf ${command} ${scene} -o ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name})

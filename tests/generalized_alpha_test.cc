@@ -94,19 +94,13 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
   beam.section.rhoA = 1;
   beam.section.formulation = "gerstmayr_irschik";
   scene.beams.push_back(beam);
+  // A rigid spin about the midpoint plus a drift (0.3, -0.2).
+  scene.initial.angular_velocity = 6.0;
+  scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
   const Model model = Model::Build(scene);
   const StaticSystem system(model);
   const SparseMatrix M = AssembleMassMatrix(model);
-  // Rigid spin: position velocity omega k x r, slope velocity omega k x s; plus a drift (0.3, -0.2).
-  const double omega = 6.0;
-  Eigen::VectorXd v0(model.num_dofs());
-  const Eigen::VectorXd x = model.reference();
-  for (int d = 0; d < model.num_dofs(); ++d) {
-    const int raw = model.DofRaw(d), c = raw % 4, base = raw - c;
-    const Eigen::Vector2d p = x.segment<2>(base + (c < 2 ? 0 : 2));
-    const Eigen::Vector2d spin(-omega * p.y(), omega * p.x());
-    v0(d) = spin(c % 2) + (c < 2 ? (c == 0 ? 0.3 : -0.2) : 0.0);
-  }
+  const Eigen::VectorXd v0 = InitialVelocities(model);
   Eigen::VectorXd ones_x = Eigen::VectorXd::Zero(model.num_dofs()), ones_y = ones_x;
   for (int d = 0; d < model.num_dofs(); ++d) {
     if (model.DofRaw(d) % 4 == 0) ones_x(d) = 1;

@@ -5,6 +5,8 @@
 //   ancf modes SCENE.json [-o DIR]    vibration modes about the reference, or about the
 //                                     equilibrium under the scene's loads; DIR/modes.csv,
 //                                     mode_shapes.csv, modes.json
+//   ancf dynamic SCENE.json [-o DIR]  time integration (generalized-alpha); DIR/time_series.csv,
+//                                     summary.json
 //   ancf demo                         mass matrix and element energy / force / stiffness of
 //                                     a deformed element for every formulation
 //   ancf --help                       this text
@@ -24,8 +26,10 @@
 #include "common/input_error.h"
 #include "element/beam_element.h"
 #include "model/model.h"
+#include "output/dynamic_output.h"
 #include "output/static_output.h"
 #include "scene/scene_reader.h"
+#include "solvers/generalized_alpha.h"
 #include "solvers/modes.h"
 #include "solvers/static_solver.h"
 
@@ -41,6 +45,8 @@ constexpr const char* kUsage =
     "  modes SCENE.json [-o DIR]   vibration frequencies and shapes (analysis type \"modes\"),\n"
     "                              about the equilibrium under the scene's loads if it has\n"
     "                              any: modes.csv, mode_shapes.csv, modes.json\n"
+    "  dynamic SCENE.json [-o DIR] time integration from rest or the scene's initial motion\n"
+    "                              (analysis type \"dynamic\"): time_series.csv, summary.json\n"
     "  demo                        mass matrix and energy / force / stiffness of a deformed\n"
     "                              element, for every formulation\n"
     "  --help                      this text\n"
@@ -167,6 +173,39 @@ int Modes(int argc, char** argv) {
   return 0;
 }
 
+// Steps: read the scene, build the model, check the output folder, integrate (reporting
+// progress every tenth of the run), write, report.
+int Dynamic(int argc, char** argv) {
+  const auto [scene_file, directory] = ParseArguments(argc, argv);
+  const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
+  if (scene.analysis.type != ancf::StaticOptions::Type::kDynamic) {
+    throw ancf::InputError("analysis.type", "ancf dynamic needs \"dynamic\"");
+  }
+  const ancf::Model model = ancf::Model::Build(scene);
+  ancf::PrepareOutputDirectory(directory);
+  ancf::DynamicRecorder recorder(model);
+  const double end = scene.dynamic.end_time;
+  int reported = 0;
+  const ancf::DynamicSummary summary = ancf::IntegrateGeneralizedAlpha(
+      model, scene.dynamic, model.ReferenceDofs(), ancf::InitialVelocities(model),
+      [&](const ancf::DynamicState& state) {
+        recorder.Observe(state);
+        while (reported < 10 && state.t >= end * (reported + 1) / 10 * (1 - 1e-12)) {
+          std::fprintf(stderr, "\r  t = %g of %g (%d %%)", state.t, end, 10 * ++reported);
+        }
+      });
+  std::fputs("\n", stderr);
+  recorder.Write(summary, directory);
+  std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.num_dofs()
+            << " dofs\n  generalized-alpha (rho_inf " << scene.dynamic.rho_infinity << "): "
+            << ancf::StatusName(summary.status) << (summary.message.empty() ? "" : " (" + summary.message + ")")
+            << "\n  t = " << summary.time_reached << ", " << summary.steps << " steps ("
+            << summary.rejected_steps << " rejected), " << summary.iterations << " Newton iterations, "
+            << summary.wall_time_seconds * 1e3 << " ms\n  energy drift " << recorder.EnergyDrift()
+            << " of the largest kinetic energy\n  results in " << directory << "/\n";
+  return summary.usable() ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -179,6 +218,7 @@ int main(int argc, char** argv) {
     if (command == "demo") return Demo();
     if (command == "static") return Static(argc, argv);
     if (command == "modes") return Modes(argc, argv);
+    if (command == "dynamic") return Dynamic(argc, argv);
     std::fprintf(stderr, "error: unknown command \"%s\"\n\n%s", argv[1], kUsage);
     return 2;
   } catch (const ancf::InputError& error) {

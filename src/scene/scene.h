@@ -87,10 +87,31 @@ struct CeresOptions {
   TrustRegion trust_region = TrustRegion::kLevenbergMarquardt;
 };
 
+// Time integration (analysis type "dynamic", ancf dynamic): generalized-alpha with the
+// scene's loads held constant from t = 0.
+struct DynamicOptions {
+  double end_time = 1.0;
+  double time_step = 1e-3;       // h; cut by halves on Newton failure, regrown after easy steps
+  double min_time_step = 1e-9;   // below this a failed step stops the run
+  double rho_infinity = 1.0;     // spectral radius at infinity in [0, 1]; 1: no numerical dissipation
+  int max_iterations = 20;       // Newton iterations per step
+  double tolerance = 1e-10;      // scaled Newton step, as in the static solver
+  double output_interval = 0;    // time between written rows; 0: every step
+};
+
+// Initial velocity field, a rigid motion: v(x) = velocity + angular_velocity k x (x - center),
+// slopes turning at angular_velocity. Zero by default.
+struct InitialMotion {
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  double angular_velocity = 0;
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+};
+
 struct StaticOptions {
   // static: the load path. modes: the load path too (when the scene has loads), then the
-  // `modes` lowest vibration modes about the state reached (ancf modes).
-  enum class Type { kStatic, kModes };
+  // `modes` lowest vibration modes about the state reached (ancf modes). dynamic: the
+  // options in Scene::dynamic (ancf dynamic); the static fields are not used.
+  enum class Type { kStatic, kModes, kDynamic };
   enum class Solver { kNewton, kCeres };
   enum class Control { kLoad, kDisplacement };
   Type type = Type::kStatic;
@@ -123,6 +144,8 @@ struct Scene {
   std::vector<SupportSpec> supports;
   std::vector<LoadSpec> loads;
   StaticOptions analysis;
+  DynamicOptions dynamic;  // analysis.type == kDynamic
+  InitialMotion initial;   // dynamic scenes
   OutputSpec output;
 };
 

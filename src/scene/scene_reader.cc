@@ -25,7 +25,7 @@ using Json = nlohmann::json;
 // Field and value names; an index into a value list is the matching enum value.
 using Names = std::initializer_list<const char*>;
 
-constexpr Names kTopFields = {"beams", "joints", "supports", "loads", "analysis", "output"};
+constexpr Names kTopFields = {"beams", "joints", "supports", "loads", "analysis", "initial", "output"};
 constexpr Names kBeamFields = {
     "name", "start", "direction",   "end",        "length",           "elements",           "EA",
     "EI",   "rhoA",  "formulation", "quadrature", "reference_strain", "reference_curvature"};
@@ -46,7 +46,10 @@ constexpr Names kCeresForms = {"energy", "equilibrium"};
 constexpr Names kCeresLinearSolvers = {"sparse_normal_cholesky", "dense_qr",
                                        "dense_normal_cholesky", "cgnr"};
 constexpr Names kCeresTrustRegions = {"levenberg_marquardt", "dogleg"};
-constexpr Names kAnalysisTypes = {"static", "modes"};
+constexpr Names kAnalysisTypes = {"static", "modes", "dynamic"};
+constexpr Names kDynamicFields = {"type", "end_time", "time_step", "min_time_step", "rho_infinity",
+                                  "max_iterations", "tolerance", "output_interval"};
+constexpr Names kInitialFields = {"velocity", "angular_velocity", "center"};
 constexpr Names kSolvers = {"newton", "ceres"};
 constexpr Names kControls = {"load", "displacement"};
 constexpr Names kControlledFields = {"beam", "node", "coordinate", "target"};
@@ -505,7 +508,45 @@ std::vector<double> ReadLoadFactors(const Fields& f) {
   return factors;
 }
 
+DynamicOptions ReadDynamic(const Json& json) {
+  const Fields f(json, "analysis", kDynamicFields);
+  DynamicOptions dynamic;
+  dynamic.end_time = f.Positive("end_time", dynamic.end_time);
+  dynamic.time_step = f.Positive("time_step", dynamic.time_step);
+  dynamic.min_time_step = f.Positive("min_time_step", dynamic.min_time_step);
+  if (dynamic.min_time_step > dynamic.time_step) {
+    throw InputError(f.PathOf("min_time_step"), "must not exceed time_step " + Show(dynamic.time_step) +
+                                                    ", got " + Show(dynamic.min_time_step));
+  }
+  dynamic.rho_infinity = f.Number("rho_infinity", dynamic.rho_infinity);
+  if (!(dynamic.rho_infinity >= 0 && dynamic.rho_infinity <= 1)) {
+    throw InputError(f.PathOf("rho_infinity"), "must be in [0, 1], got " + Show(dynamic.rho_infinity));
+  }
+  dynamic.max_iterations = f.Integer("max_iterations", 1, dynamic.max_iterations);
+  dynamic.tolerance = f.Positive("tolerance", dynamic.tolerance);
+  dynamic.output_interval = f.Number("output_interval", dynamic.output_interval);
+  if (!(dynamic.output_interval >= 0) || !std::isfinite(dynamic.output_interval)) {
+    throw InputError(f.PathOf("output_interval"), "must be >= 0 and finite, got " + Show(dynamic.output_interval));
+  }
+  return dynamic;
+}
+
+InitialMotion ReadInitial(const Json& json) {
+  const Fields f(json, "initial", kInitialFields);
+  InitialMotion initial;
+  if (f.Has("velocity")) initial.velocity = f.Vector("velocity");
+  initial.angular_velocity = f.Number("angular_velocity", 0.0);
+  if (f.Has("center")) initial.center = f.Vector("center");
+  return initial;
+}
+
 StaticOptions ReadAnalysis(const Json& json, const std::vector<BeamSpec>& beams) {
+  if (json.is_object() && json.contains("type") && json["type"] == "dynamic") {
+    StaticOptions analysis;
+    analysis.type = StaticOptions::Type::kDynamic;
+    analysis.path = "analysis";
+    return analysis;  // the fields are read by ReadDynamic
+  }
   const Fields f(json, "analysis", kAnalysisFields);
   StaticOptions analysis;
   analysis.path = f.path();
@@ -611,6 +652,12 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
     scene.loads.push_back(ReadLoad(load, path, scene.beams));
   });
   scene.analysis = ReadAnalysis(f.Required("analysis"), scene.beams);
+  if (scene.analysis.type == StaticOptions::Type::kDynamic) {
+    scene.dynamic = ReadDynamic(f.Required("analysis"));
+    if (f.Has("initial")) scene.initial = ReadInitial(f.Required("initial"));
+  } else {
+    f.Forbid("initial", "only a \"dynamic\" analysis takes initial velocities");
+  }
   scene.output = ReadOutput(f.Has("output") ? f.Required("output") : Json::object(), scene.beams);
   return scene;
 }

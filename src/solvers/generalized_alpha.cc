@@ -11,6 +11,20 @@
 
 namespace ancf {
 
+Eigen::VectorXd InitialVelocities(const Model& model) {
+  const InitialMotion& m = model.scene().initial;
+  const Eigen::VectorXd& x = model.reference();
+  Eigen::VectorXd v(model.num_dofs());
+  for (int d = 0; d < model.num_dofs(); ++d) {
+    const int raw = model.DofRaw(d), c = raw % 4, base = raw - c;
+    // Positions move with the rigid field; slopes turn with it (no translation).
+    const Eigen::Vector2d p = c < 2 ? Eigen::Vector2d(x.segment<2>(base) - m.center) : Eigen::Vector2d(x.segment<2>(base + 2));
+    const Eigen::Vector2d turn(-m.angular_velocity * p.y(), m.angular_velocity * p.x());
+    v(d) = turn(c % 2) + (c < 2 ? m.velocity(c) : 0.0);
+  }
+  return v;
+}
+
 DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOptions& options,
                                          const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
                                          const std::function<void(const DynamicState&)>& observe) {
@@ -47,11 +61,12 @@ DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOption
   observe(state);
 
   double h = options.time_step;
-  while (state.t < options.end_time * (1 - 1e-12)) {
-    const double step = std::min(h, options.end_time - state.t);
+  while (state.t < options.end_time) {
+    const bool last = options.end_time - state.t <= h * (1 + 1e-9);
+    const double step = last ? options.end_time - state.t : h;
     const double c = step * step * beta_prime;  // dq / dqdd_{n+1}
     DynamicState next = state;
-    next.t = state.t + step;
+    next.t = last ? options.end_time : state.t + step;  // land on end_time exactly
     bool converged = false;
     std::string failure;
     // Predictor: q''_{n+1} = q''_n.
@@ -107,7 +122,7 @@ DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOption
     observe(state);
     if (iteration <= 3 && h < options.time_step) h = std::min(2 * h, options.time_step);
   }
-  if (state.t >= options.end_time * (1 - 1e-12)) summary.status = StaticSummary::Status::kConverged;
+  if (state.t == options.end_time) summary.status = StaticSummary::Status::kConverged;
   summary.time_reached = state.t;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

@@ -32,15 +32,6 @@
 
 namespace ancf {
 
-struct DynamicOptions {
-  double end_time = 1.0;
-  double time_step = 1e-3;       // h; cut by halves on Newton failure
-  double min_time_step = 1e-9;   // below this a failed step stops the run
-  double rho_infinity = 1.0;     // spectral radius at infinity, in [0, 1]
-  int max_iterations = 20;       // Newton iterations per step
-  double tolerance = 1e-10;      // scaled Newton step, as in the static solver
-};
-
 struct DynamicState {
   double t = 0;
   Eigen::VectorXd q, v, qdd;  // positions, velocities, accelerations
@@ -55,6 +46,9 @@ struct DynamicSummary {
   double wall_time_seconds = 0;
   bool usable() const { return status == StaticSummary::Status::kConverged; }
 };
+
+// The dofs' velocities of the scene's initial rigid motion (scene.h, InitialMotion).
+Eigen::VectorXd InitialVelocities(const Model& model);
 
 // Integrates from (q0, v0) at t = 0 with consistent initial accelerations M q'' = -R(q0).
 // `observe` sees the initial state and every accepted step. @throws InputError when a beam
