@@ -61,6 +61,10 @@ set_tests_properties(cli_static_bad_input PROPERTIES
   PASS_REGULAR_EXPRESSION "error: beams\\[0\\]\\.EI: must be >= 0, got -1.*exit=2")
 add_test(NAME cli_static_failure_keeps_results
          COMMAND sh -c "rm -rf ${CMAKE_CURRENT_BINARY_DIR}/limit; $<TARGET_FILE:ancf> static ${CMAKE_CURRENT_SOURCE_DIR}/data/limit_point_scene.json -o ${CMAKE_CURRENT_BINARY_DIR}/limit; test $? -eq 1 && grep -q '\"status\": \"singular\"' ${CMAKE_CURRENT_BINARY_DIR}/limit/summary.json && test $(wc -l < ${CMAKE_CURRENT_BINARY_DIR}/limit/load_path.csv) -gt 2 && test -s ${CMAKE_CURRENT_BINARY_DIR}/limit/shape.csv")
+add_test(NAME cli_static_refuses_dynamic_scene
+         COMMAND sh -c "$<TARGET_FILE:ancf> static ${PROJECT_SOURCE_DIR}/scenes/d1_flexible_pendulum.json -o ${CMAKE_CURRENT_BINARY_DIR}/wrong; echo exit=$?")
+set_tests_properties(cli_static_refuses_dynamic_scene PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: analysis.type: ancf static needs \"static\", got \"dynamic\".*exit=2")
 add_test(NAME cli_static_unwritable_output
          COMMAND sh -c "$<TARGET_FILE:ancf> static ${PROJECT_SOURCE_DIR}/scenes/s1_tip_load_chord_frame.json -o /proc/ancf-cannot-write; echo exit=$?")
 set_tests_properties(cli_static_unwritable_output PROPERTIES

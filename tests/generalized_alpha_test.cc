@@ -10,6 +10,7 @@
 #include "assembly/mass_matrix.h"
 #include "assembly/static_system.h"
 #include "model/model.h"
+#include "output/dynamic_output.h"
 #include "solvers/generalized_alpha.h"
 
 namespace ancf {
@@ -132,6 +133,40 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
   EXPECT_NEAR(p0.y(), -0.2, 1e-12);
   EXPECT_LT(momentum_error, 1e-11);
   EXPECT_LT(energy_drift, 1e-2);
+}
+
+// A moment at the free end of a pinned beam spins it up through more than two turns (EA and
+// EI raised from D1 so that the centrifugal stretch stays small: rho A omega^2 L^2 / 2 =
+// 1.4e3 against EA = 1e6): the energy balance T + U - W, W the moment's work summed step by
+// step so the winding does not wrap, holds to the bound of the pendulum test (measured 9.1e-5).
+TEST(GeneralizedAlpha, MomentSpinUpBalancesEnergyOverTurns) {
+  Scene scene = Pendulum(8);
+  scene.beams[0].section.EA = 1e6;
+  scene.beams[0].section.EI = 100;
+  scene.loads.clear();
+  LoadSpec moment;
+  moment.type = LoadSpec::Type::kMoment;
+  moment.node = {0, 8, "loads[0]"};
+  moment.moment = 40.0;
+  scene.loads.push_back(moment);
+  scene.dynamic.end_time = 2.0;
+  scene.dynamic.time_step = 5e-4;
+  const Model model = Model::Build(scene);
+  DynamicRecorder recorder(model);
+  double turned = 0;
+  Eigen::Vector2d s_previous(1, 0);
+  const int tip = model.RawIndex(0, 8, kSlopeX);
+  const DynamicSummary summary = IntegrateGeneralizedAlpha(
+      model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [&](const DynamicState& s) {
+        recorder.Observe(s);
+        const Eigen::Vector2d slope = model.Expand(s.q, 1.0).segment<2>(tip);
+        turned += TurnAngle(s_previous, slope);
+        s_previous = slope;
+      });
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  std::printf("spin-up: %.2f turns, energy drift %.2e\n", turned / (2 * M_PI), recorder.EnergyDrift());
+  EXPECT_GT(turned, 2 * 2 * M_PI);  // more than two turns
+  EXPECT_LT(recorder.EnergyDrift(), 1e-3);
 }
 
 }  // namespace

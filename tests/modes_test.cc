@@ -112,7 +112,7 @@ TEST(Modes, NeedMass) {
     ComputeModes(model, model.ReferenceDofs(), 0.0);
     FAIL() << "no error";
   } catch (const InputError& error) {
-    EXPECT_EQ(std::string(error.what()), "beams[0].rhoA: vibration modes need mass: must be > 0, got 0");
+    EXPECT_EQ(std::string(error.what()), "beams[0].rhoA: modes and dynamics need mass: must be > 0, got 0");
   }
 }
 

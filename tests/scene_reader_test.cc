@@ -198,7 +198,7 @@ TEST(SceneReader, ReadsEveryField) {
 
 // Optional sections and fields take the defaults documented in docs/scene-format.md.
 TEST(SceneReader, AppliesDefaults) {
-  const Scene scene = ParseScene(Text(kBeamA, "", R"({"type": "static", "load_steps": 8})"));
+  const Scene scene = ParseScene(Text(kBeamA, "", R"({"type": "static"})"));
   EXPECT_TRUE(scene.joints.empty());
   EXPECT_TRUE(scene.supports.empty());
   EXPECT_TRUE(scene.loads.empty());
@@ -207,7 +207,7 @@ TEST(SceneReader, AppliesDefaults) {
   EXPECT_EQ(analysis.solver, StaticOptions::Solver::kNewton);
   EXPECT_EQ(analysis.control, StaticOptions::Control::kLoad);
   EXPECT_TRUE(analysis.load_factors.empty());
-  EXPECT_EQ(analysis.load_steps, 8);
+  EXPECT_EQ(analysis.load_steps, 1);
   EXPECT_EQ(analysis.min_step, 1e-4);
   EXPECT_EQ(analysis.max_iterations, 50);
   EXPECT_EQ(analysis.tolerance, 1e-10);

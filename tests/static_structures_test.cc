@@ -208,17 +208,19 @@ TEST(StaticStructures, DisplacementControlPassesTheSnapThroughLimitPoint) {
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const StaticSystem system(model);
   const int apex_y = model.RawIndex(0, 4, kY);
-  double largest = 0;
+  double largest = 0, deepest = 0;
   for (const PathPoint& point : summary.path) {
     const double v = 0.2 - model.Expand(point.q, point.load_factor)(apex_y);
+    deepest = std::max(deepest, v);
     const double P = -system.DrivenReaction(point.q, point.load_factor);
     largest = std::max(largest, P);
     // Exact up to the solver's convergence and round-off in forces of size EA eps.
     EXPECT_NEAR(P, TrussLoad(v), 1e-9) << "v = " << v;
   }
-  // The path went over the limit load (P_max = 2.9605 at v = 0.085) and past the snap.
+  // The path went over the limit load (P_max = 2.9605 at v = 0.085), through the flat state
+  // (v = 0.2) and on to the mirror image (v = 0.4).
   EXPECT_GT(largest, 2.95);
-  EXPECT_LT(TrussLoad(0.3), 0.0);
+  EXPECT_NEAR(deepest, 0.4, 1e-12);
 }
 
 // Load control with a dead load above the limit load: past the limit point the path jumps

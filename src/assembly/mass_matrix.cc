@@ -2,9 +2,16 @@
 
 #include <vector>
 
+#include "common/input_error.h"
+
 namespace ancf {
 
 SparseMatrix AssembleMassMatrix(const Model& model) {
+  for (const BeamSpec& beam : model.scene().beams) {
+    if (!(beam.section.rhoA > 0)) {
+      throw InputError(beam.path + ".rhoA", "modes and dynamics need mass: must be > 0, got 0");
+    }
+  }
   std::vector<Eigen::Triplet<double>> entries;
   for (const ModelElement& e : model.elements()) {
     const Eigen::MatrixXd M = e.gather.T.transpose() * e.element.MassMatrix() * e.gather.T;

@@ -9,6 +9,8 @@
 
 namespace ancf {
 
+// @throws InputError naming the beam when a beam has no mass (rhoA = 0): modes and dynamics
+// need M positive definite.
 SparseMatrix AssembleMassMatrix(const Model& model);
 
 }  // namespace ancf

@@ -7,9 +7,6 @@
 #include "loads/nodal_loads.h"
 
 namespace ancf {
-namespace {
-
-}  // namespace
 
 template <int N>
 Eigen::Matrix<double, N, 1> StaticSystem::Local(const Gather& g, const Slots& slots,
@@ -190,22 +187,24 @@ double StaticSystem::StrainEnergy(const Eigen::VectorXd& q, double lambda) const
   return U;
 }
 
-double StaticSystem::TotalPotential(const Eigen::VectorXd& q, double lambda,
-                                    const Eigen::VectorXd& x_start) const {
+double StaticSystem::LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to) const {
   ANCF_CHECK(symmetric_);
-  const Eigen::VectorXd x = model_.Expand(q, lambda);
   double work = 0;
   for (const NodalLoad& load : model_.nodal_loads()) {
     const int v = load.node_raw;
     if (load.type == LoadSpec::Type::kForce) {
-      work += load.value.dot(x.segment<2>(v) - x_start.segment<2>(v));
+      work += load.value.dot(x_to.segment<2>(v) - x_from.segment<2>(v));
     } else {
-      const Eigen::Vector2d s0 = x_start.segment<2>(v + 2), s = x.segment<2>(v + 2);
-      work += load.moment * std::atan2(s0.x() * s.y() - s0.y() * s.x(), s0.dot(s));
+      work += load.moment * TurnAngle(x_from.segment<2>(v + 2), x_to.segment<2>(v + 2));
     }
   }
-  if (model_.distributed_load().size() > 0) work += model_.distributed_load().dot(x - x_start);
-  return StrainEnergy(q, lambda) - lambda * work;
+  if (model_.distributed_load().size() > 0) work += model_.distributed_load().dot(x_to - x_from);
+  return work;
+}
+
+double StaticSystem::TotalPotential(const Eigen::VectorXd& q, double lambda,
+                                    const Eigen::VectorXd& x_start) const {
+  return StrainEnergy(q, lambda) - lambda * LoadWork(x_start, model_.Expand(q, lambda));
 }
 
 }  // namespace ancf

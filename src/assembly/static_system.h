@@ -49,10 +49,13 @@ class StaticSystem {
   // Elastic strain energy U(x(q, lambda)).
   double StrainEnergy(const Eigen::VectorXd& q, double lambda) const;
 
-  // Total potential U - W of a conservative scene (symmetric()), up to a constant: the work
-  // W of the loads is measured from the raw state x_start, moments through the slopes' turn
-  // from there (so any winding is fine as long as each slope turns less than pi from
-  // x_start). R is its gradient in q.
+  // Work of the conservative loads at load factor 1 between raw states x_from and x_to:
+  // forces through the displacement, moments through the slopes' turn (each slope must turn
+  // less than pi between the two; sum over small steps for larger turns). @pre symmetric().
+  double LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to) const;
+
+  // Total potential U - lambda W of a conservative scene, up to a constant, W measured from
+  // x_start (LoadWork). R is its gradient in q.
   double TotalPotential(const Eigen::VectorXd& q, double lambda, const Eigen::VectorXd& x_start) const;
 
   const SparseMatrix& pattern() const { return pattern_; }

@@ -114,10 +114,20 @@ Arguments ParseArguments(int argc, char** argv) {
   return args;
 }
 
+// Each command runs one analysis type; a scene of another type is an input error.
+void RequireAnalysis(const ancf::Scene& scene, ancf::StaticOptions::Type type, const char* command) {
+  constexpr const char* kNames[] = {"static", "modes", "dynamic"};
+  if (scene.analysis.type == type) return;
+  throw ancf::InputError("analysis.type", std::string("ancf ") + command + " needs \"" +
+                                              kNames[static_cast<int>(type)] + "\", got \"" +
+                                              kNames[static_cast<int>(scene.analysis.type)] + "\"");
+}
+
 // Steps: read the scene, build the model, check the output folder, solve, write, report.
 int Static(int argc, char** argv) {
   const auto [scene_file, directory] = ParseArguments(argc, argv);
   const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
+  RequireAnalysis(scene, ancf::StaticOptions::Type::kStatic, "static");
   const ancf::Model model = ancf::Model::Build(scene);
   ancf::PrepareOutputDirectory(directory);
   const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
@@ -144,9 +154,7 @@ int Static(int argc, char** argv) {
 int Modes(int argc, char** argv) {
   const auto [scene_file, directory] = ParseArguments(argc, argv);
   const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
-  if (scene.analysis.type != ancf::StaticOptions::Type::kModes) {
-    throw ancf::InputError("analysis.type", "ancf modes needs \"modes\", got \"static\"");
-  }
+  RequireAnalysis(scene, ancf::StaticOptions::Type::kModes, "modes");
   const ancf::Model model = ancf::Model::Build(scene);
   ancf::PrepareOutputDirectory(directory);
   ancf::StaticSummary summary;
@@ -178,9 +186,7 @@ int Modes(int argc, char** argv) {
 int Dynamic(int argc, char** argv) {
   const auto [scene_file, directory] = ParseArguments(argc, argv);
   const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
-  if (scene.analysis.type != ancf::StaticOptions::Type::kDynamic) {
-    throw ancf::InputError("analysis.type", "ancf dynamic needs \"dynamic\"");
-  }
+  RequireAnalysis(scene, ancf::StaticOptions::Type::kDynamic, "dynamic");
   const ancf::Model model = ancf::Model::Build(scene);
   ancf::PrepareOutputDirectory(directory);
   ancf::DynamicRecorder recorder(model);

@@ -49,6 +49,8 @@ class Eliminator {
     const double rhs0 = c.b0 - sum.c0, rhs1 = c.b1 - sum.c1;
     int pivot = -1;
     double pivot_coef = 0;
+    // Coefficients that cancel to round-off of the constraint's own are zero (a clamp's
+    // direction written through a rigid joint's rotation leaves ~eps-sized remainders).
     for (auto it = sum.terms.begin(); it != sum.terms.end();) {
       if (std::abs(it->second) <= 1e-13 * largest) {
         it = sum.terms.erase(it);
@@ -61,6 +63,9 @@ class Eliminator {
       ++it;
     }
     if (pivot < 0) {
+      // No free coordinate left: consistent (redundant, dropped) or a conflict. The values
+      // compared are positions (up to the structure's size) or slopes (~1), given by the
+      // user to ~9 digits at best; 1e-9 of that size tells the two apart.
       const double tolerance = 1e-9 * std::max(1.0, length_scale) * largest;
       if (std::abs(rhs0) <= tolerance && std::abs(rhs1) <= tolerance) return;  // redundant
       throw InputError(c.path, c.what + " conflicts with the supports, joints or driven "
@@ -103,8 +108,6 @@ class Eliminator {
   std::vector<bool> free_;
 };
 
-const char* kCoordinateNames[4] = {"x", "y", "slope_x", "slope_y"};
-
 Eigen::Vector2d NodePosition(const BeamSpec& beam, int node) {
   return beam.start + beam.direction * (beam.length * node / beam.elements);
 }
@@ -143,7 +146,7 @@ Model Model::Build(const Scene& scene) {
     if (joint.type == JointSpec::Type::kRigid) {
       const Eigen::Vector2d ta = scene.beams[joint.a.beam].direction;
       const Eigen::Vector2d tb = scene.beams[joint.b.beam].direction;
-      const double phi = std::atan2(ta.x() * tb.y() - ta.y() * tb.x(), ta.dot(tb));
+      const double phi = TurnAngle(ta, tb);
       const double c = std::cos(phi), s = std::sin(phi);
       constraints.push_back({{{b + 2, 1.0}, {a + 2, -c}, {a + 3, s}}, 0, 0, joint.path, "the joint"});
       constraints.push_back({{{b + 3, 1.0}, {a + 2, -s}, {a + 3, -c}}, 0, 0, joint.path, "the joint"});
@@ -209,7 +212,7 @@ Model Model::Build(const Scene& scene) {
     for (int k = 0; k < beam.elements; ++k) {
       std::vector<int> raw;
       for (int c = 0; c < 8; ++c) raw.push_back(model.RawIndex(b, k + c / 4, c % 4));
-      model.elements_.push_back({static_cast<int>(b), k, element, model.MakeGather(raw)});
+      model.elements_.push_back({static_cast<int>(b), element, model.MakeGather(raw)});
     }
   }
 
@@ -263,6 +266,19 @@ Gather Model::MakeGather(const std::vector<int>& raw) const {
     g.offset_rate(i) = map.offset_rate;
   }
   return g;
+}
+
+Eigen::VectorXd Model::StepScale() const {
+  Eigen::VectorXd scale(num_dofs_);
+  for (int d = 0; d < num_dofs_; ++d) scale(d) = dof_raw_[d] % 4 < 2 ? length_scale_ : 1.0;
+  return scale;
+}
+
+std::string Model::FirstFollowerLoad() const {
+  for (const NodalLoad& load : nodal_loads_) {
+    if (load.type == LoadSpec::Type::kFollower) return load.path;
+  }
+  return "";
 }
 
 Eigen::VectorXd Model::ReferenceDofs() const {

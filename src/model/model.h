@@ -13,6 +13,7 @@
 // Build with Model::Build(scene); it throws InputError naming the scene field when the
 // constraints conflict.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,6 @@ struct Gather {
 
 struct ModelElement {
   int beam = 0;
-  int index = 0;  // within the beam
   BeamElement element;
   Gather gather;  // the element's 8 raw coordinates, Eq. 3-4 order
 };
@@ -54,6 +54,11 @@ struct NodalLoad {
   Gather gather;        // the node's 4 raw coordinates
   std::string path;
 };
+
+// The signed angle from a to b in (-pi, pi]: how far a slope turned between two states.
+inline double TurnAngle(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+}
 
 class Model {
  public:
@@ -83,6 +88,12 @@ class Model {
   std::string DescribeRaw(int v) const;
   // Size of the structure: the largest beam length (scales position tolerances).
   double length_scale() const { return length_scale_; }
+  // Per dof, the size its steps are measured against: length_scale() for positions, 1 for
+  // slopes (the Newton step tests of the static and dynamic solvers).
+  Eigen::VectorXd StepScale() const;
+  // The path of the first follower load, or empty: the solvers that need a potential or a
+  // symmetric tangent refuse follower loads by naming it.
+  std::string FirstFollowerLoad() const;
   // The map from the dofs to the given raw coordinates.
   Gather MakeGather(const std::vector<int>& raw) const;
 

@@ -17,13 +17,14 @@ DynamicRecorder::DynamicRecorder(const Model& model)
       interval_(model.scene().dynamic.output_interval) {}
 
 void DynamicRecorder::Observe(const DynamicState& s) {
+  const Eigen::VectorXd x = model_.Expand(s.q, 1.0);
+  if (x_previous_.size() > 0) work_ += system_.LoadWork(x_previous_, x);
+  x_previous_ = x;
   if (last_time_ >= 0 && s.t < last_time_ + interval_ * (1 - 1e-9) && s.t < model_.scene().dynamic.end_time) return;
   last_time_ = s.t;
   const double kinetic = 0.5 * s.v.dot(M_ * s.v);
   const double strain = system_.StrainEnergy(s.q, 1.0);
-  const double total = kinetic + system_.TotalPotential(s.q, 1.0, model_.reference());
-  std::vector<double> row = {s.t, kinetic, strain, total - kinetic - strain, total};
-  const Eigen::VectorXd x = model_.Expand(s.q, 1.0);
+  std::vector<double> row = {s.t, kinetic, strain, -work_, kinetic + strain - work_};
   for (const NodeRef& node : model_.scene().output.nodes) {
     const int v = model_.RawIndex(node, 0);
     row.push_back(x(v) - model_.reference()(v));

@@ -20,7 +20,9 @@ namespace ancf {
 class DynamicRecorder {
  public:
   explicit DynamicRecorder(const Model& model);
-  // Records the state if `output_interval` has passed since the last row (always the first).
+  // Call at every step: accumulates the loads' work (so moments may wind any number of
+  // turns), and records a row if `output_interval` has passed since the last (always the
+  // first and the last).
   void Observe(const DynamicState& state);
   // max |E(t) - E(0)| over the rows, relative to the largest kinetic energy (or |E(0)|).
   double EnergyDrift() const;
@@ -32,6 +34,8 @@ class DynamicRecorder {
   SparseMatrix M_;
   double interval_;
   double last_time_ = -1;
+  Eigen::VectorXd x_previous_;  // raw state at the previous step
+  double work_ = 0;             // of the loads since t = 0, summed step by step
   std::vector<std::vector<double>> rows_;
 };
 

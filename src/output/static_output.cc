@@ -18,8 +18,6 @@
 namespace ancf {
 namespace {
 
-const char* kCoordinateNames[4] = {"x", "y", "slope_x", "slope_y"};
-
 std::string NodeLabel(const Model& model, const NodeRef& ref) {
   return model.scene().beams[ref.beam].name + "_" + std::to_string(ref.node);
 }
@@ -38,7 +36,7 @@ StaticResults ComputeResults(const Model& model, const StaticSummary& summary) {
       const Eigen::VectorXd x = model.Expand(point.q, point.load_factor);
       const Eigen::Vector2d s = x.segment<2>(v + 2);
       // Each step turns a slope by less than pi, so summing the turns unwraps the angle.
-      angle += std::atan2(s_previous.x() * s.y() - s_previous.y() * s.x(), s_previous.dot(s));
+      angle += TurnAngle(s_previous, s);
       s_previous = s;
       history.displacement.push_back(x.segment<2>(v) - model.reference().segment<2>(v));
       history.rotation.push_back(angle);

@@ -41,8 +41,8 @@ void WriteStaticResults(const Model& model, const StaticSummary& summary,
                         const StaticResults& results, const std::string& directory);
 
 // modes.csv (mode, omega [rad/time], frequency [1/time]) and mode_shapes.csv (per mode and
-// node, the M-normalized shape in raw coordinates), and the frequencies in summary.json
-// beside the static figures. `count` lowest modes.
+// node, the M-normalized shape in raw coordinates), and modes.json (status of the path to
+// the state, its load factor, the frequencies). `count` lowest modes.
 void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::VectorXd& omega,
                 const Eigen::MatrixXd& shapes, int count, const std::string& directory);
 

@@ -41,8 +41,9 @@ struct JointSpec {
   std::string path;
 };
 
-// Node coordinate indices: 0 = x, 1 = y, 2 = slope_x, 3 = slope_y.
+// Node coordinate indices: 0 = x, 1 = y, 2 = slope_x, 3 = slope_y, and their scene names.
 enum Coordinate { kX = 0, kY = 1, kSlopeX = 2, kSlopeY = 3 };
+inline constexpr const char* kCoordinateNames[4] = {"x", "y", "slope_x", "slope_y"};
 
 // Clamp: position fixed and slope direction fixed at its reference (the slope may stretch).
 // Pin: position fixed. Fixed: the listed coordinates held at their reference values.

@@ -7,7 +7,7 @@
 // field ("beams[0].EI", "loads[2].node", "analysis.controlled") and whose message names the
 // offending value, e.g. `beams[0].EA: must be a number, got "abc"`.
 //
-// Analyses accepted: "static" and "modes" (docs/scene-format.md).
+// Analyses accepted: "static", "modes" and "dynamic" (docs/scene-format.md).
 
 #include <string>
 

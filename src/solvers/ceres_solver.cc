@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <sstream>
 
 #include "assembly/static_system.h"
 #include "common/input_error.h"
@@ -127,7 +126,10 @@ class NodeLoadCost : public GatherCost {
       : GatherCost(gather, layout, state, 1), Q_(Q), moment_(moment), length_scale_(length_scale) {}
 
   // A new step: V is measured from x_start, and C bounds -V over any displacement of the
-  // node by up to two structure lengths and any turn of its slope up to pi.
+  // node by up to two structure lengths and any turn of its slope up to pi, with a factor 2
+  // to spare (|Q.dx| <= |Q| 2L, |M turn| <= |M| pi): C + V stays positive wherever the step
+  // can go, and a trial point beyond that is rejected (Evaluate returns false). The 1e-300
+  // keeps the root defined for a node whose loads vanish at lambda = 0.
   void StartStep(const Eigen::Vector4d& x_start, double lambda) {
     x_start_ = x_start;
     C_ = 4 * std::abs(lambda) *
@@ -139,7 +141,7 @@ class NodeLoadCost : public GatherCost {
     const Eigen::Vector4d x = Local(parameters);
     const Eigen::Vector2d s = x.tail<2>(), s0 = x_start_.tail<2>();
     const double lambda = state_.lambda;
-    const double turn = std::atan2(s0.x() * s.y() - s0.y() * s.x(), s0.dot(s));
+    const double turn = TurnAngle(s0, s);
     const double V = -lambda * (Q_.dot(x - x_start_) + moment_ * turn);
     if (!(C_ + V > 0)) return false;  // outside the region where the square root exists
     residuals[0] = std::sqrt(2 * (C_ + V));
@@ -284,12 +286,12 @@ class CeresStepSolver : public StepSolver {
     }
     // Loads grouped by node: forces and moments, and the distributed loads' nodal vector.
     std::map<int, std::pair<Eigen::Vector4d, double>> node_loads;
+    if (const std::string follower = model.FirstFollowerLoad(); !follower.empty()) {
+      throw InputError(follower, "a follower load has no potential, so the ceres solver "
+                                 "(which minimizes the total potential energy) cannot take "
+                                 "it; use \"solver\": \"newton\"");
+    }
     for (const NodalLoad& load : model.nodal_loads()) {
-      if (load.type == LoadSpec::Type::kFollower) {
-        throw InputError(load.path, "a follower load has no potential, so the ceres solver "
-                                    "(which minimizes the total potential energy) cannot take "
-                                    "it; use \"solver\": \"newton\"");
-      }
       auto& [Q, moment] = node_loads.try_emplace(load.node_raw, Eigen::Vector4d::Zero(), 0.0).first->second;
       if (load.type == LoadSpec::Type::kForce) Q.head<2>() += load.value;
       if (load.type == LoadSpec::Type::kMoment) moment += load.moment;

@@ -11,8 +11,9 @@
 // Ceres' Gauss-Newton model J^T J is then the material stiffness itself, as well conditioned
 // as K: the equilibrium-residual form (residual R, Jacobian K) would square K's condition
 // number in J^T J and, measured on the stiff cantilever, does not converge
-// (../shared/docs/static-solver-notes.md). Conservative loads only: a scene with follower
-// forces is refused with an InputError naming the load.
+// (../shared/docs/static-solver-notes.md). The energy form takes conservative loads only: a
+// scene with follower forces is refused with an InputError naming the load (the equilibrium
+// form, kept for comparison, takes them).
 //
 // Prefer NewtonStepSolver (static_solver.h): same answers, 10-100x fewer iterations. This one
 // is the independent cross-check the project promises.
@@ -24,7 +25,7 @@
 
 namespace ancf {
 
-// @throws InputError when the scene has follower loads.
+// @throws InputError when the energy form meets follower loads.
 std::unique_ptr<StepSolver> MakeCeresStepSolver(const Model& model, const StaticOptions& options);
 
 }  // namespace ancf

@@ -29,11 +29,10 @@ DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOption
                                          const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
                                          const std::function<void(const DynamicState&)>& observe) {
   const auto start = std::chrono::steady_clock::now();
-  for (const BeamSpec& beam : model.scene().beams) {
-    if (!(beam.section.rhoA > 0)) throw InputError(beam.path + ".rhoA", "dynamics needs mass: must be > 0, got 0");
+  if (const std::string follower = model.FirstFollowerLoad(); !follower.empty()) {
+    throw InputError(follower, "follower loads are not supported in dynamics yet");
   }
   const StaticSystem system(model);
-  if (!system.symmetric()) throw InputError("loads", "follower loads are not supported in dynamics yet");
 
   const double rho = options.rho_infinity;
   const double alpha_m = (2 * rho - 1) / (rho + 1), alpha_f = rho / (rho + 1);
@@ -43,21 +42,19 @@ DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOption
   // M in K's pattern (M's entries are a subset), so the iteration matrix is a value-wise sum.
   const SparseMatrix M = SparseMatrix(system.pattern() * 0.0 + AssembleMassMatrix(model));
   ANCF_CHECK(M.nonZeros() == system.pattern().nonZeros());
-  Eigen::VectorXd scale(model.num_dofs());
-  for (int d = 0; d < model.num_dofs(); ++d) scale(d) = model.DofRaw(d) % 4 < 2 ? model.length_scale() : 1.0;
+  const Eigen::VectorXd scale = model.StepScale();
 
   DynamicSummary summary;
   DynamicState state;
   state.q = q0;
   state.v = v0;
   Eigen::VectorXd R, r, dq;
-  SparseMatrix K, S;
-  system.Evaluate(q0, 1.0, &R, &K);
+  SparseMatrix K, S = M;  // S = M + c K, value by value: one pattern for M, K and S
+  system.Evaluate(q0, 1.0, &R, nullptr);
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-  ldlt.compute(M);
+  ldlt.compute(M);  // also the symbolic analysis of every iteration matrix to come
   state.qdd = ldlt.solve(-R);
   state.a = state.qdd;
-  ldlt.analyzePattern(K);  // the iteration matrix's pattern, from now on
   observe(state);
 
   double h = options.time_step;
@@ -85,8 +82,9 @@ DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOption
         failure = "the residual is not finite";
         break;
       }
-      S = K * c;
-      Eigen::Map<Eigen::VectorXd>(S.valuePtr(), S.nonZeros()) += Eigen::Map<const Eigen::VectorXd>(M.valuePtr(), M.nonZeros());
+      Eigen::Map<Eigen::VectorXd>(S.valuePtr(), S.nonZeros()) =
+          Eigen::Map<const Eigen::VectorXd>(M.valuePtr(), M.nonZeros()) +
+          c * Eigen::Map<const Eigen::VectorXd>(K.valuePtr(), K.nonZeros());
       ldlt.factorize(S);
       if (ldlt.info() != Eigen::Success) {
         failure = "the iteration matrix M + h^2 beta' K is singular";
@@ -120,7 +118,7 @@ DynamicSummary IntegrateGeneralizedAlpha(const Model& model, const DynamicOption
     state = next;
     ++summary.steps;
     observe(state);
-    if (iteration <= 3 && h < options.time_step) h = std::min(2 * h, options.time_step);
+    if (iteration <= kEasyStep && h < options.time_step) h = std::min(2 * h, options.time_step);
   }
   if (state.t == options.end_time) summary.status = StaticSummary::Status::kConverged;
   summary.time_reached = state.t;

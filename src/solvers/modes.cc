@@ -9,17 +9,15 @@
 namespace ancf {
 
 Modes ComputeModes(const Model& model, const Eigen::VectorXd& q, double lambda) {
-  for (const BeamSpec& beam : model.scene().beams) {
-    if (!(beam.section.rhoA > 0)) throw InputError(beam.path + ".rhoA", "vibration modes need mass: must be > 0, got 0");
+  const Eigen::MatrixXd M_dense(AssembleMassMatrix(model));
+  if (const std::string follower = model.FirstFollowerLoad(); !follower.empty()) {
+    throw InputError(follower, "a follower load makes the tangent unsymmetric: no real modes");
   }
   const StaticSystem system(model);
-  if (!system.symmetric()) {
-    throw InputError("loads", "follower loads make the tangent unsymmetric: no real modes");
-  }
   Eigen::VectorXd R;
   SparseMatrix K;
   system.Evaluate(q, lambda, &R, &K);
-  const Eigen::MatrixXd K_dense(K), M_dense(AssembleMassMatrix(model));
+  const Eigen::MatrixXd K_dense(K);
   // Only the lower triangles are read; K's is exact (the kernels fill both from one value).
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K_dense, M_dense);
   Modes modes;

@@ -15,12 +15,7 @@ namespace {
 class NewtonStepSolver : public StepSolver {
  public:
   NewtonStepSolver(const Model& model, const StaticOptions& options)
-      : system_(model), options_(options), scale_(model.num_dofs()) {
-    // Steps are measured in units of the structure's size for positions, 1 for slopes.
-    for (int d = 0; d < model.num_dofs(); ++d) {
-      scale_(d) = model.DofRaw(d) % 4 < 2 ? model.length_scale() : 1.0;
-    }
-  }
+      : system_(model), options_(options), scale_(model.StepScale()) {}
 
   const char* name() const override { return "newton"; }
 
@@ -88,13 +83,14 @@ class NewtonStepSolver : public StepSolver {
     // smallest legitimate ones, at EA L^2/EI = 1e9 or 10 000 elements, are 4e-14.
     int worst = -1;
     if (ldlt_.info() == Eigen::Success) {
-      const Eigen::VectorXd D = ldlt_.vectorD();
+      const auto& D = ldlt_.vectorD();
       const auto& p_inverse = ldlt_.permutationPinv().indices();
-      const double largest = K_.diagonal().cwiseAbs().maxCoeff();
+      const Eigen::VectorXd diagonal = K_.diagonal().cwiseAbs();
+      const double largest = diagonal.maxCoeff();
       double worst_ratio = 1;
       for (int i = 0; i < D.size(); ++i) {
         const int dof = p_inverse(i);
-        const double own = std::abs(D(i)) / std::max(std::abs(K_.coeff(dof, dof)), 1e-300);
+        const double own = std::abs(D(i)) / std::max(diagonal(dof), 1e-300);
         const double global = std::abs(D(i)) / largest;
         if ((own < kOwnPivotRatio || global < kGlobalPivotRatio) && own < worst_ratio) {
           worst_ratio = own;

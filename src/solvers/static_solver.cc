@@ -20,7 +20,6 @@ std::vector<double> Targets(const StaticOptions& options) {
   return targets;
 }
 
-constexpr int kEasyStep = 4;  // iterations at or below which the next step may double
 constexpr double kMaxExtrapolation = 2;  // the predictor's reach, in previous steps
 
 }  // namespace

@@ -56,6 +56,10 @@ struct StaticSummary {
 
 const char* StatusName(StaticSummary::Status status);
 
+// Newton iterations at or below which a step counts as easy: the next step may double (the
+// load step of the static path, the time step of the dynamic one).
+constexpr int kEasyStep = 4;
+
 // Finds equilibrium at one load factor, starting from *q (overwritten with the result).
 class StepSolver {
  public:
