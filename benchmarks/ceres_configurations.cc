@@ -12,30 +12,14 @@
 
 #include "model/model.h"
 #include "solvers/static_solver.h"
+#include "static_test_scenes.h"
 
 namespace {
 
 using ancf::CeresOptions;
 
 ancf::Scene Cantilever(double ratio) {
-  ancf::Scene scene;
-  ancf::BeamSpec beam;
-  beam.name = "cantilever";
-  beam.length = 1;
-  beam.elements = 32;
-  beam.section.EA = ratio;
-  beam.section.EI = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  beam.path = "beams[0]";
-  scene.beams.push_back(beam);
-  ancf::SupportSpec clamp;
-  clamp.node = {0, 0, "supports[0]"};
-  scene.supports.push_back(clamp);
-  ancf::LoadSpec load;
-  load.node = {0, 32, "loads[0]"};
-  load.value = Eigen::Vector2d(0, -3);
-  scene.loads.push_back(load);
-  return scene;
+  return ancf::testing::S1("gerstmayr_irschik", 32, 3.0, 1, ratio);
 }
 
 struct Configuration {

@@ -12,29 +12,13 @@
 
 #include "assembly/static_system.h"
 #include "model/model.h"
+#include "static_test_scenes.h"
 
 namespace ancf {
 namespace {
 
-Scene Cantilever(int elements) {
-  Scene scene;
-  BeamSpec beam;
-  beam.name = "cantilever";
-  beam.length = 1;
-  beam.elements = elements;
-  beam.section.EA = 1e7;
-  beam.section.EI = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  scene.beams.push_back(beam);
-  SupportSpec clamp;
-  clamp.node = {0, 0, "supports[0]"};
-  scene.supports.push_back(clamp);
-  LoadSpec load;
-  load.node = {0, elements, "loads[0]"};
-  load.value = Eigen::Vector2d(0, -3);
-  scene.loads.push_back(load);
-  return scene;
-}
+// The S1 cantilever (gerstmayr_irschik, EA L^2/EI = 1e7, tip load alpha = 3).
+Scene Cantilever(int elements) { return testing::S1("gerstmayr_irschik", elements, 3.0, 1); }
 
 // The dofs of the beam bent into a quarter circle (a strongly deformed state).
 Eigen::VectorXd QuarterCircle(const Model& model) {

@@ -26,22 +26,22 @@ std::string NodeLabel(const Model& model, const NodeRef& ref) {
 
 StaticResults ComputeResults(const Model& model, const StaticSummary& summary) {
   StaticResults results;
+  std::vector<Eigen::Vector2d> slope;  // each tracked node's slope at the previous point
   for (const NodeRef& ref : model.scene().output.nodes) {
-    NodeHistory history{ref, {}, {}};
-    const int v = model.RawIndex(ref, 0);
-    const Eigen::Vector2d s_ref = model.reference().segment<2>(v + 2);
-    Eigen::Vector2d s_previous = s_ref;
-    double angle = 0;
-    for (const PathPoint& point : summary.path) {
-      const Eigen::VectorXd x = model.Expand(point.q, point.load_factor);
-      const Eigen::Vector2d s = x.segment<2>(v + 2);
+    results.tracked.push_back({ref, {}, {}});
+    slope.push_back(model.reference().segment<2>(model.RawIndex(ref, kSlopeX)));
+  }
+  for (const PathPoint& point : summary.path) {
+    const Eigen::VectorXd x = model.Expand(point.q, point.load_factor);
+    for (size_t k = 0; k < results.tracked.size(); ++k) {
+      NodeHistory& history = results.tracked[k];
+      const int v = model.RawIndex(history.node, 0);
       // Each step turns a slope by less than pi, so summing the turns unwraps the angle.
-      angle += TurnAngle(s_previous, s);
-      s_previous = s;
+      const double turn = TurnAngle(slope[k], x.segment<2>(v + 2));
+      slope[k] = x.segment<2>(v + 2);
       history.displacement.push_back(x.segment<2>(v) - model.reference().segment<2>(v));
-      history.rotation.push_back(angle);
+      history.rotation.push_back((history.rotation.empty() ? 0.0 : history.rotation.back()) + turn);
     }
-    results.tracked.push_back(history);
   }
   if (model.scene().analysis.control == StaticOptions::Control::kDisplacement) {
     const StaticSystem system(model);
