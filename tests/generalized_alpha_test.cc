@@ -135,6 +135,37 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
   EXPECT_LT(energy_drift, 1e-2);
 }
 
+// Generalized-alpha is second order for every rho_inf: the D1 tip position at t = 0.5
+// converges like h^2 under step halving (self-convergence: differences between successive
+// halvings shrink by 4). Steps of 4e-3 to 1e-3 are still pre-asymptotic (ratios 4-8); from
+// 5e-4 to 1.25e-4 the ratio is measured 4.2 (rho_inf = 1) and 4.4 (0.5). A mistake in
+// alpha_m, alpha_f, gamma or beta drops it to first order (ratio 2).
+TEST(GeneralizedAlpha, SecondOrderInTime) {
+  Scene scene = Pendulum(4);
+  const Model model = Model::Build(scene);
+  const int tip = model.RawIndex(0, 4, kX);
+  for (double rho : {1.0, 0.5}) {
+    Eigen::Vector2d tips[6];
+    for (int k = 0; k < 6; ++k) {
+      DynamicOptions options;
+      options.end_time = 0.5;
+      options.time_step = 4e-3 / (1 << k);
+      options.rho_infinity = rho;
+      Eigen::VectorXd q;
+      const DynamicSummary summary = IntegrateGeneralizedAlpha(
+          model, options, model.ReferenceDofs(), InitialVelocities(model),
+          [&](const DynamicState& s) { q = s.q; });
+      ASSERT_TRUE(summary.usable()) << summary.message;
+      tips[k] = model.Expand(q, 1.0).segment<2>(tip);
+    }
+    double d[5];
+    for (int k = 0; k < 5; ++k) d[k] = (tips[k] - tips[k + 1]).norm();
+    std::printf("rho_inf %.1f: successive differences %.2e %.2e %.2e %.2e %.2e\n", rho, d[0], d[1], d[2], d[3], d[4]);
+    EXPECT_GT(d[3] / d[4], 3.5) << "rho_inf " << rho;
+    EXPECT_LT(d[3] / d[4], 5.0) << "rho_inf " << rho;
+  }
+}
+
 // A moment at the free end of a pinned beam spins it up through more than two turns (EA and
 // EI raised from D1 so that the centrifugal stretch stays small: rho A omega^2 L^2 / 2 =
 // 1.4e3 against EA = 1e6): the energy balance T + U - W, W the moment's work summed step by
