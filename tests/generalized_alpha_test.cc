@@ -166,6 +166,50 @@ TEST(GeneralizedAlpha, SecondOrderInTime) {
   }
 }
 
+// Stiff: a slender cantilever (EA L^2/EI = 1e9, 16 elements; highest frequency ~1e6 rad/s, so
+// an explicit scheme would need h < 2e-6) released under gravity, integrated with h = 1e-2
+// (5 000 times that limit). Every rho_inf from 0 to 1 converges, and the tip at t = 1 s, set by
+// the resolved bending modes (first period 1.8 s), agrees with h = 1e-3 to 5e-3 of its
+// deflection: the difference is the coarse run's O(h^2) error, measured 5.6e-4 relative at
+// rho_inf = 1 and 1.7e-3 at rho_inf = 0, whose dissipation reaches furthest down the spectrum.
+TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
+  Scene scene;
+  BeamSpec beam;
+  beam.name = "slender";
+  beam.length = 1;
+  beam.elements = 16;
+  beam.section.EA = 1e9;
+  beam.section.EI = 1;
+  beam.section.rhoA = 1;
+  beam.section.formulation = "gerstmayr_irschik";
+  scene.beams.push_back(beam);
+  SupportSpec clamp;
+  clamp.node = {0, 0, "supports[0]"};
+  scene.supports.push_back(clamp);
+  LoadSpec gravity;
+  gravity.type = LoadSpec::Type::kGravity;
+  gravity.value = Eigen::Vector2d(0, -1.0);  // static tip deflection q L^4/(8 EI) = 0.125
+  scene.loads.push_back(gravity);
+  const Model model = Model::Build(scene);
+  const int tip = model.RawIndex(0, 16, kY);
+  auto TipAtOneSecond = [&](double h, double rho) {
+    DynamicOptions options;
+    options.end_time = 1.0;
+    options.time_step = h;
+    options.rho_infinity = rho;
+    Eigen::VectorXd q;
+    const DynamicSummary summary = IntegrateGeneralizedAlpha(
+        model, options, model.ReferenceDofs(), InitialVelocities(model), [&](const DynamicState& s) { q = s.q; });
+    EXPECT_TRUE(summary.usable()) << summary.message;
+    return model.Expand(q, 1.0)(tip);
+  };
+  for (double rho : {0.0, 0.5, 1.0}) {
+    const double coarse = TipAtOneSecond(1e-2, rho), fine = TipAtOneSecond(1e-3, rho);
+    std::printf("rho_inf %.1f: tip y at 1 s: h = 1e-2 %.6f, h = 1e-3 %.6f\n", rho, coarse, fine);
+    EXPECT_NEAR(coarse, fine, 5e-3 * std::abs(fine)) << "rho_inf " << rho;
+  }
+}
+
 // A moment at the free end of a pinned beam spins it up through more than two turns (EA and
 // EI raised from D1 so that the centrifugal stretch stays small: rho A omega^2 L^2 / 2 =
 // 1.4e3 against EA = 1e6): the energy balance T + U - W, W the moment's work summed step by
