@@ -383,6 +383,8 @@ const BadScene kBadScenes[] = {
      "rho_infinity, max_iterations, tolerance, output_interval"},
     {"initial_in_static_scene", Text(kAB, R"(, "initial": {"angular_velocity": 1})"),
      "initial: only a \"dynamic\" analysis takes initial velocities"},
+    {"too_many_elements", Text(With(kBeamA, R"("elements": 4)", R"("elements": 2000000000)")),
+     "beams[0].elements: at most 10000000, got 2000000000"},
     {"load_factors_not_increasing",
      Analysis(R"({"type": "static", "load_factors": [0.5, 0.5, 1]})"),
      "analysis.load_factors[1]: must exceed the previous factor 0.5, got 0.5"},

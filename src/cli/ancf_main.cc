@@ -19,6 +19,8 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Core>
@@ -230,5 +232,11 @@ int main(int argc, char** argv) {
   } catch (const ancf::InputError& error) {
     std::fprintf(stderr, "error: %s\n", error.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory (the scene is too large for this machine)\n");
+    return 2;
+  } catch (const std::exception& error) {  // e.g. a result file that cannot be written
+    std::fprintf(stderr, "error: %s\n", error.what());
+    return 1;
   }
 }

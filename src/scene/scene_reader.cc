@@ -25,6 +25,7 @@ using Json = nlohmann::json;
 // Field and value names; an index into a value list is the matching enum value.
 using Names = std::initializer_list<const char*>;
 
+constexpr int kMaxElements = 10000000;
 constexpr Names kTopFields = {"beams", "joints", "supports", "loads", "analysis", "initial", "output"};
 constexpr Names kBeamFields = {
     "name", "start", "direction",   "end",        "length",           "elements",           "EA",
@@ -347,6 +348,12 @@ BeamSpec ReadBeam(const Json& json, const std::string& path) {
     }
   }
   beam.elements = f.Integer("elements", 1);
+  // A bound far above any real mesh (10 000 elements solve in 0.3 s) that keeps a typo from
+  // asking for gigabytes.
+  if (beam.elements > kMaxElements) {
+    throw InputError(f.PathOf("elements"), "at most " + std::to_string(kMaxElements) + ", got " +
+                                               std::to_string(beam.elements));
+  }
   ElementParameters& section = beam.section;
   section.length = beam.length / beam.elements;
   section.EA = f.Number("EA");
