@@ -3,7 +3,7 @@ add_library(ancf_element STATIC element/beam_element.cc)
 target_include_directories(ancf_element PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ancf_element PUBLIC ancf_generated Eigen3::Eigen)
 
-add_library(ancf_scene STATIC scene/scene_reader.cc)
+add_library(ancf_scene STATIC scene/scene_reader.cc scene/time_function.cc)
 target_link_libraries(ancf_scene PUBLIC ancf_element PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(ancf_static STATIC
@@ -12,7 +12,10 @@ add_library(ancf_static STATIC
   assembly/static_system.cc
   assembly/mass_matrix.cc
   solvers/modes.cc
-  solvers/generalized_alpha.cc
+  dynamics/constraints.cc
+  dynamics/dynamic_system.cc
+  solvers/implicit_integrators.cc
+  solvers/explicit_runge_kutta.cc
   solvers/static_solver.cc
   solvers/newton_solver.cc
   solvers/ceres_solver.cc

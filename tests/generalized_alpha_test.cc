@@ -11,7 +11,7 @@
 #include "assembly/static_system.h"
 #include "model/model.h"
 #include "output/dynamic_output.h"
-#include "solvers/generalized_alpha.h"
+#include "solvers/time_integration.h"
 
 namespace ancf {
 namespace {
@@ -62,7 +62,7 @@ TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
     options.rho_infinity = rho;
     double E0 = 0, drift = 0, largest_kinetic = 0;
     bool first = true;
-    const DynamicSummary summary = IntegrateGeneralizedAlpha(
+    const DynamicSummary summary = Integrate(
         model, options, model.ReferenceDofs(), Eigen::VectorXd::Zero(model.num_dofs()),
         [&](const DynamicState& s) {
           const double E = TotalEnergy(model, system, M, s);
@@ -114,7 +114,7 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
   Eigen::Vector2d p0;
   double E0 = 0, momentum_error = 0, energy_drift = 0;
   bool first = true;
-  const DynamicSummary summary = IntegrateGeneralizedAlpha(model, options, model.ReferenceDofs(), v0,
+  const DynamicSummary summary = Integrate(model, options, model.ReferenceDofs(), v0,
       [&](const DynamicState& s) {
         const Eigen::VectorXd Mv = M * s.v;
         const Eigen::Vector2d p(ones_x.dot(Mv), ones_y.dot(Mv));
@@ -152,7 +152,7 @@ TEST(GeneralizedAlpha, SecondOrderInTime) {
       options.time_step = 4e-3 / (1 << k);
       options.rho_infinity = rho;
       Eigen::VectorXd q;
-      const DynamicSummary summary = IntegrateGeneralizedAlpha(
+      const DynamicSummary summary = Integrate(
           model, options, model.ReferenceDofs(), InitialVelocities(model),
           [&](const DynamicState& s) { q = s.q; });
       ASSERT_TRUE(summary.usable()) << summary.message;
@@ -198,7 +198,7 @@ TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
     options.time_step = h;
     options.rho_infinity = rho;
     Eigen::VectorXd q;
-    const DynamicSummary summary = IntegrateGeneralizedAlpha(
+    const DynamicSummary summary = Integrate(
         model, options, model.ReferenceDofs(), InitialVelocities(model), [&](const DynamicState& s) { q = s.q; });
     EXPECT_TRUE(summary.usable()) << summary.message;
     return model.Expand(q, 1.0)(tip);
@@ -227,12 +227,13 @@ TEST(GeneralizedAlpha, MomentSpinUpBalancesEnergyOverTurns) {
   scene.dynamic.end_time = 2.0;
   scene.dynamic.time_step = 5e-4;
   const Model model = Model::Build(scene);
-  DynamicRecorder recorder(model);
+  const DynamicSystem dynamics(model);
+  DynamicRecorder recorder(dynamics);
   double turned = 0;
   Eigen::Vector2d s_previous(1, 0);
   const int tip = model.RawIndex(0, 8, kSlopeX);
-  const DynamicSummary summary = IntegrateGeneralizedAlpha(
-      model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [&](const DynamicState& s) {
+  const DynamicSummary summary = Integrate(
+      dynamics, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [&](const DynamicState& s) {
         recorder.Observe(s);
         const Eigen::Vector2d slope = model.Expand(s.q, 1.0).segment<2>(tip);
         turned += TurnAngle(s_previous, slope);

@@ -263,7 +263,7 @@ const BadScene kBadScenes[] = {
      "loads[1].type: field given twice"},
     {"top_level_not_object", "[1, 2]", "scene: must be an object, got [1,2]"},
     {"unknown_top_level_field", Text(kBeamA, R"(, "beam": [])"),
-     "beam: unknown field; known: beams, joints, supports, loads, analysis, initial, output"},
+     "beam: unknown field; known: beams, bodies, joints, supports, loads, drives, analysis, initial, output"},
     {"unknown_beam_field", Text(With(kBeamA, R"("EI": 1)", R"("EIx": 1)")),
      "beams[0].EIx: unknown field; known: name, start, direction, end, length, elements, EA, "
      "EI, rhoA, formulation, quadrature, reference_strain, reference_curvature"},
@@ -331,7 +331,7 @@ const BadScene kBadScenes[] = {
                R"( {"beam": "b", "node": 0}, {"beam": "b", "node": 0}]}])"),
      "joints[0].nodes: must list exactly 2 nodes, got 3"},
     {"joint_unknown_type", Text(kAB, R"(, "joints": [{"type": "weld", "nodes": []}])"),
-     R"(joints[0].type: unknown type "weld"; known: revolute, rigid)"},
+     R"(joints[0].type: unknown type "weld"; known: revolute, rigid, prismatic)"},
     {"fixed_without_coordinates", Support(R"({"type": "fixed", "beam": "a", "node": 0})"),
      "supports[0].coordinates: required field missing"},
     {"fixed_bad_coordinate",
@@ -352,7 +352,7 @@ const BadScene kBadScenes[] = {
      Text(kMassiveA, R"(, "loads": [{"type": "gravity", "beam": "a", "value": [0, -9.81]}])"),
      "loads[0].beam: gravity acts on every beam and takes no beam"},
     {"gravity_without_mass", Load(R"({"type": "gravity", "value": [0, -9.81]})"),
-     "loads[0]: gravity acts on rhoA, but every beam has rhoA = 0"},
+     "loads[0]: gravity acts on rhoA and bodies, but every beam has rhoA = 0 and there are no bodies"},
     {"unknown_analysis_type", Analysis(R"({"type": "transient"})"),
      R"(analysis.type: unknown type "transient"; known: static, modes, dynamic)"},
     {"unknown_analysis_field", Analysis(R"({"type": "static", "steps": 4})"),
@@ -379,8 +379,9 @@ const BadScene kBadScenes[] = {
      Analysis(R"({"type": "dynamic", "rho_infinity": 1.5})"),
      "analysis.rho_infinity: must be in [0, 1], got 1.5"},
     {"dynamic_static_field", Analysis(R"({"type": "dynamic", "load_steps": 4})"),
-     "analysis.load_steps: unknown field; known: type, end_time, time_step, min_time_step, "
-     "rho_infinity, max_iterations, tolerance, output_interval"},
+     "analysis.load_steps: unknown field; known: type, integrator, end_time, time_step, min_time_step, "
+     "rho_infinity, max_iterations, tolerance, output_interval, max_steps, relative_tolerance, "
+     "absolute_tolerance, damping"},
     {"initial_in_static_scene", Text(kAB, R"(, "initial": {"angular_velocity": 1})"),
      "initial: only a \"dynamic\" analysis takes initial velocities"},
     {"too_many_elements", Text(With(kBeamA, R"("elements": 4)", R"("elements": 2000000000)")),

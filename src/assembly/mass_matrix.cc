@@ -21,6 +21,18 @@ SparseMatrix AssembleMassMatrix(const Model& model) {
       }
     }
   }
+  // A body's coordinates are those of its centre of mass: M = diag(m, m, J), mapped like
+  // any raw coordinate (a body coordinate is a dof unless a linear constraint removes it).
+  for (size_t b = 0; b < model.scene().bodies.size(); ++b) {
+    const BodySpec& body = model.scene().bodies[b];
+    for (int c = 0; c < 3; ++c) {
+      const double m = c < 2 ? body.mass : body.inertia;
+      const auto& terms = model.raw(model.BodyRawIndex(static_cast<int>(b), c)).terms;
+      for (const auto& [i, ti] : terms) {
+        for (const auto& [j, tj] : terms) entries.emplace_back(i, j, m * ti * tj);
+      }
+    }
+  }
   SparseMatrix M(model.num_dofs(), model.num_dofs());
   M.setFromTriplets(entries.begin(), entries.end());  // sums the shared nodes' entries
   return M;

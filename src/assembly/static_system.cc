@@ -69,7 +69,7 @@ StaticSystem::Slots StaticSystem::MakeSlots(const Gather& g) const {
 }
 
 double StaticSystem::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
-                              SparseMatrix* tangent) const {
+                              SparseMatrix* tangent, const std::vector<double>* load_factors) const {
   ANCF_CHECK(residual != nullptr);
   residual->setZero(num_dofs());
   double* values = nullptr;
@@ -130,20 +130,25 @@ double StaticSystem::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::Ve
     Eigen::Vector4d Q;
     Eigen::Matrix4d Q_D_x;
     NodalLoadForce(load.type, load.value, load.moment, node, &Q, &Q_D_x);
-    const Eigen::Vector4d g = -lambda * Q;
-    const Eigen::Matrix4d k = -lambda * Q_D_x;
+    const double factor = lambda * (load_factors != nullptr ? (*load_factors)[load.load] : 1.0);
+    const Eigen::Vector4d g = -factor * Q;
+    const Eigen::Matrix4d k = -factor * Q_D_x;
     scatter(load.gather, load_slots_[n], g, load.type == LoadSpec::Type::kForce ? nullptr : &k);
     force_scale = std::max(force_scale, g.cwiseAbs().maxCoeff());
   }
 
-  const Eigen::VectorXd& distributed = model_.distributed_load();
-  if (distributed.size() > 0) {
+  auto add_distributed = [&](const Eigen::VectorXd& distributed, double factor) {
     for (int v = 0; v < model_.num_raw(); ++v) {
-      const double f = -lambda * distributed(v);
+      const double f = -factor * distributed(v);
       if (f == 0) continue;
       for (const auto& [dof, coef] : model_.raw(v).terms) (*residual)(dof) += coef * f;
       force_scale = std::max(force_scale, std::abs(f));
     }
+  };
+  if (load_factors == nullptr) {
+    if (model_.distributed_load().size() > 0) add_distributed(model_.distributed_load(), lambda);
+  } else {
+    for (const DistributedLoadVector& d : model_.distributed_loads()) add_distributed(d.value, lambda * (*load_factors)[d.load]);
   }
   return force_scale;
 }
@@ -187,24 +192,56 @@ double StaticSystem::StrainEnergy(const Eigen::VectorXd& q, double lambda) const
   return U;
 }
 
-double StaticSystem::LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to) const {
+double StaticSystem::LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to,
+                              const std::vector<double>* load_factors) const {
   ANCF_CHECK(symmetric_);
+  auto factor = [&](int load) { return load_factors != nullptr ? (*load_factors)[load] : 1.0; };
   double work = 0;
   for (const NodalLoad& load : model_.nodal_loads()) {
     const int v = load.node_raw;
     if (load.type == LoadSpec::Type::kForce) {
-      work += load.value.dot(x_to.segment<2>(v) - x_from.segment<2>(v));
+      work += factor(load.load) * load.value.dot(x_to.segment<2>(v) - x_from.segment<2>(v));
     } else {
-      work += load.moment * TurnAngle(x_from.segment<2>(v + 2), x_to.segment<2>(v + 2));
+      work += factor(load.load) * load.moment * TurnAngle(x_from.segment<2>(v + 2), x_to.segment<2>(v + 2));
     }
   }
-  if (model_.distributed_load().size() > 0) work += model_.distributed_load().dot(x_to - x_from);
+  if (load_factors == nullptr) {
+    if (model_.distributed_load().size() > 0) work += model_.distributed_load().dot(x_to - x_from);
+  } else {
+    for (const DistributedLoadVector& d : model_.distributed_loads()) work += factor(d.load) * d.value.dot(x_to - x_from);
+  }
   return work;
 }
 
 double StaticSystem::TotalPotential(const Eigen::VectorXd& q, double lambda,
                                     const Eigen::VectorXd& x_start) const {
   return StrainEnergy(q, lambda) - lambda * LoadWork(x_start, model_.Expand(q, lambda));
+}
+
+void StaticSystem::AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta,
+                                        Eigen::VectorXd* residual, SparseMatrix* damping) const {
+  const std::vector<ModelElement>& elements = model_.elements();
+  for (size_t n = 0; n < elements.size(); ++n) {
+    const ModelElement& e = elements[n];
+    const Gather& g = e.gather;
+    const int m = static_cast<int>(g.dofs.size());
+    const Vector8 x = Local<8>(g, element_slots_[n], q, 1.0);
+    Eigen::VectorXd v_local(m);
+    for (int j = 0; j < m; ++j) v_local(j) = v(g.dofs[j]);
+    const Vector8 x_dot = g.T * v_local;
+    const int rows = e.element.num_strain_residuals();
+    Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> J(rows, 8);
+    Eigen::VectorXd r(rows);
+    e.element.StrainResidualsJacobian(x, r.data(), J.data());
+    const Eigen::VectorXd force = g.T.transpose() * (eta * (J.transpose() * (J * x_dot)));
+    for (int i = 0; i < m; ++i) (*residual)(g.dofs[i]) += force(i);
+    if (damping == nullptr) continue;
+    const Eigen::MatrixXd C = g.T.transpose() * (eta * J.transpose() * J) * g.T;
+    const Slots& slots = element_slots_[n];
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) damping->valuePtr()[slots.value_index[i + m * j]] += C(i, j);
+    }
+  }
 }
 
 }  // namespace ancf

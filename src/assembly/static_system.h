@@ -32,9 +32,10 @@ class StaticSystem {
 
   // R and, unless tangent is null, K (with the pattern of pattern()). Returns the force
   // scale: the largest entry of any element's internal force or of lambda Q, the size
-  // against which R's round-off is judged. @pre residual != nullptr.
+  // against which R's round-off is judged. `load_factors`, when given, scales each load
+  // (indexed as Scene::loads) on top of lambda: the loads' time functions. @pre residual != nullptr.
   double Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
-                  SparseMatrix* tangent) const;
+                  SparseMatrix* tangent, const std::vector<double>* load_factors = nullptr) const;
 
   // f_int - lambda Q in raw coordinates: at a supported or driven coordinate, the reaction
   // that the constraint exerts on the node it names.
@@ -52,11 +53,20 @@ class StaticSystem {
   // Work of the conservative loads at load factor 1 between raw states x_from and x_to:
   // forces through the displacement, moments through the slopes' turn (each slope must turn
   // less than pi between the two; sum over small steps for larger turns). @pre symmetric().
-  double LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to) const;
+  // `load_factors` as in Evaluate.
+  double LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to,
+                  const std::vector<double>* load_factors = nullptr) const;
 
   // Total potential U - lambda W of a conservative scene, up to a constant, W measured from
   // x_start (LoadWork). R is its gradient in q.
   double TotalPotential(const Eigen::VectorXd& q, double lambda, const Eigen::VectorXd& x_start) const;
+
+  // Kelvin-Voigt strain-rate damping (dynamics): adds eta J^T J e' per element to `residual`
+  // and, unless null, eta J^T J to `damping` (pattern()), J the element's strain-residual
+  // Jacobian at x(q, 1) and e' its nodal velocities. A rigid motion leaves the strain
+  // residuals unchanged (J e' = 0), so it is not damped.
+  void AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta,
+                            Eigen::VectorXd* residual, SparseMatrix* damping) const;
 
   const SparseMatrix& pattern() const { return pattern_; }
 

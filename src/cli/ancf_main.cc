@@ -5,8 +5,8 @@
 //   ancf modes SCENE.json [-o DIR]    vibration modes about the reference, or about the
 //                                     equilibrium under the scene's loads; DIR/modes.csv,
 //                                     mode_shapes.csv, modes.json
-//   ancf dynamic SCENE.json [-o DIR]  time integration (generalized-alpha); DIR/time_series.csv,
-//                                     summary.json
+//   ancf dynamic SCENE.json [-o DIR]  time integration (the scene's integrator); DIR/time_series.csv,
+//                                     summary.json, vtk/ and series.pvd when asked
 //   ancf demo                         mass matrix and element energy / force / stiffness of
 //                                     a deformed element for every formulation
 //   ancf --help                       this text
@@ -27,13 +27,14 @@
 
 #include "common/input_error.h"
 #include "element/beam_element.h"
+#include "dynamics/dynamic_system.h"
 #include "model/model.h"
 #include "output/dynamic_output.h"
 #include "output/static_output.h"
 #include "scene/scene_reader.h"
-#include "solvers/generalized_alpha.h"
 #include "solvers/modes.h"
 #include "solvers/static_solver.h"
+#include "solvers/time_integration.h"
 
 namespace {
 
@@ -191,26 +192,34 @@ int Dynamic(int argc, char** argv) {
   RequireAnalysis(scene, ancf::StaticOptions::Type::kDynamic, "dynamic");
   const ancf::Model model = ancf::Model::Build(scene);
   ancf::PrepareOutputDirectory(directory);
-  ancf::DynamicRecorder recorder(model);
+  const ancf::DynamicSystem system(model);
+  ancf::DynamicRecorder recorder(system, directory);
   const double end = scene.dynamic.end_time;
   int reported = 0;
-  const ancf::DynamicSummary summary = ancf::IntegrateGeneralizedAlpha(
-      model, scene.dynamic, model.ReferenceDofs(), ancf::InitialVelocities(model),
-      [&](const ancf::DynamicState& state) {
-        recorder.Observe(state);
-        while (reported < 10 && state.t >= end * (reported + 1) / 10 * (1 - 1e-12)) {
-          std::fprintf(stderr, "\r  t = %g of %g (%d %%)", state.t, end, 10 * ++reported);
-        }
-      });
+  ancf::DynamicSummary summary;
+  try {
+    summary = ancf::Integrate(system, scene.dynamic, model.ReferenceDofs(), ancf::InitialVelocities(model),
+                              [&](const ancf::DynamicState& state) {
+                                recorder.Observe(state);
+                                while (reported < 10 && state.t >= end * (reported + 1) / 10 * (1 - 1e-12)) {
+                                  std::fprintf(stderr, "\r  t = %g of %g (%d %%)", state.t, end, 10 * ++reported);
+                                }
+                              });
+  } catch (const std::bad_alloc&) {
+    summary.message = "out of memory during the run";
+  }
   std::fputs("\n", stderr);
-  recorder.Write(summary, directory);
-  std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.num_dofs()
-            << " dofs\n  generalized-alpha (rho_inf " << scene.dynamic.rho_infinity << "): "
-            << ancf::StatusName(summary.status) << (summary.message.empty() ? "" : " (" + summary.message + ")")
-            << "\n  t = " << summary.time_reached << ", " << summary.steps << " steps ("
-            << summary.rejected_steps << " rejected), " << summary.iterations << " Newton iterations, "
-            << summary.wall_time_seconds * 1e3 << " ms\n  energy drift " << recorder.EnergyDrift()
-            << " of the largest kinetic energy\n  results in " << directory << "/\n";
+  recorder.Write(summary);
+  constexpr const char* kIntegrators[] = {"generalized-alpha", "midpoint", "rk4", "dopri5"};
+  std::cout << scene_file << ": " << model.elements().size() << " elements, " << scene.bodies.size() << " bodies, "
+            << model.num_dofs() << " dofs, " << system.constraints().num_rows() << " multipliers\n  "
+            << kIntegrators[static_cast<int>(scene.dynamic.integrator)] << ": " << ancf::StatusName(summary.status)
+            << (summary.message.empty() ? "" : " (" + summary.message + ")") << "\n  t = " << summary.time_reached
+            << ", " << summary.steps << " steps (" << summary.rejected_steps << " rejected), " << summary.iterations
+            << " Newton iterations, " << summary.wall_time_seconds * 1e3 << " ms\n  energy balance drift "
+            << recorder.EnergyDrift() << " of the largest kinetic energy\n";
+  if (!summary.warning.empty()) std::cout << "  warning: " << summary.warning << "\n";
+  std::cout << "  results in " << directory << "/\n";
   return summary.usable() ? 0 : 1;
 }
 

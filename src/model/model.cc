@@ -122,6 +122,8 @@ Model Model::Build(const Scene& scene) {
     model.beam_offset_.push_back(n);
     n += 4 * (beam.elements + 1);
   }
+  model.body_offset_ = n;
+  n += 3 * static_cast<int>(scene.bodies.size());
   model.length_scale_ = 0;
   for (const BeamSpec& beam : scene.beams) model.length_scale_ = std::max(model.length_scale_, beam.length);
   model.reference_.resize(n);
@@ -132,6 +134,11 @@ Model Model::Build(const Scene& scene) {
       model.reference_.segment<2>(v) = NodePosition(beam, node);
       model.reference_.segment<2>(v + 2) = beam.direction;
     }
+  }
+  for (size_t b = 0; b < scene.bodies.size(); ++b) {
+    const int v = model.BodyRawIndex(static_cast<int>(b), 0);
+    model.reference_.segment<2>(v) = scene.bodies[b].position;
+    model.reference_(v + 2) = scene.bodies[b].angle;
   }
 
   std::vector<Constraint> constraints;
@@ -216,27 +223,36 @@ Model Model::Build(const Scene& scene) {
     }
   }
 
-  for (const LoadSpec& load : scene.loads) {
+  for (size_t index = 0; index < scene.loads.size(); ++index) {
+    const LoadSpec& load = scene.loads[index];
     switch (load.type) {
       case LoadSpec::Type::kForce:
       case LoadSpec::Type::kMoment:
       case LoadSpec::Type::kFollower: {
         const int v = model.RawIndex(load.node, 0);
-        model.nodal_loads_.push_back(
-            {load.type, v, load.value, load.moment, model.MakeGather({v, v + 1, v + 2, v + 3}), load.path});
+        model.nodal_loads_.push_back({load.type, static_cast<int>(index), v, load.value, load.moment,
+                                      model.MakeGather({v, v + 1, v + 2, v + 3}), load.path});
         break;
       }
       case LoadSpec::Type::kDistributed:
       case LoadSpec::Type::kGravity: {
-        if (model.distributed_load_.size() == 0) model.distributed_load_ = Eigen::VectorXd::Zero(n);
+        Eigen::VectorXd Q_load = Eigen::VectorXd::Zero(n);
         for (const ModelElement& e : model.elements_) {
           if (load.type == LoadSpec::Type::kDistributed && e.beam != load.beam) continue;
           const Eigen::Vector2d q = load.type == LoadSpec::Type::kGravity
                                         ? Eigen::Vector2d(e.element.parameters().rhoA * load.value)
                                         : load.value;
           const Vector8 Q = e.element.DistributedLoad(q);
-          for (int c = 0; c < 8; ++c) model.distributed_load_(e.gather.raw[c]) += Q(c);
+          for (int c = 0; c < 8; ++c) Q_load(e.gather.raw[c]) += Q(c);
         }
+        if (load.type == LoadSpec::Type::kGravity) {
+          for (size_t b = 0; b < scene.bodies.size(); ++b) {
+            Q_load.segment<2>(model.BodyRawIndex(static_cast<int>(b), 0)) += scene.bodies[b].mass * load.value;
+          }
+        }
+        if (model.distributed_load_.size() == 0) model.distributed_load_ = Eigen::VectorXd::Zero(n);
+        model.distributed_load_ += Q_load;
+        model.distributed_loads_.push_back({static_cast<int>(index), std::move(Q_load)});
         break;
       }
     }
@@ -270,8 +286,17 @@ Gather Model::MakeGather(const std::vector<int>& raw) const {
 
 Eigen::VectorXd Model::StepScale() const {
   Eigen::VectorXd scale(num_dofs_);
-  for (int d = 0; d < num_dofs_; ++d) scale(d) = dof_raw_[d] % 4 < 2 ? length_scale_ : 1.0;
+  for (int d = 0; d < num_dofs_; ++d) {
+    const RawKind kind = Kind(dof_raw_[d]);
+    scale(d) = kind == RawKind::kPosition || kind == RawKind::kBodyPosition ? length_scale_ : 1.0;
+  }
   return scale;
+}
+
+RawKind Model::Kind(int v) const {
+  if (v >= body_offset_) return (v - body_offset_) % 3 < 2 ? RawKind::kBodyPosition : RawKind::kBodyAngle;
+  const int b = static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) - beam_offset_.begin()) - 1;
+  return (v - beam_offset_[b]) % 4 < 2 ? RawKind::kPosition : RawKind::kSlope;
 }
 
 std::string Model::FirstFollowerLoad() const {
@@ -298,7 +323,21 @@ Eigen::VectorXd Model::Expand(const Eigen::VectorXd& q, double lambda) const {
   return x;
 }
 
+Eigen::VectorXd Model::ExpandVelocity(const Eigen::VectorXd& v) const {
+  Eigen::VectorXd x_dot(num_raw());
+  for (int r = 0; r < num_raw(); ++r) {
+    double value = 0;
+    for (const auto& [dof, coef] : raw_[r].terms) value += coef * v(dof);
+    x_dot(r) = value;
+  }
+  return x_dot;
+}
+
 std::string Model::DescribeRaw(int v) const {
+  if (v >= body_offset_) {
+    constexpr const char* kNames[3] = {"x", "y", "angle"};
+    return "body \"" + scene_.bodies[(v - body_offset_) / 3].name + "\" " + kNames[(v - body_offset_) % 3];
+  }
   const int b = static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) -
                                  beam_offset_.begin()) - 1;
   std::ostringstream out;

@@ -8,7 +8,9 @@
 //
 // with q the free coordinates ("dofs"). Every constraint here is linear (Eq. 14, clamps,
 // prescribed coordinates), so elimination is exact and costs nothing per iteration; the
-// driven coordinate of displacement control sits in x1.
+// driven coordinate of displacement control sits in x1. Rigid bodies add 3 raw coordinates
+// each (x, y, angle of the centre of mass) after the beams'; joints with points and drives
+// are not linear and are left to the dynamic solver's multipliers (dynamics/constraints.h).
 //
 // Build with Model::Build(scene); it throws InputError naming the scene field when the
 // constraints conflict.
@@ -48,12 +50,22 @@ struct ModelElement {
 
 struct NodalLoad {
   LoadSpec::Type type;  // kForce, kMoment or kFollower
+  int load = 0;         // index into Scene::loads
   int node_raw = 0;     // raw index of the node's x coordinate
   Eigen::Vector2d value = Eigen::Vector2d::Zero();
   double moment = 0;
   Gather gather;        // the node's 4 raw coordinates
   std::string path;
 };
+
+// A distributed load or gravity as its constant consistent vector in raw coordinates.
+struct DistributedLoadVector {
+  int load = 0;  // index into Scene::loads
+  Eigen::VectorXd value;
+};
+
+// What a raw coordinate is: a node position, a node slope, a body position, a body angle.
+enum class RawKind { kPosition, kSlope, kBodyPosition, kBodyAngle };
 
 // The signed angle from a to b in (-pi, pi]: how far a slope turned between two states.
 inline double TurnAngle(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -69,19 +81,25 @@ class Model {
   int num_dofs() const { return num_dofs_; }
   const std::vector<ModelElement>& elements() const { return elements_; }
   const std::vector<NodalLoad>& nodal_loads() const { return nodal_loads_; }
-  // Constant consistent load vector (distributed loads and gravity) in raw coordinates,
-  // at load factor 1; empty when the scene has none.
+  // Constant consistent load vector (distributed loads and gravity, also on bodies) in raw
+  // coordinates, at load factor 1; empty when the scene has none. Per load, for time functions:
   const Eigen::VectorXd& distributed_load() const { return distributed_load_; }
+  const std::vector<DistributedLoadVector>& distributed_loads() const { return distributed_loads_; }
 
   // Raw index of coordinate c of beam node `ref`.
   int RawIndex(const NodeRef& ref, int c) const { return beam_offset_[ref.beam] + 4 * ref.node + c; }
   int RawIndex(int beam, int node, int c) const { return beam_offset_[beam] + 4 * node + c; }
+  // Raw index of coordinate c (0 x, 1 y, 2 angle) of rigid body `body`; they follow the beams'.
+  int BodyRawIndex(int body, int c) const { return body_offset_ + 3 * body + c; }
+  RawKind Kind(int v) const;
   const CoordinateMap& raw(int v) const { return raw_[v]; }
   // Reference (unloaded) raw coordinates and the dofs there.
   const Eigen::VectorXd& reference() const { return reference_; }
   Eigen::VectorXd ReferenceDofs() const;
   // x(q, lambda).
   Eigen::VectorXd Expand(const Eigen::VectorXd& q, double lambda) const;
+  // x' = T q' at a constant load factor (dynamics).
+  Eigen::VectorXd ExpandVelocity(const Eigen::VectorXd& v) const;
   // Raw coordinate that a dof stands for (its own value), for scaling and messages.
   int DofRaw(int dof) const { return dof_raw_[dof]; }
   // "beam \"name\" node 3 slope_x", for messages.
@@ -100,6 +118,7 @@ class Model {
  private:
   Scene scene_;
   std::vector<int> beam_offset_;
+  int body_offset_ = 0;
   std::vector<CoordinateMap> raw_;
   std::vector<int> dof_raw_;
   int num_dofs_ = 0;
@@ -107,6 +126,7 @@ class Model {
   std::vector<ModelElement> elements_;
   std::vector<NodalLoad> nodal_loads_;
   Eigen::VectorXd distributed_load_;
+  std::vector<DistributedLoadVector> distributed_loads_;
   double length_scale_ = 1;
 };
 

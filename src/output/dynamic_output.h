@@ -1,42 +1,62 @@
 #pragma once
 
 // Result files of a dynamic run (docs/dynamics.md):
-//   time_series.csv  t, kinetic, strain, potential and total energy, and the tracked nodes'
-//                    displacements, one row per output time
-//   summary.json     status, steps, rejected steps, Newton iterations, time reached, wall
-//                    time, and the energy drift
-// Written atomically at the end of the run, also when it stops early.
+//   time_series.csv  one row per output time: t; kinetic, strain, potential (of the loads),
+//                    dissipated (damping) and drive work, and their balance "total" (constant
+//                    up to the integrator's error); linear and angular momentum; with
+//                    multiplier constraints, the largest violation |g| and every multiplier;
+//                    the tracked nodes' displacements, bodies' coordinates and nodes seen
+//                    from a body's frame. Rows are written whole and flushed as the run goes,
+//                    so a run that stops or is killed leaves a valid file up to its last row.
+//   summary.json     status, message, integrator, steps, rejected steps, Newton iterations,
+//                    force evaluations, time reached, wall time, energy drift; atomic.
+//   vtk/             (output.vtk) one .vtp polyline file per output time, beams sampled
+//                    along their cubic shape functions, and series.pvd listing them.
 
+#include <fstream>
 #include <string>
 #include <vector>
 
-#include "assembly/static_system.h"
+#include "dynamics/dynamic_system.h"
 #include "model/model.h"
-#include "solvers/generalized_alpha.h"
+#include "solvers/time_integration.h"
 
 namespace ancf {
 
-// Collects the rows of time_series.csv as the integrator reports states.
 class DynamicRecorder {
  public:
-  explicit DynamicRecorder(const Model& model);
-  // Call at every step: accumulates the loads' work (so moments may wind any number of
-  // turns), and records a row if `output_interval` has passed since the last (always the
-  // first and the last).
+  // `directory` empty: rows are kept in memory only (tests).
+  DynamicRecorder(const DynamicSystem& system, const std::string& directory = "");
+  // Call at every accepted step: accumulates the loads' work, the dissipation and the
+  // drives' work step by step (so moments may wind any number of turns), and records a row
+  // when `output_interval` has passed since the last (always the first and the last).
   void Observe(const DynamicState& state);
-  // max |E(t) - E(0)| over the rows, relative to the largest kinetic energy (or |E(0)|).
+  // max |total(t) - total(0)| over the rows, relative to the largest kinetic energy (or |total(0)|).
   double EnergyDrift() const;
-  void Write(const DynamicSummary& summary, const std::string& directory) const;
+  // The largest change of linear momentum (norm) and of angular momentum over the rows.
+  Eigen::Vector2d MomentumDrift() const;
+  const std::vector<std::string>& columns() const { return columns_; }
+  const std::vector<std::vector<double>>& rows() const { return rows_; }
+  // The column named `name`, or -1.
+  int Column(const std::string& name) const;
+  void Write(const DynamicSummary& summary) const;
 
  private:
+  void WriteVtk(const DynamicState& state, const Eigen::VectorXd& x);
+  void WriteSeries() const;
+
+  const DynamicSystem& system_;
   const Model& model_;
-  StaticSystem system_;
-  SparseMatrix M_;
+  std::string directory_;
+  std::ofstream csv_;
   double interval_;
   double last_time_ = -1;
-  Eigen::VectorXd x_previous_;  // raw state at the previous step
-  double work_ = 0;             // of the loads since t = 0, summed step by step
+  DynamicState previous_;
+  Eigen::VectorXd x_previous_;
+  double work_ = 0, dissipated_ = 0, drive_work_ = 0;
+  std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;
+  std::vector<std::pair<double, std::string>> vtk_files_;
 };
 
 }  // namespace ancf

@@ -26,17 +26,28 @@ using Json = nlohmann::json;
 using Names = std::initializer_list<const char*>;
 
 constexpr int kMaxElements = 10000000;
-constexpr Names kTopFields = {"beams", "joints", "supports", "loads", "analysis", "initial", "output"};
+constexpr Names kTopFields = {"beams",  "bodies",   "joints",  "supports", "loads",
+                               "drives", "analysis", "initial", "output"};
+constexpr Names kBodyFields = {"name", "position", "angle", "mass", "inertia"};
+constexpr Names kPointFields = {"beam", "node", "body", "point", "ground"};
+constexpr Names kDriveFields = {"body", "coordinate", "function"};
+constexpr Names kBodyCoordinates = {"x", "y", "angle"};
+constexpr Names kFunctionFields = {"type",      "value",     "rate",  "speed", "time",
+                                   "amplitude", "frequency", "phase", "points"};
+constexpr Names kFunctionTypes = {"constant", "ramp", "spin_up", "harmonic", "table"};
+constexpr Names kDampingFields = {"strain_rate", "mass_proportional"};
+constexpr Names kIntegrators = {"generalized_alpha", "midpoint", "rk4", "dopri5"};
+constexpr Names kRelativeFields = {"beam", "node", "body"};
 constexpr Names kBeamFields = {
     "name", "start", "direction",   "end",        "length",           "elements",           "EA",
     "EI",   "rhoA",  "formulation", "quadrature", "reference_strain", "reference_curvature"};
-constexpr Names kJointFields = {"type", "nodes"};
-constexpr Names kJointTypes = {"revolute", "rigid"};
+constexpr Names kJointFields = {"type", "nodes", "points", "axis"};
+constexpr Names kJointTypes = {"revolute", "rigid", "prismatic"};
 constexpr Names kNodeRefFields = {"beam", "node"};
 constexpr Names kSupportFields = {"type", "beam", "node", "coordinates"};
 constexpr Names kSupportTypes = {"clamp", "pin", "fixed"};
 constexpr Names kCoordinates = {"x", "y", "slope_x", "slope_y"};
-constexpr Names kLoadFields = {"type", "beam", "node", "value"};
+constexpr Names kLoadFields = {"type", "beam", "node", "value", "time_function"};
 constexpr Names kLoadTypes = {"force", "moment", "follower", "distributed", "gravity"};
 constexpr Names kAnalysisFields = {"type",           "solver",       "control",
                                    "load_steps",     "load_factors", "min_step",
@@ -48,13 +59,16 @@ constexpr Names kCeresLinearSolvers = {"sparse_normal_cholesky", "dense_qr",
                                        "dense_normal_cholesky", "cgnr"};
 constexpr Names kCeresTrustRegions = {"levenberg_marquardt", "dogleg"};
 constexpr Names kAnalysisTypes = {"static", "modes", "dynamic"};
-constexpr Names kDynamicFields = {"type", "end_time", "time_step", "min_time_step", "rho_infinity",
-                                  "max_iterations", "tolerance", "output_interval"};
+constexpr Names kDynamicFields = {"type",           "integrator",         "end_time",
+                                  "time_step",      "min_time_step",      "rho_infinity",
+                                  "max_iterations", "tolerance",          "output_interval",
+                                  "max_steps",      "relative_tolerance", "absolute_tolerance",
+                                  "damping"};
 constexpr Names kInitialFields = {"velocity", "angular_velocity", "center"};
 constexpr Names kSolvers = {"newton", "ceres"};
 constexpr Names kControls = {"load", "displacement"};
 constexpr Names kControlledFields = {"beam", "node", "coordinate", "target"};
-constexpr Names kOutputFields = {"nodes", "shape", "load_path"};
+constexpr Names kOutputFields = {"nodes", "bodies", "relative", "vtk", "shape", "load_path"};
 
 // Shortest form that reads back as `value`: 0.9, not 0.90000000000000002.
 std::string Show(double value) {
@@ -407,12 +421,218 @@ std::string Describe(const NodeRef& ref, const std::vector<BeamSpec>& beams) {
   return "beam " + Quoted(beams[ref.beam].name) + " node " + std::to_string(ref.node);
 }
 
+TimeFunction ReadFunction(const Json& json, const std::string& path) {
+  const Fields f(json, path, kFunctionFields);
+  TimeFunction fn;
+  const int type = f.Choice("type", kFunctionTypes);
+  fn.type = static_cast<TimeFunction::Type>(type);
+  // The fields each type takes, in kFunctionTypes order.
+  const std::vector<std::vector<std::string>> uses = {
+      {"value"}, {"rate"}, {"speed", "time"}, {"amplitude", "frequency", "phase"}, {"points"}};
+  for (const char* key : kFunctionFields) {
+    const auto& mine = uses[type];
+    if (std::string(key) != "type" && f.Has(key) && std::find(mine.begin(), mine.end(), key) == mine.end()) {
+      throw InputError(f.PathOf(key), "a " + Quoted(kFunctionTypes.begin()[type]) + " function takes " +
+                                          Join(mine) + ", not " + key);
+    }
+  }
+  switch (fn.type) {
+    case TimeFunction::Type::kConstant:
+      fn.value = f.Number("value");
+      break;
+    case TimeFunction::Type::kRamp:
+      fn.rate = f.Number("rate");
+      break;
+    case TimeFunction::Type::kSpinUp:
+      fn.speed = f.Number("speed");
+      fn.time = f.Number("time");
+      RequirePositive(fn.time, f.PathOf("time"));
+      break;
+    case TimeFunction::Type::kHarmonic:
+      fn.amplitude = f.Number("amplitude");
+      fn.frequency = f.Number("frequency");
+      fn.phase = f.Number("phase", 0);
+      break;
+    case TimeFunction::Type::kTable: {
+      const std::string list_path = f.PathOf("points");
+      const Json& list = AsArray(f.Required("points"), list_path);
+      if (list.size() < 2) throw InputError(list_path, "must list at least 2 [t, f] points");
+      for (size_t k = 0; k < list.size(); ++k) {
+        const Eigen::Vector2d point = AsVector(list[k], ElementPath(list_path, k));
+        if (!fn.points.empty() && !(point.x() > fn.points.back().x())) {
+          throw InputError(ElementPath(list_path, k), "t must exceed the previous point's " +
+                                                          Show(fn.points.back().x()) + ", got " + Show(point.x()));
+        }
+        fn.points.push_back(point);
+      }
+      break;
+    }
+  }
+  return fn;
+}
+
+BodySpec ReadBody(const Json& json, const std::string& path) {
+  const Fields f(json, path, kBodyFields);
+  BodySpec body;
+  body.path = path;
+  body.name = f.String("name");
+  if (body.name.empty()) throw InputError(f.PathOf("name"), "must not be empty");
+  body.position = f.Vector("position");
+  body.angle = f.Number("angle", 0);
+  body.mass = f.Number("mass");
+  RequirePositive(body.mass, f.PathOf("mass"));
+  body.inertia = f.Number("inertia");
+  RequirePositive(body.inertia, f.PathOf("inertia"));
+  return body;
+}
+
+int FindBody(const Json& value, const std::string& path, const std::vector<BodySpec>& bodies) {
+  const std::string name = AsString(value, path);
+  std::vector<std::string> names;
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies[b].name == name) return static_cast<int>(b);
+    names.push_back(bodies[b].name);
+  }
+  throw InputError(path, "no body named " + Quoted(name) +
+                             (names.empty() ? std::string("; the scene has no bodies") : "; bodies: " + Join(names)));
+}
+
+Eigen::Vector2d Rotate(double angle, const Eigen::Vector2d& p) {
+  return Eigen::Vector2d(std::cos(angle) * p.x() - std::sin(angle) * p.y(),
+                         std::sin(angle) * p.x() + std::cos(angle) * p.y());
+}
+
+PointRef ReadPoint(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams,
+                   const std::vector<BodySpec>& bodies) {
+  const Fields f(json, path, kPointFields);
+  PointRef point;
+  point.path = path;
+  if (f.Has("beam")) {
+    for (const char* other : {"body", "point", "ground"}) f.Forbid(other, "a beam node takes only beam and node");
+    point.kind = PointRef::Kind::kNode;
+    point.node = ReadNodeRef(f, beams);
+  } else if (f.Has("body")) {
+    f.Forbid("node", "a body point takes body and point, not node");
+    f.Forbid("ground", "a body point takes body and point, not ground");
+    point.kind = PointRef::Kind::kBody;
+    point.body = FindBody(f.Required("body"), f.PathOf("body"), bodies);
+    if (f.Has("point")) point.point = f.Vector("point");
+  } else if (f.Has("ground")) {
+    f.Forbid("node", "a ground point takes only ground");
+    f.Forbid("point", "a ground point takes only ground: its global position");
+    point.kind = PointRef::Kind::kGround;
+    point.point = f.Vector("ground");
+  } else {
+    throw InputError(path, "must give a beam and node, a body (and point), or ground");
+  }
+  return point;
+}
+
+// The point's global position in the reference configuration.
+Eigen::Vector2d ReferencePosition(const PointRef& p, const std::vector<BeamSpec>& beams,
+                                  const std::vector<BodySpec>& bodies) {
+  switch (p.kind) {
+    case PointRef::Kind::kNode:
+      return NodePosition(beams[p.node.beam], p.node.node);
+    case PointRef::Kind::kBody:
+      return bodies[p.body].position + Rotate(bodies[p.body].angle, p.point);
+    case PointRef::Kind::kGround:
+      break;
+  }
+  return p.point;
+}
+
+std::string DescribePoint(const PointRef& p, const std::vector<BeamSpec>& beams,
+                          const std::vector<BodySpec>& bodies) {
+  switch (p.kind) {
+    case PointRef::Kind::kNode:
+      return Describe(p.node, beams);
+    case PointRef::Kind::kBody:
+      return "body " + Quoted(bodies[p.body].name) + " point " + ShowPoint(p.point);
+    case PointRef::Kind::kGround:
+      break;
+  }
+  return "ground point " + ShowPoint(p.point);
+}
+
+PointJointSpec ReadPointJoint(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams,
+                              const std::vector<BodySpec>& bodies, double tolerance) {
+  const Fields f(json, path, kJointFields);
+  f.Forbid("nodes", "give nodes or points, not both");
+  PointJointSpec joint;
+  joint.path = path;
+  joint.type = static_cast<PointJointSpec::Type>(f.Choice("type", kJointTypes));
+  const std::string points_path = f.PathOf("points");
+  const Json& points = AsArray(f.Required("points"), points_path);
+  if (points.size() != 2) {
+    throw InputError(points_path, "must list exactly 2 points, got " + std::to_string(points.size()));
+  }
+  joint.a = ReadPoint(points[0], ElementPath(points_path, 0), beams, bodies);
+  joint.b = ReadPoint(points[1], ElementPath(points_path, 1), beams, bodies);
+  using Kind = PointRef::Kind;
+  const Kind a = joint.a.kind, b = joint.b.kind;
+  if (a == Kind::kNode && b == Kind::kNode) {
+    throw InputError(points_path, "joins two beam nodes: list them as \"nodes\" (eliminated exactly, no multipliers)");
+  }
+  if (a == Kind::kGround && b == Kind::kGround) throw InputError(points_path, "joins the ground to itself");
+  if (a == Kind::kBody && b == Kind::kBody && joint.a.body == joint.b.body) {
+    throw InputError(points_path, "joins body " + Quoted(bodies[joint.a.body].name) + " to itself");
+  }
+  if (joint.type == PointJointSpec::Type::kRigid && (a != Kind::kNode || b == Kind::kNode)) {
+    throw InputError(points_path, "a rigid joint with points welds a beam node (first) to a body or the ground (second)");
+  }
+  if (joint.type == PointJointSpec::Type::kPrismatic) {
+    if (b == Kind::kNode) throw InputError(ElementPath(points_path, 1), "the line of a prismatic joint belongs to a body or the ground, not a beam node");
+    if (a == Kind::kGround) throw InputError(ElementPath(points_path, 0), "the ground cannot slide: list the sliding point first");
+    const std::string axis_path = f.PathOf("axis");
+    joint.axis = f.Vector("axis");
+    if (!(joint.axis.norm() > 0) || !std::isfinite(joint.axis.norm())) {
+      throw InputError(axis_path, "must be a nonzero direction, got " + ShowPoint(joint.axis));
+    }
+    joint.axis.normalize();
+  } else {
+    f.Forbid("axis", "only a prismatic joint takes an axis");
+  }
+  const Eigen::Vector2d pa = ReferencePosition(joint.a, beams, bodies);
+  const Eigen::Vector2d pb = ReferencePosition(joint.b, beams, bodies);
+  const double off = joint.type == PointJointSpec::Type::kPrismatic
+                         ? std::abs(joint.axis.x() * (pa - pb).y() - joint.axis.y() * (pa - pb).x())
+                         : (pa - pb).norm();
+  if (off > tolerance) {
+    throw InputError(points_path, DescribePoint(joint.a, beams, bodies) + " is at " + ShowPoint(pa) + " but " +
+                                      DescribePoint(joint.b, beams, bodies) + " is at " + ShowPoint(pb) +
+                                      (joint.type == PointJointSpec::Type::kPrismatic
+                                           ? "; the sliding point must start on the joint's line"
+                                           : "; joined points must coincide"));
+  }
+  return joint;
+}
+
+DriveSpec ReadDrive(const Json& json, const std::string& path, const std::vector<BodySpec>& bodies) {
+  const Fields f(json, path, kDriveFields);
+  DriveSpec drive;
+  drive.path = path;
+  drive.body = FindBody(f.Required("body"), f.PathOf("body"), bodies);
+  drive.coordinate = f.Choice("coordinate", kBodyCoordinates, 2);
+  drive.function = ReadFunction(f.Required("function"), f.PathOf("function"));
+  const double start = drive.function(0)(0);
+  if (start != 0) {
+    throw InputError(f.PathOf("function"), "must be 0 at t = 0 (the body starts at its reference), got " + Show(start));
+  }
+  return drive;
+}
+
 JointSpec ReadJoint(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams,
                     double tolerance) {
   const Fields f(json, path, kJointFields);
   JointSpec joint;
   joint.path = path;
-  joint.type = static_cast<JointSpec::Type>(f.Choice("type", kJointTypes));
+  const int type = f.Choice("type", kJointTypes);
+  if (type == static_cast<int>(PointJointSpec::Type::kPrismatic)) {
+    throw InputError(f.PathOf("type"), "a prismatic joint takes \"points\" (a point and the body or ground it slides on)");
+  }
+  f.Forbid("axis", "only a prismatic joint takes an axis");
+  joint.type = static_cast<JointSpec::Type>(type);
   const std::string nodes_path = f.PathOf("nodes");
   const Json& nodes = AsArray(f.Required("nodes"), nodes_path);
   if (nodes.size() != 2) {
@@ -458,10 +678,12 @@ SupportSpec ReadSupport(const Json& json, const std::string& path,
   return support;
 }
 
-LoadSpec ReadLoad(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams) {
+LoadSpec ReadLoad(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams,
+                  const std::vector<BodySpec>& bodies) {
   const Fields f(json, path, kLoadFields);
   LoadSpec load;
   load.path = path;
+  if (f.Has("time_function")) load.function = ReadFunction(f.Required("time_function"), f.PathOf("time_function"));
   load.type = static_cast<LoadSpec::Type>(f.Choice("type", kLoadTypes));
   switch (load.type) {
     case LoadSpec::Type::kForce:
@@ -482,9 +704,9 @@ LoadSpec ReadLoad(const Json& json, const std::string& path, const std::vector<B
       f.Forbid("beam", "gravity acts on every beam and takes no beam");
       f.Forbid("node", "gravity acts on every beam and takes no node");
       load.value = f.Vector("value");
-      const bool has_mass = std::any_of(beams.begin(), beams.end(),
-                                        [](const BeamSpec& b) { return b.section.rhoA > 0; });
-      if (!has_mass) throw InputError(path, "gravity acts on rhoA, but every beam has rhoA = 0");
+      const bool has_mass = !bodies.empty() || std::any_of(beams.begin(), beams.end(),
+                                                           [](const BeamSpec& b) { return b.section.rhoA > 0; });
+      if (!has_mass) throw InputError(path, "gravity acts on rhoA and bodies, but every beam has rhoA = 0 and there are no bodies");
       break;
     }
   }
@@ -534,6 +756,31 @@ DynamicOptions ReadDynamic(const Json& json) {
   dynamic.output_interval = f.Number("output_interval", dynamic.output_interval);
   if (!(dynamic.output_interval >= 0) || !std::isfinite(dynamic.output_interval)) {
     throw InputError(f.PathOf("output_interval"), "must be >= 0 and finite, got " + Show(dynamic.output_interval));
+  }
+  dynamic.integrator = static_cast<DynamicOptions::Integrator>(f.Choice("integrator", kIntegrators, 0));
+  const bool adaptive = dynamic.integrator == DynamicOptions::Integrator::kDopri5;
+  if (!adaptive) {
+    f.Forbid("relative_tolerance", "only the adaptive \"dopri5\" integrator takes error tolerances");
+    f.Forbid("absolute_tolerance", "only the adaptive \"dopri5\" integrator takes error tolerances");
+  }
+  dynamic.relative_tolerance = f.Positive("relative_tolerance", dynamic.relative_tolerance);
+  dynamic.absolute_tolerance = f.Positive("absolute_tolerance", dynamic.absolute_tolerance);
+  dynamic.max_steps = f.Integer("max_steps", 1, static_cast<int>(dynamic.max_steps));
+  if (dynamic.integrator == DynamicOptions::Integrator::kRk4 || adaptive) {
+    f.Forbid("rho_infinity", "only \"generalized_alpha\" takes rho_infinity");
+    f.Forbid("max_iterations", "an explicit integrator does no Newton iterations");
+    f.Forbid("tolerance", "an explicit integrator does no Newton iterations");
+  } else if (dynamic.integrator == DynamicOptions::Integrator::kMidpoint) {
+    f.Forbid("rho_infinity", "only \"generalized_alpha\" takes rho_infinity");
+  }
+  if (f.Has("damping")) {
+    const Fields d(f.Required("damping"), f.PathOf("damping"), kDampingFields);
+    dynamic.damping.strain_rate = d.Number("strain_rate", 0);
+    dynamic.damping.mass_proportional = d.Number("mass_proportional", 0);
+    for (const char* key : {"strain_rate", "mass_proportional"}) {
+      const double value = d.Number(key, 0);
+      if (!(value >= 0)) throw InputError(d.PathOf(key), "must be >= 0, got " + Show(value));
+    }
   }
   return dynamic;
 }
@@ -603,13 +850,29 @@ StaticOptions ReadAnalysis(const Json& json, const std::vector<BeamSpec>& beams)
   return analysis;
 }
 
-OutputSpec ReadOutput(const Json& json, const std::vector<BeamSpec>& beams) {
+OutputSpec ReadOutput(const Json& json, const std::vector<BeamSpec>& beams,
+                      const std::vector<BodySpec>& bodies, bool dynamic) {
   const Fields f(json, "output", kOutputFields);
   OutputSpec output;
   output.path = f.path();
   f.ForEach("nodes", [&](const Json& node, const std::string& path) {
     output.nodes.push_back(ReadNodeRef(Fields(node, path, kNodeRefFields), beams));
   });
+  if (!dynamic) {
+    for (const char* key : {"bodies", "relative", "vtk"}) f.Forbid(key, "only a \"dynamic\" analysis writes this output");
+  }
+  f.ForEach("bodies", [&](const Json& body, const std::string& path) {
+    output.bodies.push_back(FindBody(body, path, bodies));
+  });
+  f.ForEach("relative", [&](const Json& item, const std::string& path) {
+    const Fields r(item, path, kRelativeFields);
+    RelativeOutput relative;
+    relative.path = path;
+    relative.node = ReadNodeRef(r, beams);
+    relative.body = FindBody(r.Required("body"), r.PathOf("body"), bodies);
+    output.relative.push_back(relative);
+  });
+  output.vtk = f.Bool("vtk", output.vtk);
   output.shape = f.Bool("shape", output.shape);
   output.load_path = f.Bool("load_path", output.load_path);
   return output;
@@ -649,14 +912,30 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
     max_length = std::max(max_length, beam.length);
   }
 
+  f.ForEach("bodies", [&](const Json& body, const std::string& path) {
+    scene.bodies.push_back(ReadBody(body, path));
+    for (size_t other = 0; other + 1 < scene.bodies.size(); ++other) {
+      if (scene.bodies[other].name == scene.bodies.back().name) {
+        throw InputError(path + ".name", Quoted(scene.bodies.back().name) + " is already the name of " +
+                                             scene.bodies[other].path);
+      }
+    }
+  });
   f.ForEach("joints", [&](const Json& joint, const std::string& path) {
-    scene.joints.push_back(ReadJoint(joint, path, scene.beams, 1e-9 * max_length));
+    if (joint.is_object() && joint.contains("points")) {
+      scene.point_joints.push_back(ReadPointJoint(joint, path, scene.beams, scene.bodies, 1e-9 * max_length));
+    } else {
+      scene.joints.push_back(ReadJoint(joint, path, scene.beams, 1e-9 * max_length));
+    }
+  });
+  f.ForEach("drives", [&](const Json& drive, const std::string& path) {
+    scene.drives.push_back(ReadDrive(drive, path, scene.bodies));
   });
   f.ForEach("supports", [&](const Json& support, const std::string& path) {
     scene.supports.push_back(ReadSupport(support, path, scene.beams));
   });
   f.ForEach("loads", [&](const Json& load, const std::string& path) {
-    scene.loads.push_back(ReadLoad(load, path, scene.beams));
+    scene.loads.push_back(ReadLoad(load, path, scene.beams, scene.bodies));
   });
   scene.analysis = ReadAnalysis(f.Required("analysis"), scene.beams);
   if (scene.analysis.type == StaticOptions::Type::kDynamic) {
@@ -664,8 +943,20 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
     if (f.Has("initial")) scene.initial = ReadInitial(f.Required("initial"));
   } else {
     f.Forbid("initial", "only a \"dynamic\" analysis takes initial velocities");
+    f.Forbid("bodies", "rigid bodies need a \"dynamic\" analysis");
+    f.Forbid("drives", "prescribed motions need a \"dynamic\" analysis");
+    if (!scene.point_joints.empty()) {
+      throw InputError(scene.point_joints.front().path, "joints with points (multipliers) need a \"dynamic\" analysis");
+    }
+    for (size_t k = 0; k < scene.loads.size(); ++k) {
+      if (root["loads"][k].contains("time_function")) {
+        throw InputError(scene.loads[k].path + ".time_function", "only a \"dynamic\" analysis takes time functions");
+      }
+    }
   }
-  scene.output = ReadOutput(f.Has("output") ? f.Required("output") : Json::object(), scene.beams);
+  const bool dynamic = scene.analysis.type == StaticOptions::Type::kDynamic;
+  scene.output = ReadOutput(f.Has("output") ? f.Required("output") : Json::object(), scene.beams,
+                            scene.bodies, dynamic);
   return scene;
 }
 

@@ -1,0 +1,205 @@
+#include "dynamics/dynamic_system.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "assembly/mass_matrix.h"
+#include "common/input_error.h"
+
+namespace ancf {
+
+DynamicSystem::DynamicSystem(const Model& model)
+    : model_(model), statics_(model), constraints_(model), damping_(model.scene().dynamic.damping) {
+  if (const std::string follower = model.FirstFollowerLoad(); !follower.empty()) {
+    throw InputError(follower, "follower loads are not supported in dynamics yet");
+  }
+  // M in K's pattern (M's entries are a subset), so iteration matrices are value-wise sums.
+  M_ = SparseMatrix(statics_.pattern() * 0.0 + AssembleMassMatrix(model));
+  ANCF_CHECK(M_.nonZeros() == statics_.pattern().nonZeros());
+  for (const LoadSpec& load : model.scene().loads) {
+    if (load.function.type != TimeFunction::Type::kConstant || load.function.value != 1) constant_loads_ = false;
+  }
+}
+
+std::vector<double> DynamicSystem::LoadFactors(double t) const {
+  if (constant_loads_) return {};
+  std::vector<double> factors;
+  for (const LoadSpec& load : model_.scene().loads) factors.push_back(load.function(t)(0));
+  return factors;
+}
+
+void DynamicSystem::Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, Eigen::VectorXd* F,
+                           SparseMatrix* K, SparseMatrix* C) const {
+  const std::vector<double> factors = LoadFactors(t);
+  statics_.Evaluate(q, 1.0, F, K, factors.empty() ? nullptr : &factors);
+  if (!damping_.active()) return;
+  if (C != nullptr) {
+    if (C->nonZeros() != M_.nonZeros()) *C = M_;
+    Eigen::Map<Eigen::VectorXd>(C->valuePtr(), C->nonZeros()).setZero();
+  }
+  if (damping_.strain_rate > 0) statics_.AddStrainRateDamping(q, v, damping_.strain_rate, F, C);
+  if (damping_.mass_proportional > 0) {
+    *F += damping_.mass_proportional * (M_ * v);
+    if (C != nullptr) {
+      Eigen::Map<Eigen::VectorXd>(C->valuePtr(), C->nonZeros()) +=
+          damping_.mass_proportional * Eigen::Map<const Eigen::VectorXd>(M_.valuePtr(), M_.nonZeros());
+    }
+  }
+}
+
+Eigen::Vector3d DynamicSystem::Momentum(const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot) const {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  auto cross = [](double ax, double ay, double bx, double by) { return ax * by - ay * bx; };
+  // M_e = mbar (x) I_2 over the 4 nodal 2-vectors (position, slope, position, slope); the
+  // position shape functions sum to 1, so the momentum is sum over position rows of mbar e'.
+  for (const ModelElement& e : model_.elements()) {
+    const Matrix8 M = e.element.MassMatrix();
+    const std::vector<int>& raw = e.gather.raw;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) {
+        const double m = M(2 * a, 2 * b);
+        const double ax = x(raw[2 * a]), ay = x(raw[2 * a + 1]);
+        const double bx = x_dot(raw[2 * b]), by = x_dot(raw[2 * b + 1]);
+        if (a % 2 == 0) p.head<2>() += m * Eigen::Vector2d(bx, by);
+        p(2) += m * cross(ax, ay, bx, by);
+      }
+    }
+  }
+  for (size_t b = 0; b < model_.scene().bodies.size(); ++b) {
+    const BodySpec& body = model_.scene().bodies[b];
+    const int v = model_.BodyRawIndex(static_cast<int>(b), 0);
+    p.head<2>() += body.mass * x_dot.segment<2>(v);
+    p(2) += body.mass * cross(x(v), x(v + 1), x_dot(v), x_dot(v + 1)) + body.inertia * x_dot(v + 2);
+  }
+  return p;
+}
+
+double DynamicSystem::DampingPower(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+  if (!damping_.active()) return 0;
+  Eigen::VectorXd D = damping_.mass_proportional * (M_ * v);
+  if (damping_.strain_rate > 0) statics_.AddStrainRateDamping(q, v, damping_.strain_rate, &D, nullptr);
+  return v.dot(D);
+}
+
+bool ImplicitStepMatrix::Factorize(const SparseMatrix& K, const SparseMatrix* C, double s, double s_C,
+                           const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, const RowSparseMatrix* G) {
+  const SparseMatrix& M = system_.mass();
+  if (S_.nonZeros() != M.nonZeros()) S_ = M;
+  auto values = [](const SparseMatrix& A) { return Eigen::Map<const Eigen::VectorXd>(A.valuePtr(), A.nonZeros()); };
+  Eigen::Map<Eigen::VectorXd> S(S_.valuePtr(), S_.nonZeros());
+  S = values(M) + s * values(K);
+  if (C != nullptr) S += s_C * values(*C);
+  if (G == nullptr) {
+    saddle_ = false;
+    if (!ldlt_analyzed_) {
+      ldlt_.analyzePattern(S_);
+      ldlt_analyzed_ = true;
+    }
+    ldlt_.factorize(S_);
+    return ldlt_.info() == Eigen::Success;
+  }
+  std::vector<Eigen::Triplet<double>> H;
+  system_.constraints().AddHessianPattern(&H);
+  const size_t pattern_end = H.size();
+  system_.constraints().AddMultiplierHessian(q, lambda, &H);
+  for (size_t k = pattern_end; k < H.size(); ++k) H[k] = Eigen::Triplet<double>(H[k].row(), H[k].col(), s * H[k].value());
+  return FactorizeSaddle(S_, *G, H);
+}
+
+bool ImplicitStepMatrix::FactorizeMass(const RowSparseMatrix* G) {
+  if (G == nullptr) {
+    saddle_ = false;
+    if (!ldlt_analyzed_) {
+      ldlt_.analyzePattern(system_.mass());
+      ldlt_analyzed_ = true;
+    }
+    ldlt_.factorize(system_.mass());
+    return ldlt_.info() == Eigen::Success;
+  }
+  std::vector<Eigen::Triplet<double>> H;
+  system_.constraints().AddHessianPattern(&H);
+  return FactorizeSaddle(system_.mass(), *G, H);
+}
+
+bool ImplicitStepMatrix::FactorizeSaddle(const SparseMatrix& S, const RowSparseMatrix& G,
+                                 const std::vector<Eigen::Triplet<double>>& H) {
+  saddle_ = true;
+  const int n = static_cast<int>(S.rows()), m = static_cast<int>(G.rows());
+  std::vector<Eigen::Triplet<double>> entries(H);
+  entries.reserve(H.size() + S.nonZeros() + 2 * G.nonZeros() + m);
+  for (int j = 0; j < S.outerSize(); ++j) {
+    for (SparseMatrix::InnerIterator it(S, j); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
+  }
+  for (int i = 0; i < G.outerSize(); ++i) {
+    for (RowSparseMatrix::InnerIterator it(G, i); it; ++it) {
+      entries.emplace_back(n + i, it.col(), it.value());
+      entries.emplace_back(it.col(), n + i, it.value());
+    }
+    entries.emplace_back(n + i, n + i, 0.0);  // keeps the pattern whatever G's values
+  }
+  SparseMatrix A(n + m, n + m);
+  A.setFromTriplets(entries.begin(), entries.end());
+  A.makeCompressed();
+  if (!lu_analyzed_) {
+    lu_.analyzePattern(A);
+    lu_analyzed_ = true;
+  }
+  lu_.factorize(A);
+  return lu_.info() == Eigen::Success;
+}
+
+void ImplicitStepMatrix::Solve(const Eigen::VectorXd& top, const Eigen::VectorXd& bottom, Eigen::VectorXd* dq,
+                       Eigen::VectorXd* mu) {
+  if (!saddle_) {
+    *dq = ldlt_.solve(top);
+    mu->resize(0);
+    return;
+  }
+  Eigen::VectorXd rhs(top.size() + bottom.size());
+  rhs << top, bottom;
+  const Eigen::VectorXd x = lu_.solve(rhs);
+  *dq = x.head(top.size());
+  *mu = x.tail(bottom.size());
+}
+
+ConsistentStart MakeConsistentStart(const DynamicSystem& system, ImplicitStepMatrix* solver, const Eigen::VectorXd& q0,
+                                    const Eigen::VectorXd& v0, double t0) {
+  const ConstraintSet& constraints = system.constraints();
+  const Model& model = system.model();
+  ConsistentStart start;
+  Eigen::VectorXd g, F, unused;
+  RowSparseMatrix G;
+  const bool constrained = !constraints.empty();
+  if (constrained) {
+    constraints.Evaluate(q0, t0, &g, &G);
+    const double tolerance = 1e-9 * model.length_scale();
+    for (int k = 0; k < g.size(); ++k) {
+      if (std::abs(g(k)) > tolerance) {
+        std::ostringstream message;
+        message << "the start violates this constraint by " << g(k) << " (row " << k << ")";
+        throw InputError(constraints.RowPath(k), message.str());
+      }
+    }
+  }
+  if (!solver->FactorizeMass(constrained ? &G : nullptr)) {
+    throw InputError(constrained ? constraints.FirstPath() : std::string("bodies"),
+                     "the initial mass and constraint matrix is singular: redundant constraints, or a "
+                     "constraint set that locks the mechanism");
+  }
+  const SparseMatrix& M = system.mass();
+  if (constrained) {
+    solver->Solve(M * v0, -constraints.TimeDerivative(t0), &start.v, &unused);
+  } else {
+    start.v = v0;
+  }
+  system.Forces(q0, start.v, t0, &F, nullptr, nullptr);
+  const Eigen::VectorXd gamma =
+      constrained ? constraints.AccelerationRightSide(q0, start.v, t0) : Eigen::VectorXd();
+  solver->Solve(-F, gamma, &start.qdd, &start.lambda);
+  if (!start.qdd.allFinite() || !start.lambda.allFinite()) {
+    throw InputError("analysis", "the initial accelerations are not finite (singular mass or constraint matrix)");
+  }
+  return start;
+}
+
+}  // namespace ancf

@@ -1,0 +1,106 @@
+#pragma once
+
+// The equations of motion of a Model, shared by every integrator:
+//
+//     M q'' + F(q, q', t) + G(q)^T lambda = 0,    g(q, t) = 0,
+//
+// with M the constant mass matrix (beams, Eq. 8, and rigid bodies), F = R(q, t) + D(q, q')
+// the internal forces minus the loads (each load times its time function) plus damping, and
+// g the multiplier constraints (constraints.h). Only what the scene needs is evaluated: no
+// damping kernels without damping, no load factors when every load is constant, no
+// multiplier algebra without multiplier constraints, and the stiffness kernels only when an
+// implicit integrator asks for K.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+
+#include "assembly/static_system.h"
+#include "dynamics/constraints.h"
+#include "model/model.h"
+
+namespace ancf {
+
+using RowSparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+
+class DynamicSystem {
+ public:
+  // @throws InputError when a beam has no mass or a follower load is present.
+  explicit DynamicSystem(const Model& model);
+
+  const Model& model() const { return model_; }
+  const StaticSystem& statics() const { return statics_; }
+  const ConstraintSet& constraints() const { return constraints_; }
+  // M in K's sparsity pattern (StaticSystem::pattern()).
+  const SparseMatrix& mass() const { return M_; }
+  bool damped() const { return damping_.active(); }
+
+  // Each scene load's time function at t (Scene::loads order); empty when every load is
+  // constant at 1, so the static assembly runs unchanged.
+  std::vector<double> LoadFactors(double t) const;
+
+  // F(q, v, t); unless null, K = dF/dq and C = dF/dv (pattern(); C only when damped()).
+  // K holds the exact stiffness of R; damping's dependence on q through the strain
+  // Jacobians is left out of K (the Newton iteration then converges linearly, not
+  // quadratically, when strain-rate damping is on).
+  void Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, Eigen::VectorXd* F,
+              SparseMatrix* K, SparseMatrix* C) const;
+
+  // Kinetic energy v^T M v / 2, and the linear and angular momentum (about the origin) of
+  // the raw state x, x' (beams: integral of rhoA r x r'; bodies: m X x X' + J angle').
+  double KineticEnergy(const Eigen::VectorXd& v) const { return 0.5 * v.dot(M_ * v); }
+  Eigen::Vector3d Momentum(const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot) const;
+  // The power the damping dissipates, v^T D(q, v) >= 0 (0 without damping).
+  double DampingPower(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
+
+ private:
+  const Model& model_;
+  StaticSystem statics_;
+  ConstraintSet constraints_;
+  SparseMatrix M_;
+  DampingOptions damping_;
+  bool constant_loads_ = true;
+};
+
+// The linear system of one Newton iteration of an implicit step,
+//     [S  G^T] [dq]   [top   ]
+//     [G   0 ] [mu] = [bottom],    S = M + s (K + sum lambda_k d2g_k/dq2) + s_C C,
+// factorized by LDL^T when there are no multipliers and by LU otherwise; the symbolic
+// analysis is done once per run (the pattern never changes).
+class ImplicitStepMatrix {
+ public:
+  explicit ImplicitStepMatrix(const DynamicSystem& system) : system_(system) {}
+  // False when the matrix is singular.
+  bool Factorize(const SparseMatrix& K, const SparseMatrix* C, double s, double s_C,
+                 const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, const RowSparseMatrix* G);
+  // The M-block alone (s = 0) with the constraint rows: initial conditions.
+  bool FactorizeMass(const RowSparseMatrix* G);
+  void Solve(const Eigen::VectorXd& top, const Eigen::VectorXd& bottom, Eigen::VectorXd* dq,
+             Eigen::VectorXd* mu);
+
+ private:
+  bool FactorizeSaddle(const SparseMatrix& S, const RowSparseMatrix& G, const std::vector<Eigen::Triplet<double>>& H);
+
+  const DynamicSystem& system_;
+  SparseMatrix S_;
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
+  bool ldlt_analyzed_ = false, lu_analyzed_ = false;
+  bool saddle_ = false;
+};
+
+// Consistent initial conditions at t: the velocities nearest to v0 in the kinetic-energy
+// norm that satisfy G v + g_t = 0, then the accelerations and multipliers of
+// M q'' + G^T lambda = -F, G q'' = gamma. @throws InputError naming the first constraint
+// that q0 violates, or when the initial system is singular (a constraint set that is
+// redundant or locks the mechanism).
+struct ConsistentStart {
+  Eigen::VectorXd v, qdd, lambda;
+};
+ConsistentStart MakeConsistentStart(const DynamicSystem& system, ImplicitStepMatrix* solver, const Eigen::VectorXd& q0,
+                                    const Eigen::VectorXd& v0, double t0);
+
+}  // namespace ancf

@@ -1,0 +1,229 @@
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/input_error.h"
+#include "dynamics/dynamic_system.h"
+#include "solvers/time_integration.h"
+
+namespace ancf {
+
+Eigen::VectorXd InitialVelocities(const Model& model) {
+  const InitialMotion& m = model.scene().initial;
+  const Eigen::VectorXd& x = model.reference();
+  auto turn = [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(-m.angular_velocity * p.y(), m.angular_velocity * p.x()); };
+  // The rigid field on every raw coordinate: positions move with it, slopes turn with it.
+  Eigen::VectorXd x_dot(model.num_raw());
+  const Scene& scene = model.scene();
+  for (size_t b = 0; b < scene.beams.size(); ++b) {
+    for (int node = 0; node <= scene.beams[b].elements; ++node) {
+      const int v = model.RawIndex(static_cast<int>(b), node, 0);
+      x_dot.segment<2>(v) = m.velocity + turn(x.segment<2>(v) - m.center);
+      x_dot.segment<2>(v + 2) = turn(x.segment<2>(v + 2));
+    }
+  }
+  for (size_t b = 0; b < scene.bodies.size(); ++b) {
+    const int v = model.BodyRawIndex(static_cast<int>(b), 0);
+    x_dot.segment<2>(v) = m.velocity + turn(x.segment<2>(v) - m.center);
+    x_dot(v + 2) = m.angular_velocity;
+  }
+  Eigen::VectorXd v(model.num_dofs());
+  for (int d = 0; d < model.num_dofs(); ++d) v(d) = x_dot(model.DofRaw(d));
+  return v;
+}
+
+namespace {
+
+// Where an implicit step evaluates the equations, as an affine function of the step's
+// unknown: a change dq of the evaluation point's q comes with dv = (s_C / s) dq and
+// da = dq / s, so Newton's matrix, scaled by s, is M + s K + s_C C.
+struct EvaluationPoint {
+  double t = 0;
+  Eigen::VectorXd q, v, a;
+};
+
+struct NewtonOutcome {
+  bool converged = false;
+  int iterations = 0;
+  std::string failure;
+};
+
+// Newton on M a + F(q, v, t) + G^T lambda = 0, g(q, t) = 0 at the evaluation point; `move`
+// applies a change dq of q (with its v and a). lambda is updated in place.
+template <typename Move>
+NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver, const DynamicOptions& options,
+                        const Eigen::VectorXd& scale, double s, double s_C, EvaluationPoint* point,
+                        Eigen::VectorXd* lambda, Move move) {
+  const ConstraintSet& constraints = system.constraints();
+  const bool constrained = !constraints.empty();
+  NewtonOutcome outcome;
+  Eigen::VectorXd F, r, g, dq, mu;
+  SparseMatrix K, C;
+  RowSparseMatrix G;
+  for (outcome.iterations = 1; outcome.iterations <= options.max_iterations; ++outcome.iterations) {
+    system.Forces(point->q, point->v, point->t, &F, &K, system.damped() ? &C : nullptr);
+    r = system.mass() * point->a + F;
+    if (constrained) {
+      constraints.Evaluate(point->q, point->t, &g, &G);
+      r += G.transpose() * *lambda;
+    }
+    if (!r.allFinite()) {
+      outcome.failure = "the residual is not finite";
+      return outcome;
+    }
+    if (!solver->Factorize(K, system.damped() ? &C : nullptr, s, s_C, point->q, *lambda, constrained ? &G : nullptr)) {
+      outcome.failure = constrained ? "the iteration matrix [M + sK, G^T; G, 0] is singular"
+                                    : "the iteration matrix M + s K is singular";
+      return outcome;
+    }
+    solver->Solve(-s * r, constrained ? Eigen::VectorXd(-g) : Eigen::VectorXd(), &dq, &mu);
+    if (!dq.allFinite() || !mu.allFinite()) {
+      outcome.failure = "the Newton step is not finite";
+      return outcome;
+    }
+    move(dq);
+    if (constrained) *lambda += mu / s;
+    if (dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>() <= options.tolerance) {
+      outcome.converged = true;
+      return outcome;
+    }
+  }
+  outcome.iterations = options.max_iterations;
+  return outcome;
+}
+
+}  // namespace
+
+DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
+                                 const Eigen::VectorXd& v0, const std::function<void(const DynamicState&)>& observe) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool midpoint = options.integrator == DynamicOptions::Integrator::kMidpoint;
+  const Model& model = system.model();
+  const ConstraintSet& constraints = system.constraints();
+  if (midpoint && !constraints.empty()) {
+    throw InputError(constraints.FirstPath(), "the midpoint integrator takes no multiplier constraints; "
+                                              "use \"generalized_alpha\"");
+  }
+  const double rho = options.rho_infinity;
+  const double alpha_m = (2 * rho - 1) / (rho + 1), alpha_f = rho / (rho + 1);
+  const double gamma = 0.5 + alpha_f - alpha_m, beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+  const Eigen::VectorXd scale = model.StepScale();
+  // Beyond this a converged step whose constraints are still violated has drifted.
+  const double drift_tolerance = 1e-6 * model.length_scale();
+
+  ImplicitStepMatrix solver(system);
+  const ConsistentStart consistent = MakeConsistentStart(system, &solver, q0, v0, 0.0);
+  DynamicSummary summary;
+  DynamicState state;
+  state.q = q0;
+  state.v = consistent.v;
+  state.qdd = consistent.qdd;
+  state.a = state.qdd;
+  state.lambda = consistent.lambda;
+  observe(state);
+
+  double h = options.time_step;
+  while (state.t < options.end_time) {
+    if (summary.steps >= options.max_steps) {
+      summary.message = "max_steps (" + std::to_string(options.max_steps) + ") reached at t = " + std::to_string(state.t);
+      break;
+    }
+    const bool last = options.end_time - state.t <= h * (1 + 1e-9);
+    const double step = last ? options.end_time - state.t : h;
+    DynamicState next = state;
+    next.t = last ? options.end_time : state.t + step;  // land on end_time exactly
+    EvaluationPoint point;
+    NewtonOutcome outcome;
+    if (midpoint) {
+      // Unknown q_{n+1}, predicted at constant velocity; the equations hold at the midpoint.
+      point.t = state.t + step / 2;
+      Eigen::VectorXd q1 = state.q + step * state.v;
+      auto set = [&]() {
+        point.q = 0.5 * (state.q + q1);
+        point.v = (q1 - state.q) / step;
+        point.a = 2 * (point.v - state.v) / step;
+      };
+      set();
+      outcome = SolveStep(system, &solver, options, scale, step * step / 4, step / 2, &point, &next.lambda,
+                          [&](const Eigen::VectorXd& dq) {
+                            q1 += 2 * dq;
+                            set();
+                          });
+      next.q = q1;
+      next.v = 2 * point.v - state.v;
+      next.qdd = point.a;
+      next.a = next.qdd;
+    } else {
+      // Unknown q''_{n+1}, predicted constant; the equations hold at t_{n+1}.
+      const double ka = (1 - alpha_f) / (1 - alpha_m);
+      auto update = [&](const Eigen::VectorXd& qdd) {
+        next.qdd = qdd;
+        next.a = (alpha_f * state.qdd - alpha_m * state.a + (1 - alpha_f) * qdd) / (1 - alpha_m);
+        next.q = state.q + step * state.v + step * step * ((0.5 - beta) * state.a + beta * next.a);
+        next.v = state.v + step * ((1 - gamma) * state.a + gamma * next.a);
+        point.q = next.q;
+        point.v = next.v;
+        point.a = next.qdd;
+      };
+      point.t = next.t;
+      update(state.qdd);
+      const double s = step * step * beta * ka, s_C = step * gamma * ka;
+      outcome = SolveStep(system, &solver, options, scale, s, s_C, &point, &next.lambda,
+                          [&](const Eigen::VectorXd& dq) { update(next.qdd + dq / s); });
+    }
+    summary.iterations += outcome.iterations;
+    std::string failure = outcome.failure;
+    if (outcome.converged && !constraints.empty()) {
+      Eigen::VectorXd g;
+      constraints.Evaluate(next.q, next.t, &g, nullptr);
+      Eigen::Index row = 0;
+      if (g.cwiseAbs().maxCoeff(&row) > drift_tolerance) {
+        std::ostringstream text;
+        text << "constraint " << constraints.RowPath(static_cast<int>(row)) << " drifted to " << g(row);
+        failure = text.str();
+        outcome.converged = false;
+      }
+    }
+    if (!outcome.converged) {
+      ++summary.rejected_steps;
+      h = step / 2;
+      if (h < options.min_time_step) {
+        std::ostringstream message;
+        message << (failure.empty() ? "Newton did not converge" : failure) << " at t = " << state.t
+                << " with the smallest step " << options.min_time_step;
+        summary.message = message.str();
+        break;
+      }
+      continue;
+    }
+    state = std::move(next);
+    ++summary.steps;
+    observe(state);
+    if (outcome.iterations <= kEasyStep && h < options.time_step) h = std::min(2 * h, options.time_step);
+  }
+  if (state.t == options.end_time) summary.status = StaticSummary::Status::kConverged;
+  summary.time_reached = state.t;
+  summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+DynamicSummary Integrate(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
+                         const Eigen::VectorXd& v0, const std::function<void(const DynamicState&)>& observe) {
+  switch (options.integrator) {
+    case DynamicOptions::Integrator::kGeneralizedAlpha:
+    case DynamicOptions::Integrator::kMidpoint:
+      return IntegrateImplicit(system, options, q0, v0, observe);
+    case DynamicOptions::Integrator::kRk4:
+    case DynamicOptions::Integrator::kDopri5:
+      break;
+  }
+  return IntegrateExplicit(system, options, q0, v0, observe);
+}
+
+DynamicSummary Integrate(const Model& model, const DynamicOptions& options, const Eigen::VectorXd& q0,
+                         const Eigen::VectorXd& v0, const std::function<void(const DynamicState&)>& observe) {
+  const DynamicSystem system(model);
+  return Integrate(system, options, q0, v0, observe);
+}
+
+}  // namespace ancf
