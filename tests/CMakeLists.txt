@@ -8,7 +8,22 @@ foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compar
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
-  gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60)
+  # static_extreme's sweeps (slenderness 1e2..1e9, alpha 100, two turns, 10 000 elements)
+  # belong to the stress matrix too (docs/stress-matrix.md).
+  set(_labels)
+  if(suite STREQUAL "static_extreme")
+    set(_labels PROPERTIES LABELS stress)
+  endif()
+  gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60 ${_labels})
+endforeach()
+
+# Stress suites (docs/stress-matrix.md): every test labelled `stress`, run with
+# `ctest -L stress` (about 60 s in a Release build).
+foreach(suite stress_scaling stress_degenerate stress_dynamic)
+  add_executable(${suite}_test ${suite}_test.cc)
+  target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
+  gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 endforeach()
 
 # generated/ must equal what codegen/ emits with the pinned SymPy (exit 77 = skipped, with
