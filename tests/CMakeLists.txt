@@ -4,9 +4,10 @@ include(GoogleTest)
 # One executable per suite; each test case is a CTest test.
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
               element_validation scene_reader static_solver static_extreme
-              static_structures modes generalized_alpha)
+              static_structures modes generalized_alpha mechanisms integrators)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
   # static_extreme's sweeps (slenderness 1e2..1e9, alpha 100, two turns, 10 000 elements)
   # belong to the stress matrix too (docs/stress-matrix.md).

@@ -1,0 +1,199 @@
+// The midpoint rule and the explicit schemes against the generalized-alpha baseline and
+// conservation laws (D1, D3 of ../shared/reference/benchmarks.md), their refusals on stiff
+// or constrained scenes, and strain-rate damping against its closed-form decay rate.
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "common/input_error.h"
+#include "dynamics/dynamic_system.h"
+#include "model/model.h"
+#include "output/dynamic_output.h"
+#include "scene/scene_reader.h"
+#include "solvers/time_integration.h"
+
+namespace ancf {
+namespace {
+
+Scene SceneFile(const std::string& name) { return ReadSceneFile(std::string(ANCF_SOURCE_DIR) + "/scenes/" + name); }
+
+// D3: a free beam spinning at 6 rad/s about its midpoint and drifting.
+Scene FreeSpinner() {
+  Scene scene;
+  BeamSpec beam;
+  beam.name = "spinner";
+  beam.start = Eigen::Vector2d(-0.5, 0);
+  beam.length = 1.0;
+  beam.elements = 8;
+  beam.section.EA = 1e4;
+  beam.section.EI = 10;
+  beam.section.rhoA = 1;
+  beam.section.length = beam.length / beam.elements;
+  beam.section.formulation = "gerstmayr_irschik";
+  scene.beams.push_back(beam);
+  scene.analysis.type = StaticOptions::Type::kDynamic;
+  scene.initial.angular_velocity = 6.0;
+  scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
+  scene.dynamic.end_time = 2.0;
+  scene.dynamic.time_step = 1e-3;
+  return scene;
+}
+
+struct Drifts {
+  double linear = 0, angular = 0, energy = 0, angular_scale = 0;
+};
+
+Drifts Conservation(const Scene& scene) {
+  const Model model = Model::Build(scene);
+  const DynamicSystem system(model);
+  DynamicRecorder recorder(system);
+  const DynamicSummary summary = Integrate(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+                                           [&](const DynamicState& s) { recorder.Observe(s); });
+  EXPECT_TRUE(summary.usable()) << summary.message;
+  Drifts d;
+  const Eigen::Vector2d momentum = recorder.MomentumDrift();
+  d.linear = momentum(0);
+  d.angular = momentum(1);
+  d.energy = recorder.EnergyDrift();
+  d.angular_scale = std::abs(recorder.rows()[0][recorder.Column("angular_momentum")]);
+  return d;
+}
+
+// Linear momentum is conserved to round-off by every scheme (the internal forces sum to
+// zero). Angular momentum, a quadratic invariant, is conserved to round-off (of the
+// solved step equations) by the midpoint rule only: generalized-alpha and RK4 drift.
+TEST(Integrators, MidpointConservesAngularMomentumExactly) {
+  for (auto integrator : {DynamicOptions::Integrator::kMidpoint, DynamicOptions::Integrator::kGeneralizedAlpha,
+                          DynamicOptions::Integrator::kRk4}) {
+    Scene scene = FreeSpinner();
+    scene.dynamic.integrator = integrator;
+    if (integrator == DynamicOptions::Integrator::kRk4) scene.dynamic.time_step = 2e-4;  // its stability limit ~7e-4
+    const Drifts d = Conservation(scene);
+    std::printf("integrator %d: linear momentum drift %.1e, angular %.1e of %.3f, energy %.1e\n",
+                static_cast<int>(integrator), d.linear, d.angular, d.angular_scale, d.energy);
+    // Round-off only: the midpoint's step solve is scaled by s = h^2/4, so its round-off
+    // enters the momentum amplified by 1/s (measured 7.6e-13 over 2000 steps; 2e-15 for
+    // generalized-alpha and RK4).
+    EXPECT_LT(d.linear, 1e-11);
+    if (integrator == DynamicOptions::Integrator::kMidpoint) {
+      EXPECT_LT(d.angular, 2e-12 * d.angular_scale);  // measured 1.9e-13 of 0.5
+      EXPECT_LT(d.energy, 1e-3);  // symplectic: bounded, not conserved
+    } else if (integrator == DynamicOptions::Integrator::kGeneralizedAlpha) {
+      EXPECT_GT(d.angular, 1e-7 * d.angular_scale);  // measured 9e-6 of 0.5: the contrast
+    }  // RK4 at this small step drifts by its h^4 error only (measured 2.6e-13)
+  }
+}
+
+// D1 at t = 1 with RK4, Dormand-Prince and the midpoint rule agrees with generalized-alpha
+// at a fine step: every scheme converges to the same motion.
+TEST(Integrators, AllSchemesAgreeOnTheFlexiblePendulum) {
+  auto tip = [](DynamicOptions::Integrator integrator, double h) {
+    Scene scene = SceneFile("d1_flexible_pendulum.json");
+    scene.beams[0].elements = 4;
+    scene.beams[0].section.length = scene.beams[0].length / 4;
+    scene.dynamic.integrator = integrator;
+    scene.dynamic.time_step = h;
+    scene.dynamic.relative_tolerance = 1e-9;
+    scene.dynamic.absolute_tolerance = 1e-11;
+    const Model model = Model::Build(scene);
+    Eigen::VectorXd q;
+    DynamicSummary summary = Integrate(model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+                                       [&](const DynamicState& s) { q = s.q; });
+    EXPECT_TRUE(summary.usable()) << summary.message;
+    std::printf("integrator %d, h %.1e: %d steps, %d rejected, %ld force evaluations, %.1f ms\n",
+                static_cast<int>(integrator), h, summary.steps, summary.rejected_steps, summary.force_evaluations,
+                summary.wall_time_seconds * 1e3);
+    return Eigen::Vector2d(model.Expand(q, 1.0).segment<2>(model.RawIndex(0, 4, 0)));
+  };
+  const Eigen::Vector2d reference = tip(DynamicOptions::Integrator::kDopri5, 1e-4);
+  const Eigen::Vector2d rk4 = tip(DynamicOptions::Integrator::kRk4, 2.5e-4);
+  const Eigen::Vector2d alpha = tip(DynamicOptions::Integrator::kGeneralizedAlpha, 1e-4);
+  const Eigen::Vector2d midpoint = tip(DynamicOptions::Integrator::kMidpoint, 1e-4);
+  std::printf("tip at 1 s: dopri5 (%.8f, %.8f); rk4 off %.1e, generalized-alpha %.1e, midpoint %.1e\n", reference.x(),
+              reference.y(), (rk4 - reference).norm(), (alpha - reference).norm(), (midpoint - reference).norm());
+  EXPECT_LT((rk4 - reference).norm(), 1e-6);  // fourth order at h omega_max ~ 0.3
+  EXPECT_LT((alpha - reference).norm(), 1e-3);  // second order
+  EXPECT_LT((midpoint - reference).norm(), 1e-3);
+}
+
+// An explicit scheme refuses what it cannot do, naming the field: a step beyond its
+// stability limit on a slender beam, a run that would need more than max_steps, and a
+// scene with multiplier constraints.
+TEST(Integrators, ExplicitSchemesRefuseStiffOrConstrainedScenes) {
+  Scene scene = SceneFile("d1_flexible_pendulum.json");
+  scene.beams[0].section.EA = 1e9 * scene.beams[0].section.EI / (1.2 * 1.2);  // EA L^2 / EI = 1e9
+  scene.dynamic.integrator = DynamicOptions::Integrator::kRk4;
+  const Model model = Model::Build(scene);
+  auto refusal = [&](const Model& m, const DynamicOptions& options) -> std::string {
+    try {
+      Integrate(m, options, m.ReferenceDofs(), InitialVelocities(m), [](const DynamicState&) {});
+    } catch (const InputError& error) {
+      return error.what();
+    }
+    return "";
+  };
+  const std::string rk4 = refusal(model, scene.dynamic);
+  EXPECT_NE(rk4.find("analysis.time_step: rk4 is unstable at this step"), std::string::npos) << rk4;
+  DynamicOptions dopri = scene.dynamic;
+  dopri.integrator = DynamicOptions::Integrator::kDopri5;
+  dopri.max_steps = 10000;
+  const std::string adaptive = refusal(model, dopri);
+  EXPECT_NE(adaptive.find("analysis.max_steps: dopri5 would need"), std::string::npos) << adaptive;
+
+  const Scene crank = SceneFile("slider_crank_flexible_rod.json");
+  const Model crank_model = Model::Build(crank);
+  DynamicOptions explicit_options = crank.dynamic;
+  explicit_options.integrator = DynamicOptions::Integrator::kRk4;
+  const std::string constrained = refusal(crank_model, explicit_options);
+  EXPECT_EQ(constrained.rfind("joints[0]: needs multipliers", 0), 0u) << constrained;
+}
+
+// Strain-rate (Kelvin-Voigt) damping: a cantilever's first mode decays at the rate
+// zeta omega_1 with zeta = eta omega_1 / 2, and the energy balance including the dissipated
+// energy closes. The tip is set swinging by gravity switched on at t = 0.
+TEST(Damping, StrainRateDampingDecaysTheFirstModeAtItsClosedFormRate) {
+  Scene scene = SceneFile("d1_flexible_pendulum.json");
+  BeamSpec& beam = scene.beams[0];
+  beam.section.EA = 1e7;
+  beam.section.EI = 100;
+  beam.section.rhoA = 1;
+  scene.supports[0].type = SupportSpec::Type::kClamp;
+  scene.loads[0].value = Eigen::Vector2d(0, -1);  // 1.2 % tip deflection: linear range
+  const double omega = 1.87510406871 * 1.87510406871 * std::sqrt(100 / (1.2 * 1.2 * 1.2 * 1.2));
+  const double eta = 2 * 0.02 / omega;  // zeta = 2 % in mode 1
+  scene.dynamic.damping.strain_rate = eta;
+  scene.dynamic.rho_infinity = 1.0;
+  scene.dynamic.time_step = 2e-4;
+  scene.dynamic.end_time = 6 * 2 * M_PI / omega;
+  const Model model = Model::Build(scene);
+  const DynamicSystem system(model);
+  DynamicRecorder recorder(system);
+  const int tip = model.RawIndex(0, 8, kY);
+  std::vector<std::pair<double, double>> peaks;  // (t, deflection) at the downward extremes
+  double previous = 0, before = 0, previous_t = 0;
+  const DynamicSummary summary = Integrate(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+                                           [&](const DynamicState& s) {
+                                             recorder.Observe(s);
+                                             const double y = model.Expand(s.q, 1.0)(tip);
+                                             if (previous < before && previous < y) peaks.emplace_back(previous_t, previous);
+                                             before = previous;
+                                             previous = y;
+                                             previous_t = s.t;
+                                           });
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  ASSERT_GE(peaks.size(), 5u);
+  // Static deflection P L^3 / 3EI with P the beam's weight as a distributed load q L: q L^4 / 8EI.
+  const double rest = -1.2 * 1.2 * 1.2 * 1.2 / (8 * 100);
+  const double decay = std::log((peaks[1].second - rest) / (peaks[4].second - rest)) / (peaks[4].first - peaks[1].first);
+  std::printf("damping: decay rate %.4f 1/s, closed form zeta omega_1 = %.4f 1/s; energy balance %.1e\n", decay,
+              0.02 * omega, recorder.EnergyDrift());
+  EXPECT_NEAR(decay / (0.02 * omega), 1.0, 0.03);  // higher modes and the discrete mesh: a few %
+  EXPECT_LT(recorder.EnergyDrift(), 1e-3);
+  const int dissipated = recorder.Column("dissipated");
+  EXPECT_GT(recorder.rows().back()[dissipated], 0.0);
+}
+
+}  // namespace
+}  // namespace ancf
