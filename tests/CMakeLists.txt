@@ -20,12 +20,24 @@ endforeach()
 
 # Stress suites (docs/stress-matrix.md): every test labelled `stress`, run with
 # `ctest -L stress` (about 60 s in a Release build).
-foreach(suite stress_scaling stress_degenerate stress_dynamic)
+foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
   gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 endforeach()
+# The command line's result files do not depend on the thread count: a static cantilever of
+# 20 000 elements and a dynamic one of 2 000 (large enough for any parallel assembly to
+# split), each run with OMP_NUM_THREADS=1 and 2, compared byte for byte (summary.json holds
+# wall times, so the CSV files are compared).
+set(_dir ${CMAKE_CURRENT_BINARY_DIR}/threads)
+set(_beam [=["beams": [{"name": "c", "start": [0, 0], "direction": [1, 0], "length": 1, "EA": 1e7, "EI": 1, "rhoA": 1, "formulation": "gerstmayr_irschik", "elements": ]=])
+set(_tail [=["supports": [{"type": "clamp", "beam": "c", "node": "start"}], "output": {"nodes": [{"beam": "c", "node": "end"}]}]=])
+file(WRITE ${_dir}/static.json "{${_beam}20000}], ${_tail}, \"loads\": [{\"type\": \"force\", \"beam\": \"c\", \"node\": \"end\", \"value\": [0, -3]}], \"analysis\": {\"type\": \"static\"}}")
+file(WRITE ${_dir}/dynamic.json "{${_beam}2000}], ${_tail}, \"loads\": [{\"type\": \"gravity\", \"value\": [0, -1]}], \"analysis\": {\"type\": \"dynamic\", \"end_time\": 0.02, \"time_step\": 0.002}}")
+add_test(NAME stress_cli_output_independent_of_threads
+         COMMAND sh -c "set -e; d=${_dir}; rm -rf $d/s1 $d/s2 $d/d1 $d/d2; for n in 1 2; do OMP_NUM_THREADS=$n $<TARGET_FILE:ancf> static $d/static.json -o $d/s$n; OMP_NUM_THREADS=$n $<TARGET_FILE:ancf> dynamic $d/dynamic.json -o $d/d$n; done; cmp $d/s1/shape.csv $d/s2/shape.csv; cmp $d/s1/load_path.csv $d/s2/load_path.csv; cmp $d/d1/time_series.csv $d/d2/time_series.csv; echo identical")
+set_tests_properties(stress_cli_output_independent_of_threads PROPERTIES LABELS stress PASS_REGULAR_EXPRESSION "identical")
 
 # generated/ must equal what codegen/ emits with the pinned SymPy (exit 77 = skipped, with
 # the reason printed: no such SymPy on this machine).
@@ -85,3 +97,13 @@ add_test(NAME cli_static_unwritable_output
          COMMAND sh -c "$<TARGET_FILE:ancf> static ${PROJECT_SOURCE_DIR}/scenes/s1_tip_load_chord_frame.json -o /proc/ancf-cannot-write; echo exit=$?")
 set_tests_properties(cli_static_unwritable_output PROPERTIES
   PASS_REGULAR_EXPRESSION "error: output: cannot create directory \"/proc/ancf-cannot-write\".*exit=2")
+
+# A dynamic run that fails (Newton at the smallest step: a soft beam wound up by a large
+# moment) exits 1 naming the cause, with the time series up to the failure and the summary on disk.
+add_test(NAME cli_dynamic_failure_keeps_results
+         COMMAND sh -c "rm -rf ${CMAKE_CURRENT_BINARY_DIR}/dynamic_fail; $<TARGET_FILE:ancf> dynamic ${CMAKE_CURRENT_SOURCE_DIR}/data/dynamic_failure_scene.json -o ${CMAKE_CURRENT_BINARY_DIR}/dynamic_fail; test $? -eq 1 && grep -q '\"status\": \"not_converged\"' ${CMAKE_CURRENT_BINARY_DIR}/dynamic_fail/summary.json && grep -q 'Newton did not converge at t = ' ${CMAKE_CURRENT_BINARY_DIR}/dynamic_fail/summary.json && test $(wc -l < ${CMAKE_CURRENT_BINARY_DIR}/dynamic_fail/time_series.csv) -gt 100")
+# An explicit scheme on a stiff scene is refused before it starts, naming the field.
+add_test(NAME cli_dynamic_refuses_absurd_explicit_step
+         COMMAND sh -c "sed 's/\"end_time\"/\"integrator\": \"rk4\", \"end_time\"/' ${PROJECT_SOURCE_DIR}/scenes/d1_flexible_pendulum.json | sed 's/\"rho_infinity\": 1.0,//; s/\"EA\": 1260/\"EA\": 1e9/' > ${CMAKE_CURRENT_BINARY_DIR}/stiff_rk4.json && $<TARGET_FILE:ancf> dynamic ${CMAKE_CURRENT_BINARY_DIR}/stiff_rk4.json -o ${CMAKE_CURRENT_BINARY_DIR}/stiff_rk4; echo exit=$?")
+set_tests_properties(cli_dynamic_refuses_absurd_explicit_step PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: analysis.time_step: rk4 is unstable at this step.*exit=2")

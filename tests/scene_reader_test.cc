@@ -250,6 +250,9 @@ std::string Support(const std::string& support) {
   return Text(kAB, R"(, "supports": [)" + support + "]");
 }
 std::string Analysis(const std::string& analysis) { return Text(kAB, "", analysis); }
+// A dynamic scene of the massive beam "a" with `rest`; kHub adds a body "h" at the origin.
+std::string Dynamic(const std::string& rest) { return Text(kMassiveA, rest, R"({"type": "dynamic"})"); }
+const std::string kHub = R"(, "bodies": [{"name": "h", "position": [0, 0], "mass": 1, "inertia": 1}])";
 
 const BadScene kBadScenes[] = {
     {"syntax_error", "{\"beams\": [\n  {\"name\": \"a\",, }]}",
@@ -382,6 +385,41 @@ const BadScene kBadScenes[] = {
      "analysis.load_steps: unknown field; known: type, integrator, end_time, time_step, min_time_step, "
      "rho_infinity, max_iterations, tolerance, output_interval, max_steps, relative_tolerance, "
      "absolute_tolerance, damping"},
+    {"body_negative_mass", Dynamic(R"(, "bodies": [{"name": "h", "position": [0, 0], "mass": -1, "inertia": 1}])"),
+     "bodies[0].mass: must be > 0, got -1"},
+    {"joint_unknown_body", Dynamic(kHub + R"(, "joints": [{"type": "revolute", "points": [{"body": "x"}, {"ground": [0, 0]}]}])"),
+     R"(joints[0].points[0].body: no body named "x"; bodies: h)"},
+    {"joint_points_both_nodes",
+     Dynamic(R"(, "joints": [{"type": "revolute", "points": [{"beam": "a", "node": 0}, {"beam": "a", "node": 1}]}])"),
+     R"(joints[0].points: joins two beam nodes: list them as "nodes" (eliminated exactly, no multipliers))"},
+    {"prismatic_without_axis", Dynamic(kHub + R"(, "joints": [{"type": "prismatic", "points": [{"body": "h"}, {"ground": [0, 0]}]}])"),
+     "joints[0].axis: required field missing"},
+    {"prismatic_with_nodes",
+     Dynamic(R"(, "joints": [{"type": "prismatic", "nodes": [{"beam": "a", "node": 0}, {"beam": "a", "node": 1}]}])"),
+     R"(joints[0].type: a prismatic joint takes "points" (a point and the body or ground it slides on))"},
+    {"revolute_points_apart",
+     Dynamic(kHub + R"(, "joints": [{"type": "revolute", "points": [{"body": "h", "point": [0.5, 0]}, {"ground": [0, 0]}]}])"),
+     R"(joints[0].points: body "h" point (0.5, 0) is at (0.5, 0) but ground point (0, 0) is at (0, 0); joined points must coincide)"},
+    {"drive_not_starting_at_zero",
+     Dynamic(kHub + R"(, "drives": [{"body": "h", "function": {"type": "constant", "value": 2}}])"),
+     "drives[0].function: must be 0 at t = 0 (the body starts at its reference), got 2"},
+    {"function_foreign_field", Dynamic(kHub + R"(, "drives": [{"body": "h", "function": {"type": "ramp", "speed": 1}}])"),
+     R"(drives[0].function.speed: a "ramp" function takes rate, not speed)"},
+    {"table_not_increasing",
+     Dynamic(R"(, "loads": [{"type": "force", "beam": "a", "node": 1, "value": [0, 1], "time_function": {"type": "table", "points": [[0, 0], [0, 1]]}}])"),
+     "loads[0].time_function.points[1]: t must exceed the previous point's 0, got 0"},
+    {"bodies_in_static_scene", Text(kMassiveA, kHub), R"(bodies: rigid bodies need a "dynamic" analysis)"},
+    {"time_function_in_static_scene",
+     Text(kMassiveA, R"(, "loads": [{"type": "force", "beam": "a", "node": 1, "value": [0, 1], "time_function": {"type": "ramp", "rate": 1}}])"),
+     R"(loads[0].time_function: only a "dynamic" analysis takes time functions)"},
+    {"vtk_in_static_scene", Text(kMassiveA, R"(, "output": {"vtk": true})"),
+     R"(output.vtk: only a "dynamic" analysis writes this output)"},
+    {"tolerance_for_generalized_alpha", Analysis(R"({"type": "dynamic", "relative_tolerance": 1e-6})"),
+     R"(analysis.relative_tolerance: only the adaptive "dopri5" integrator takes error tolerances)"},
+    {"rho_for_rk4", Analysis(R"({"type": "dynamic", "integrator": "rk4", "rho_infinity": 0.5})"),
+     R"(analysis.rho_infinity: only "generalized_alpha" takes rho_infinity)"},
+    {"damping_negative", Analysis(R"({"type": "dynamic", "damping": {"strain_rate": -1}})"),
+     "analysis.damping.strain_rate: must be >= 0, got -1"},
     {"initial_in_static_scene", Text(kAB, R"(, "initial": {"angular_velocity": 1})"),
      "initial: only a \"dynamic\" analysis takes initial velocities"},
     {"too_many_elements", Text(With(kBeamA, R"("elements": 4)", R"("elements": 2000000000)")),
