@@ -135,6 +135,45 @@ TEST(Mechanisms, SliderCrankFollowsTheRigidKinematicsAndBalancesEnergy) {
   }
 }
 
+// A beam node on a slider: a soft beam pinned at one end, its other end on a horizontal
+// prismatic line through its reference position, falls under gravity. The end stays on the
+// line, the multiplier is the line's vertical reaction (half the weight when the beam is at
+// rest, within the run's vibration), and energy is conserved (an ideal slider does no work).
+TEST(Mechanisms, BeamNodeOnASliderStaysOnItsLine) {
+  Scene scene = SceneFile("d1_flexible_pendulum.json");
+  PointJointSpec slider;
+  slider.type = PointJointSpec::Type::kPrismatic;
+  slider.a.kind = PointRef::Kind::kNode;
+  slider.a.node = {0, scene.beams[0].elements, "joints[0].points[0]"};
+  slider.b.kind = PointRef::Kind::kGround;
+  slider.b.point = Eigen::Vector2d(1.2, 0);
+  slider.axis = Eigen::Vector2d(1, 0);
+  slider.path = "joints[0]";
+  scene.point_joints.push_back(slider);
+  scene.beams[0].section.EA = 1e5;
+  scene.beams[0].section.EI = 50;
+  scene.dynamic.rho_infinity = 0.8;
+  scene.dynamic.end_time = 2;
+  scene.dynamic.time_step = 1e-3;
+  scene.output.nodes = {{0, scene.beams[0].elements, "output.nodes[0]"}};
+  const Simulation run = Simulate(scene);
+  ASSERT_TRUE(run.summary.usable()) << run.summary.message;
+  const int uy = run.Column("pendulum_8_uy"), ux = run.Column("pendulum_8_ux"), force = run.Column("lambda_joints[0]_0");
+  double off_line = 0, slid = 0, mean_force = 0;
+  for (const auto& row : run.rows) {
+    off_line = std::max(off_line, std::abs(row[uy]));
+    slid = std::min(slid, row[ux]);
+    mean_force += row[force] / run.rows.size();
+  }
+  const double weight = 9.972 * 1.2 * 9.81;
+  std::printf("slider: end off its line by %.1e m, slid %.4f m, mean reaction %.3f N (weight / 2 = %.3f), energy drift %.1e\n",
+              off_line, slid, mean_force, weight / 2, run.energy_drift);
+  EXPECT_LT(off_line, 1e-10);
+  EXPECT_LT(slid, -1e-3);  // the sagging beam pulls its end along the line
+  EXPECT_NEAR(std::abs(mean_force), weight / 2, 0.05 * weight);
+  EXPECT_LT(run.energy_drift, 1e-3);
+}
+
 // G, the multipliers' tangent and the acceleration-level term are exact: they match central
 // differences of g, of G^T mu and of G(q + eps v) v at a perturbed slider-crank state.
 TEST(Constraints, DerivativesMatchFiniteDifferences) {

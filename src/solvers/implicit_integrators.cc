@@ -42,6 +42,13 @@ struct EvaluationPoint {
   Eigen::VectorXd q, v, a;
 };
 
+// Kept across steps so that a step allocates nothing (K and C keep the pattern).
+struct Workspace {
+  Eigen::VectorXd F, r, g, dq, mu;
+  SparseMatrix K, C;
+  RowSparseMatrix G;
+};
+
 struct NewtonOutcome {
   bool converged = false;
   int iterations = 0;
@@ -53,13 +60,13 @@ struct NewtonOutcome {
 template <typename Move>
 NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver, const DynamicOptions& options,
                         const Eigen::VectorXd& scale, double s, double s_C, EvaluationPoint* point,
-                        Eigen::VectorXd* lambda, Move move) {
+                        Eigen::VectorXd* lambda, Workspace* w, Move move) {
   const ConstraintSet& constraints = system.constraints();
   const bool constrained = !constraints.empty();
   NewtonOutcome outcome;
-  Eigen::VectorXd F, r, g, dq, mu;
-  SparseMatrix K, C;
-  RowSparseMatrix G;
+  Eigen::VectorXd &F = w->F, &r = w->r, &g = w->g, &dq = w->dq, &mu = w->mu;
+  SparseMatrix &K = w->K, &C = w->C;
+  RowSparseMatrix& G = w->G;
   for (outcome.iterations = 1; outcome.iterations <= options.max_iterations; ++outcome.iterations) {
     system.Forces(point->q, point->v, point->t, &F, &K, system.damped() ? &C : nullptr);
     r = system.mass() * point->a + F;
@@ -122,6 +129,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   state.lambda = consistent.lambda;
   observe(state);
 
+  Workspace workspace;
   double h = options.time_step;
   while (state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
@@ -144,7 +152,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
         point.a = 2 * (point.v - state.v) / step;
       };
       set();
-      outcome = SolveStep(system, &solver, options, scale, step * step / 4, step / 2, &point, &next.lambda,
+      outcome = SolveStep(system, &solver, options, scale, step * step / 4, step / 2, &point, &next.lambda, &workspace,
                           [&](const Eigen::VectorXd& dq) {
                             q1 += 2 * dq;
                             set();
@@ -168,7 +176,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       point.t = next.t;
       update(state.qdd);
       const double s = step * step * beta * ka, s_C = step * gamma * ka;
-      outcome = SolveStep(system, &solver, options, scale, s, s_C, &point, &next.lambda,
+      outcome = SolveStep(system, &solver, options, scale, s, s_C, &point, &next.lambda, &workspace,
                           [&](const Eigen::VectorXd& dq) { update(next.qdd + dq / s); });
     }
     summary.iterations += outcome.iterations;
