@@ -20,12 +20,13 @@ endforeach()
 
 # Stress suites (docs/stress-matrix.md): every test labelled `stress`, run with
 # `ctest -L stress` (about 60 s in a Release build).
-foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism)
+foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism stress_malformed)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
   gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 endforeach()
+target_link_libraries(stress_malformed_test PRIVATE nlohmann_json::nlohmann_json)  # reads its data file
 # The command line's result files do not depend on the thread count: a static cantilever of
 # 20 000 elements and a dynamic one of 2 000 (large enough for any parallel assembly to
 # split), each run with OMP_NUM_THREADS=1 and 2, compared byte for byte (summary.json holds
