@@ -20,7 +20,8 @@ endforeach()
 
 # Stress suites (docs/stress-matrix.md): every test labelled `stress`, run with
 # `ctest -L stress` (about 60 s in a Release build).
-foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism stress_malformed)
+foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism stress_malformed
+              stress_extremes)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
