@@ -12,6 +12,7 @@ packages=(
   libbenchmark-dev                # benchmarks
   python3 python3-sympy           # code generator (generated/ comes from Debian's SymPy)
   python3-matplotlib              # plots of the error-against-run-time studies
+  clang libclang-rt-14-dev        # the scene fuzzer (libFuzzer, ASan, UBSan: fuzz/README.md)
 )
 
 missing=()
