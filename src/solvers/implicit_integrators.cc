@@ -67,14 +67,40 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
   Eigen::VectorXd &F = w->F, &r = w->r, &g = w->g, &dq = w->dq, &mu = w->mu;
   SparseMatrix &K = w->K, &C = w->C;
   RowSparseMatrix& G = w->G;
-  for (outcome.iterations = 1; outcome.iterations <= options.max_iterations; ++outcome.iterations) {
-    system.Forces(point->q, point->v, point->t, &F, &K, system.damped() ? &C : nullptr);
+  auto residual = [&](bool with_tangent) {
+    system.Forces(point->q, point->v, point->t, &F, with_tangent ? &K : nullptr,
+                  with_tangent && system.damped() ? &C : nullptr);
     r = system.mass() * point->a + F;
     if (constrained) {
       constraints.Evaluate(point->q, point->t, &g, &G);
       r += G.transpose() * *lambda;
     }
-    if (!r.allFinite()) {
+    return r.allFinite();
+  };
+  auto solve = [&]() {
+    solver->Solve(-s * r, constrained ? Eigen::VectorXd(-g) : Eigen::VectorXd(), &dq, &mu);
+    return dq.allFinite() && mu.allFinite();
+  };
+  auto apply = [&]() {
+    move(dq);
+    if (constrained) *lambda += mu / s;
+    return dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>() <= options.tolerance;
+  };
+  for (outcome.iterations = 1; outcome.iterations <= options.max_iterations; ++outcome.iterations) {
+    // After the first iteration, first try the step with the matrix already factorized (a
+    // modified Newton step, forces only): near convergence it already meets the tolerance,
+    // which saves the stiffness kernels and a factorization in the last iteration.
+    if (outcome.iterations > 1) {
+      if (!residual(false) || !solve()) {
+        outcome.failure = "the residual is not finite";
+        return outcome;
+      }
+      if (dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>() <= options.tolerance) {
+        outcome.converged = apply();
+        return outcome;
+      }
+    }
+    if (!residual(true)) {
       outcome.failure = "the residual is not finite";
       return outcome;
     }
@@ -83,14 +109,11 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
                                     : "the iteration matrix M + s K is singular";
       return outcome;
     }
-    solver->Solve(-s * r, constrained ? Eigen::VectorXd(-g) : Eigen::VectorXd(), &dq, &mu);
-    if (!dq.allFinite() || !mu.allFinite()) {
+    if (!solve()) {
       outcome.failure = "the Newton step is not finite";
       return outcome;
     }
-    move(dq);
-    if (constrained) *lambda += mu / s;
-    if (dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>() <= options.tolerance) {
+    if (apply()) {
       outcome.converged = true;
       return outcome;
     }
