@@ -4,9 +4,12 @@
 //       the gradient, and Jet<8> over a hand-written internal force for the tangent (the
 //       approach Exudyn takes);
 //   (b) central finite differences of the (generated) internal force: 16 force calls for
-//       the tangent, the approach of Chrono's ANCF cable.
-// Compare with BM_gerstmayr_irschik_gauss_5_3/* from element_kernels_benchmark.cc in the
-// same run. Each alternative is checked against the generated kernel before it is timed.
+//       the tangent, the approach of Chrono's ANCF cable;
+//   (c) the same SymPy derivation without its structure: the energy written directly in the
+//       8 nodal coordinates, sympy.diff, one CSE (generated/expanded_reference.h), also for
+//       chord_frame; "flops" is its emitted operation count over the time.
+// Compare with BM_<formulation>_<rule>/* from element_kernels_benchmark.cc in the same run.
+// Each alternative is checked against the generated kernel before it is timed.
 
 #include <cmath>
 #include <cstdio>
@@ -16,6 +19,7 @@
 #include <ceres/jet.h>
 
 #include "element/beam_element.h"
+#include "expanded_reference.h"
 #include "test_support.h"
 
 namespace ancf {
@@ -30,8 +34,16 @@ Vector8 State() {
   return e + delta;
 }
 
-BeamElement Element() {
-  return BeamElement::Create(testing::Parameters("gerstmayr_irschik", "gauss_5_3", kL, kEA, kEI));
+BeamElement Element(const char* formulation = "gerstmayr_irschik", const char* rule = "gauss_5_3") {
+  return BeamElement::Create(testing::Parameters(formulation, rule, kL, kEA, kEI));
+}
+
+generated::KernelInput Input() {
+  generated::KernelInput in;
+  in.l = kL;
+  in.EA = kEA;
+  in.EI = kEI;
+  return in;
 }
 
 // Shape-function derivatives at the Gauss points, computed once, as the AD code would.
@@ -157,9 +169,20 @@ const bool kChecked = [] {
   JetStiffness(e, &f_hand, &K_jet);
   FiniteDifferenceStiffness(element, e, &K_fd);
   const double scale = K.cwiseAbs().maxCoeff();
+  // The expanded references, for both formulations they exist for.
+  Vector8 f_gi, f_cf, f_cf_expanded;
+  Matrix8 K_gi, K_cf, K_cf_expanded;
+  generated::GerstmayrIrschikGauss53ExpandedEnergyGradientHessian(e, Input(), &f_gi, &K_gi);
+  const BeamElement chord_frame = Element("chord_frame", "exact");
+  chord_frame.EnergyForceStiffness(e, &f_cf, &K_cf);
+  generated::ChordFrameExactExpandedEnergyGradientHessian(e, Input(), &f_cf_expanded, &K_cf_expanded);
   if ((f - f_jet).cwiseAbs().maxCoeff() > 1e-10 * f.cwiseAbs().maxCoeff() ||
       (f - f_hand).cwiseAbs().maxCoeff() > 1e-10 * f.cwiseAbs().maxCoeff() ||
+      (f - f_gi).cwiseAbs().maxCoeff() > 1e-10 * f.cwiseAbs().maxCoeff() ||
+      (f_cf - f_cf_expanded).cwiseAbs().maxCoeff() > 1e-10 * f_cf.cwiseAbs().maxCoeff() ||
       (K - K_jet).cwiseAbs().maxCoeff() > 1e-10 * scale ||
+      (K - K_gi).cwiseAbs().maxCoeff() > 1e-10 * scale ||
+      (K_cf - K_cf_expanded).cwiseAbs().maxCoeff() > 1e-10 * K_cf.cwiseAbs().maxCoeff() ||
       (K - K_fd).cwiseAbs().maxCoeff() > 1e-6 * scale) {
     std::fprintf(stderr, "kernel_alternatives_benchmark: an alternative disagrees with the kernel\n");
     std::abort();
@@ -196,6 +219,29 @@ void BM_gerstmayr_irschik_gauss_5_3_FiniteDifferenceStiffness(benchmark::State& 
     benchmark::ClobberMemory();
   }
 }
+
+void ExpandedForceStiffness(benchmark::State& state, generated::EnergyGradientHessianKernel kernel,
+                            int flops) {
+  Vector8 e = State(), force;
+  Matrix8 stiffness;
+  const generated::KernelInput in = Input();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(e);
+    benchmark::DoNotOptimize(kernel(e, in, &force, &stiffness));
+    benchmark::ClobberMemory();
+  }
+  state.counters["flops"] = benchmark::Counter(flops, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+const bool kExpandedRegistered = [] {
+  benchmark::RegisterBenchmark("BM_gerstmayr_irschik_gauss_5_3_ExpandedForceStiffness", ExpandedForceStiffness,
+                               &generated::GerstmayrIrschikGauss53ExpandedEnergyGradientHessian,
+                               generated::kGerstmayrIrschikGauss53ExpandedFlops);
+  benchmark::RegisterBenchmark("BM_chord_frame_exact_ExpandedForceStiffness", ExpandedForceStiffness,
+                               &generated::ChordFrameExactExpandedEnergyGradientHessian,
+                               generated::kChordFrameExactExpandedFlops);
+  return true;
+}();
 
 BENCHMARK(BM_gerstmayr_irschik_gauss_5_3_JetGradient);
 BENCHMARK(BM_gerstmayr_irschik_gauss_5_3_JetOverHandForceStiffness);

@@ -134,12 +134,17 @@ class Term:
 
 
 class Derivation:
-    """Energy, gradient and Hessian with respect to rho in two structured stages.
+    """Energy, gradient and Hessian with respect to rho in structured stages.
 
     Stage 1, strains: z, J = dz/dp and Z = d2z/dp2 at every term, as expressions in p.
     Stage 2, quadratic forms in symbols for stage 1: with sigma = W (z - z0),
         U = 1/2 sum (z - z0)^T sigma,   grad_rho = sum B^T J^T sigma,
         hess_rho = sum B^T (J^T W J + sum_k sigma_k Z_k) B.
+    For the Hessian, a term whose inputs are not rho itself first gets its local force
+    J^T sigma and local stiffness J^T W J + sum_k sigma_k Z_k as symbols (local_definitions,
+    a stage of its own), and only these are mapped through the constant B: the mapping is
+    then a short linear combination per entry instead of products of strain derivatives
+    spread over every entry (15-17 % fewer operations for the Gauss formulations).
     The emitter runs CSE on each stage, so the code keeps this structure instead of
     differentiating an expanded energy.
 
@@ -151,8 +156,10 @@ class Derivation:
     def __init__(self, terms):
         self.p_definitions = []  # (symbol, expression in rho), shared between terms
         self.strain_definitions = {"energy": [], "gradient": [], "hessian": []}
+        self.local_definitions = []  # (symbol, expression in stage-1 symbols), Hessian only
         self.energy = sp.Integer(0)
         self.grad = sp.zeros(6, 1)
+        self.grad_local = sp.zeros(6, 1)  # the same gradient, through the local forces
         self.hess = sp.zeros(6, 6)
         self.residuals = []      # strain residuals, in z symbols
         self.residual_rows = []  # their gradients with respect to rho (6 entries each)
@@ -179,13 +186,30 @@ class Derivation:
                 self.residual_rows.append([dr[k, i] for i in range(6)])
             self.energy += ((z - term.z0).T * sigma)[0] / 2
             self.grad += B.T * J.T * sigma
+            mapped = B != sp.eye(len(rho))
+            force = J.T * sigma
+            if mapped:
+                force = sp.Matrix(len(p), 1, lambda i, _: self._local(f"G{t}_{i}", force[i]))
+            self.grad_local += B.T * force
             curvature = J.T * term.W * J
             for k in range(n):
                 Z = sp.Matrix(len(p), len(p), lambda i, j: self._strain(
                     "hessian", f"Z{t}_{k}_{min(i, j)}_{max(i, j)}",
                     sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)]), unique=(i <= j)))
                 curvature += sigma[k] * Z
+            if mapped:
+                curvature = sp.Matrix(len(p), len(p), lambda i, j: self._local(
+                    f"H{t}_{min(i, j)}_{max(i, j)}", curvature[min(i, j), max(i, j)], unique=(i <= j)))
             self.hess += B.T * curvature * B
+
+    def _local(self, name, expr, unique=True):
+        """A symbol for a nonzero local force or stiffness entry (0 stays 0), recorded once."""
+        if expr == 0:
+            return sp.Integer(0)
+        symbol = sp.Symbol(name, real=True)
+        if unique:
+            self.local_definitions.append((symbol, expr))
+        return symbol
 
     def _strain(self, stage, name, expr, unique=True):
         """A symbol for a nonzero stage-1 quantity (0 stays 0), recorded once."""
@@ -195,3 +219,16 @@ class Derivation:
         if unique:
             self.strain_definitions[stage].append((symbol, expr))
         return symbol
+
+
+def energy_in_e(terms):
+    """The energy of `terms` written directly in the nodal coordinates e, with no structure
+    kept: p = B rho(e) substituted into the strains. For the benchmark-only reference kernels
+    that SymPy differentiates as a whole (generate.py, EXPANDED)."""
+    of_e = dict(zip(rho, RHO_OF_E))
+    U = sp.Integer(0)
+    for term in terms:
+        p = [sp.expand(v.xreplace(of_e)) for v in term.p_of_rho]
+        z = sp.Matrix(term.strains(p)) - term.z0
+        U += (z.T * term.W * z)[0] / 2
+    return U

@@ -74,10 +74,10 @@ def variant_outputs(derivation, variant):
             outputs += [v for row in derivation.residual_rows for v in row]
         return outputs
     outputs = [derivation.energy]
-    if variant != "Energy":
+    if variant == "EnergyGradient":
         outputs += list(derivation.grad)
     if variant == "EnergyGradientHessian":
-        outputs += [derivation.hess[i, j] for i, j in UPPER]
+        outputs += list(derivation.grad_local) + [derivation.hess[i, j] for i, j in UPPER]
     return outputs
 
 
@@ -118,7 +118,9 @@ def elastic_kernel(module, rule, derivation, variant):
 
     body = cpp.Body()
     body.comment("Inputs")
-    needed = set().union(*(sp.sympify(x).free_symbols for x in outputs + [v for _, v in strains]))
+    local = derivation.local_definitions if variant == "EnergyGradientHessian" else []
+    needed = set().union(*(sp.sympify(x).free_symbols
+                           for x in outputs + [v for _, v in strains + local]))
     for param in PARAMS:
         if param in needed or any(param in v.free_symbols for _, v in derivation.p_definitions):
             body.raw(f"const double {param} = in.{param};")
@@ -132,6 +134,11 @@ def elastic_kernel(module, rule, derivation, variant):
     reduced_strains = cpp.cse_block(body, [v for _, v in strains], prefix="s")
     for (symbol, _), v in zip(strains, reduced_strains):
         body.define(str(symbol), v)
+    if local:
+        body.comment("Local force J^T sigma and stiffness J^T W J + sigma Z of each term")
+        reduced_local = cpp.cse_block(body, [v for _, v in local], prefix="k")
+        for (symbol, _), v in zip(local, reduced_local):
+            body.define(str(symbol), v)
     body.comment("Quadratic forms in the strains")
     reduced = cpp.cse_block(body, outputs)
     body.comment("Outputs")
@@ -230,6 +237,63 @@ def load_files():
     return {"element_loads.h": header, "element_loads.cc": cc}
 
 
+# Benchmark-only references (benchmarks/kernel_alternatives_benchmark.cc), not in the registry:
+# the same energy written directly in the 8 nodal coordinates (element_algebra.energy_in_e),
+# gradient and Hessian by sympy.diff, one CSE over all 45 outputs. What the structured
+# derivation is measured against. Expanding the energy polynomially first (sympy.expand) is
+# not done: over 5 minutes for gerstmayr_irschik, and for chord_frame 2.5x the operations.
+EXPANDED = [("gerstmayr_irschik", "gauss_5_3"), ("chord_frame", "exact")]
+
+
+def expanded_files():
+    declarations, definitions = [], []
+    by_name = {m.NAME: m for m in FORMULATIONS}
+    for name, rule in EXPANDED:
+        module = by_name[name]
+        U = ea.energy_in_e(module.terms(rule, EA, EI, eps0, kappa0))
+        grad = [sp.diff(U, x) for x in ea.e]
+        pairs = [(i, j) for i in range(8) for j in range(i, 8)]
+        hess = [sp.diff(grad[i], ea.e[j]) for i, j in pairs]
+        body = cpp.Body()
+        body.comment("Inputs")
+        free = U.free_symbols
+        for param in PARAMS:
+            if param in free:
+                body.raw(f"const double {param} = in.{param};")
+        for k, ek in enumerate(ea.e):
+            body.raw(f"const double {ek} = e({k});")
+        body.comment("Energy, gradient and Hessian in e, one CSE")
+        reduced = cpp.cse_block(body, [U] + grad + hess)
+        body.comment("Outputs")
+        body.define("energy", reduced[0])
+        for k in range(8):
+            body.define(f"g{k}", reduced[1 + k])
+            body.raw(f"(*gradient)({k}) = g{k};")
+        for n, (i, j) in enumerate(pairs):
+            body.define(f"h{i}{j}", reduced[9 + n])
+        for i in range(8):
+            for j in range(8):
+                body.raw(f"(*hessian)({i}, {j}) = h{min(i, j)}{max(i, j)};")
+        body.raw("return energy;")
+        fname = f"{camel(name)}{camel(rule)}ExpandedEnergyGradientHessian"
+        doc = (f"Benchmark reference, not used by the runtime: {module.TITLE}, rule {rule}.\n"
+               "U, dU/de and d2U/de2 differentiated by SymPy from the energy written directly in\n"
+               "e, with one CSE: the same values as the structured kernel, without its structure.\n"
+               "Outputs must not be null.\n")
+        decl, defn = cpp.function(signature(fname, "EnergyGradientHessian"), doc, body)
+        declarations.append(decl + f"constexpr int k{fname[:-len('EnergyGradientHessian')]}Flops = "
+                            f"{body.flops};\n")
+        definitions.append(defn)
+    source = "generate.py"
+    header = (cpp.BANNER.format(source=source) + "#pragma once\n\n"
+              '#include "kernel_types.h"\n\nnamespace ancf::generated {\n\n'
+              + "\n".join(declarations) + "\n}  // namespace ancf::generated\n")
+    cc = (cpp.BANNER.format(source=source) + '#include "expanded_reference.h"\n\n#include <cmath>\n\n'
+          "namespace ancf::generated {\n\n" + "\n".join(definitions)
+          + "\n}  // namespace ancf::generated\n")
+    return {"expanded_reference.h": header, "expanded_reference.cc": cc}
+
+
 def registry_file(entries):
     rows = []
     for module, rule, names, flops, n_residuals in entries:
@@ -318,6 +382,7 @@ def all_files():
     max_residuals = max(entry[4] for entry in entries)
     files["kernel_registry.h"] = banner + KERNEL_REGISTRY_H.replace("MAX_RESIDUALS", str(max_residuals))
     files["kernel_registry.cc"] = registry_file(entries)
+    files.update(expanded_files())
     return files
 
 
