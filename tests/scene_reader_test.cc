@@ -420,6 +420,14 @@ const BadScene kBadScenes[] = {
      R"(analysis.rho_infinity: only "generalized_alpha" takes rho_infinity)"},
     {"damping_negative", Analysis(R"({"type": "dynamic", "damping": {"strain_rate": -1}})"),
      "analysis.damping.strain_rate: must be >= 0, got -1"},
+    // Found by fuzzing (fuzz/crashes/): a NUL in a key cut the message short; deep nesting
+    // cost O(depth^2); a denormal element length was reported as 0.
+    {"nul_in_field_name", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "\u0000": 1)")),
+     R"(beams[0]."\u0000": unknown field; known: name, start, direction, end, length, elements, EA, EI, rhoA, )"
+     "formulation, quadrature, reference_strain, reference_curvature"},
+    {"nested_too_deep", std::string(100, '[') + std::string(100, ']'), "scene: nested deeper than 64 levels: not a scene"},
+    {"element_length_underflows", Text(With(kBeamA, R"("length": 1)", R"("length": 1e-320)")),
+     "beams[0].length: the element length 1e-320 / 4 is below the smallest normal double"},
     {"initial_in_static_scene", Text(kAB, R"(, "initial": {"angular_velocity": 1})"),
      "initial: only a \"dynamic\" analysis takes initial velocities"},
     {"too_many_elements", Text(With(kBeamA, R"("elements": 4)", R"("elements": 2000000000)")),

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <set>
 #include <utility>
 #include <vector>
@@ -99,8 +100,15 @@ std::string Shown(const Json& value) {
 
 std::string Quoted(const std::string& text) { return Json(text).dump(); }
 
+// A key that is not plain printable text (a NUL, an escape sequence) is shown JSON-escaped
+// and quoted, so that an error message is never cut short or able to drive the terminal.
 std::string FieldPath(const std::string& parent, const std::string& key) {
-  return parent.empty() ? key : parent + "." + key;
+  const bool plain = std::all_of(key.begin(), key.end(), [](char c) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    return u >= 0x20 && u != 0x7f;
+  });
+  const std::string shown = plain ? key : Json(key).dump();
+  return parent.empty() ? shown : parent + "." + shown;
 }
 
 std::string ElementPath(const std::string& parent, size_t index) {
@@ -299,9 +307,15 @@ class RepeatedKeyCheck {
 };
 
 Json Parse(const std::string& text, const std::string& source) {
+  // Scenes nest a few levels; a limit keeps hostile input from costing O(depth^2) in the
+  // paths the repeated-key check builds.
+  constexpr int kMaxDepth = 64;
   RepeatedKeyCheck check;
   try {
-    return Json::parse(text, [&check](int, Json::parse_event_t event, Json& parsed) {
+    return Json::parse(text, [&check, &source](int depth, Json::parse_event_t event, Json& parsed) {
+      if (depth > kMaxDepth) {
+        throw InputError(source, "nested deeper than " + std::to_string(kMaxDepth) + " levels: not a scene");
+      }
       check.Event(event, parsed);
       return true;
     });
@@ -370,6 +384,12 @@ BeamSpec ReadBeam(const Json& json, const std::string& path) {
   }
   ElementParameters& section = beam.section;
   section.length = beam.length / beam.elements;
+  if (!(section.length >= std::numeric_limits<double>::min())) {
+    char length[32];  // a denormal has few digits: 3 show what the file says
+    std::snprintf(length, sizeof length, "%.3g", beam.length);
+    throw InputError(path + ".length", std::string("the element length ") + length + " / " +
+                                           std::to_string(beam.elements) + " is below the smallest normal double");
+  }
   section.EA = f.Number("EA");
   section.EI = f.Number("EI");
   section.rhoA = f.Number("rhoA", 0);
