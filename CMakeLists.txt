@@ -15,6 +15,9 @@ option(ANCF_WERROR "Treat compiler warnings as errors" OFF)
 option(ANCF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ANCF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ANCF_BUILD_BENCHMARKS "Build the Google Benchmark executable" ON)
+# Whole build, so every translation unit agrees on Eigen's vector alignment; binaries then run
+# only on CPUs like the build machine's (benchmarks/README.md gives the measured gain).
+option(ANCF_NATIVE "Compile for the build machine's CPU (-march=native): not portable" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(ANCF_WERROR)
@@ -24,10 +27,15 @@ if(ANCF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(ANCF_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Optional: multi-threaded element assembly (StaticSystem::Evaluate); without it, one thread.
+find_package(OpenMP COMPONENTS CXX)
 
 include(cmake/FindSympyPython.cmake)
 
@@ -36,6 +44,9 @@ file(GLOB ANCF_GENERATED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generat
 add_library(ancf_generated STATIC ${ANCF_GENERATED_SOURCES})
 target_include_directories(ancf_generated PUBLIC ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(ancf_generated PUBLIC Eigen3::Eigen)
+# The kernels never read errno: sqrt becomes one instruction instead of a call guarded by a
+# domain check (same results).
+target_compile_options(ancf_generated PRIVATE -fno-math-errno)
 
 if(ANCF_SYMPY_PYTHON)
   add_custom_target(regenerate

@@ -1,14 +1,20 @@
 // System level: residual and tangent assembly, and one whole Newton iteration (assembly +
 // numeric factorization + solve, symbolic analysis done once outside the loop), for a
-// clamped gerstmayr_irschik cantilever of N elements bent into a quarter circle.
-// Counter "elements" is elements processed per second (1/x = time per element per call):
-// constant in N means linear cost.
+// clamped gerstmayr_irschik cantilever of N elements bent into a quarter circle, on 1 and 2
+// threads (the second argument, set by omp_set_num_threads; run with OMP_NUM_THREADS=2, as
+// threaded assembly is opt-in, and StaticSystem assembles on one thread below 1000 elements
+// whatever the setting). Counter "elements" is elements processed per second (1/x = time per
+// element per call): constant in N means linear cost.
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include <Eigen/SparseCholesky>
 #include <benchmark/benchmark.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "assembly/static_system.h"
 #include "model/model.h"
@@ -39,7 +45,41 @@ void PerElement(benchmark::State& state, int elements) {
   state.counters["elements"] = benchmark::Counter(elements, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// Sets the assembly's thread count (range(1)) for one benchmark, and restores the default.
+// Threaded assembly is opt-in (StaticSystem): without OMP_NUM_THREADS the 2-thread runs skip.
+class Threads {
+ public:
+  explicit Threads(benchmark::State& state) {
+#ifdef _OPENMP
+    if (state.range(1) > 1 && std::getenv("OMP_NUM_THREADS") == nullptr) {
+      state.SkipWithError("set OMP_NUM_THREADS (threaded assembly is opt-in)");
+    }
+    omp_set_num_threads(static_cast<int>(state.range(1)));
+#else
+    (void)state;
+#endif
+  }
+#ifdef _OPENMP
+  ~Threads() { omp_set_num_threads(default_); }
+
+ private:
+  const int default_ = omp_get_max_threads();
+#endif
+};
+
+// N = 10 ... 100 000 on one thread; from 1000 on, on two as well (with OpenMP).
+void Sizes(benchmark::internal::Benchmark* b) {
+  for (int n = 10; n <= 100000; n *= 10) {
+    b->Args({n, 1});
+#ifdef _OPENMP
+    if (n >= 1000) b->Args({n, 2});
+#endif
+  }
+  b->ArgNames({"N", "threads"})->Unit(benchmark::kMicrosecond)->UseRealTime();  // wall time: threads
+}
+
 void BM_AssembleResidual(benchmark::State& state) {
+  const Threads threads(state);
   const int n = static_cast<int>(state.range(0));
   const Model model = Model::Build(Cantilever(n));
   const StaticSystem system(model);
@@ -53,6 +93,7 @@ void BM_AssembleResidual(benchmark::State& state) {
 }
 
 void BM_AssembleResidualTangent(benchmark::State& state) {
+  const Threads threads(state);
   const int n = static_cast<int>(state.range(0));
   const Model model = Model::Build(Cantilever(n));
   const StaticSystem system(model);
@@ -67,6 +108,7 @@ void BM_AssembleResidualTangent(benchmark::State& state) {
 }
 
 void BM_NewtonIteration(benchmark::State& state) {
+  const Threads threads(state);
   const int n = static_cast<int>(state.range(0));
   const Model model = Model::Build(Cantilever(n));
   const StaticSystem system(model);
@@ -85,9 +127,9 @@ void BM_NewtonIteration(benchmark::State& state) {
   PerElement(state, n);
 }
 
-BENCHMARK(BM_AssembleResidual)->RangeMultiplier(10)->Range(10, 100000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AssembleResidualTangent)->RangeMultiplier(10)->Range(10, 100000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_NewtonIteration)->RangeMultiplier(10)->Range(10, 100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AssembleResidual)->Apply(Sizes);
+BENCHMARK(BM_AssembleResidualTangent)->Apply(Sizes);
+BENCHMARK(BM_NewtonIteration)->Apply(Sizes);
 
 }  // namespace
 }  // namespace ancf

@@ -22,6 +22,7 @@ add_library(ancf_static STATIC
   output/static_output.cc
   output/dynamic_output.cc)
 target_link_libraries(ancf_static PUBLIC ancf_scene PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
+target_link_libraries(ancf_static PUBLIC $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
 
 add_executable(ancf cli/ancf_main.cc)
 target_link_libraries(ancf PRIVATE ancf_static)

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "common/kernel_counters.h"
 
 namespace ancf {
 
@@ -35,6 +36,7 @@ SparseMatrix AssembleMassMatrix(const Model& model) {
   }
   SparseMatrix M(model.num_dofs(), model.num_dofs());
   M.setFromTriplets(entries.begin(), entries.end());  // sums the shared nodes' entries
+  kernel_counters::Add(kernel_counters::kMassMatrix, 1);
   return M;
 }
 

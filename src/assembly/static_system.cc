@@ -2,11 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "common/input_error.h"
+#include "common/kernel_counters.h"
 #include "loads/nodal_loads.h"
 
 namespace ancf {
+namespace {
+
+// Fewer elements than this are assembled on one thread: the start of the threads and the
+// barriers (about 10 per assembly) would eat the gain (benchmarks/README.md).
+constexpr size_t kParallelElements = 1000;
+
+#ifdef _OPENMP
+// Opt-in: OpenMP's thread count when OMP_NUM_THREADS is set, else one thread. On a machine
+// whose cores other processes keep busy, each barrier waits a time slice for the thread that
+// lost its core: measured 15-80 ms per assembly of 30 to 3000 elements, against 0.02-1.7 ms
+// on one thread (benchmarks/README.md).
+int AssemblyThreads() { return std::getenv("OMP_NUM_THREADS") != nullptr ? omp_get_max_threads() : 1; }
+#endif
+
+}  // namespace
 
 template <int N>
 Eigen::Matrix<double, N, 1> StaticSystem::Local(const Gather& g, const Slots& slots,
@@ -40,6 +61,25 @@ StaticSystem::StaticSystem(const Model& model) : model_(model) {
   pattern_.makeCompressed();
   for (const ModelElement& e : model.elements()) element_slots_.push_back(MakeSlots(e.gather));
   for (const NodalLoad& load : model.nodal_loads()) load_slots_.push_back(MakeSlots(load.gather));
+  element_targets_.resize(model.elements().size());
+  for (size_t n = 0; n < model.elements().size(); ++n) {
+    const Slots& slots = element_slots_[n];
+    if (!slots.selection) continue;
+    const std::vector<int>& dofs = model.elements()[n].gather.dofs;
+    const int m = static_cast<int>(dofs.size());
+    ElementTargets& t = element_targets_[n];
+    for (int c = 0; c < 8; ++c) {
+      t.row[c] = slots.local[c] >= 0 ? dofs[slots.local[c]] : -1;
+      for (int r = 0; r < 8; ++r) {
+        const bool free = slots.local[r] >= 0 && slots.local[c] >= 0;
+        t.slot[r + 8 * c] = free ? slots.value_index[slots.local[r] + m * slots.local[c]] : -1;
+      }
+    }
+  }
+  if (model.elements().size() >= kParallelElements) {
+    block_elements_ = (model.elements().size() + kBlocks - 1) / kBlocks;
+    element_buffer_.resize(2 * block_elements_);
+  }
 }
 
 StaticSystem::Slots StaticSystem::MakeSlots(const Gather& g) const {
@@ -108,20 +148,63 @@ double StaticSystem::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::Ve
   };
 
   const std::vector<ModelElement>& elements = model_.elements();
-  for (size_t n = 0; n < elements.size(); ++n) {
-    const ModelElement& e = elements[n];
-    const Vector8 x = Local<8>(e.gather, element_slots_[n], q, lambda);
-    Vector8 force;
+  const size_t num_elements = elements.size();
+  auto kernel = [&](size_t n, ElementOutput* out) {
+    const Vector8 x = Local<8>(elements[n].gather, element_slots_[n], q, lambda);
     if (values != nullptr) {
-      Matrix8 stiffness;
-      e.element.EnergyForceStiffness(x, &force, &stiffness);
-      scatter(e.gather, element_slots_[n], force, &stiffness);
+      elements[n].element.EnergyForceStiffness(x, &out->force, &out->stiffness);
     } else {
-      e.element.EnergyForce(x, &force);
-      scatter(e.gather, element_slots_[n], force, static_cast<const Matrix8*>(nullptr));
+      elements[n].element.EnergyForce(x, &out->force);
     }
-    force_scale = std::max(force_scale, force.cwiseAbs().maxCoeff());
+  };
+  auto add = [&](size_t n, const ElementOutput& out) {
+    if (element_slots_[n].selection) {  // the order of the general scatter, one lookup less
+      const ElementTargets& t = element_targets_[n];
+      for (int r = 0; r < 8; ++r) {
+        if (t.row[r] >= 0) (*residual)(t.row[r]) += out.force(r);
+      }
+      if (values != nullptr) {
+        for (int k = 0; k < 64; ++k) {
+          if (t.slot[k] >= 0) values[t.slot[k]] += out.stiffness.data()[k];
+        }
+      }
+    } else {
+      scatter(elements[n].gather, element_slots_[n], out.force, values != nullptr ? &out.stiffness : nullptr);
+    }
+    force_scale = std::max(force_scale, out.force.cwiseAbs().maxCoeff());
+  };
+#ifdef _OPENMP
+  if (AssemblyThreads() > 1 && !element_buffer_.empty()) {
+    const size_t size = block_elements_;
+    ElementOutput* buffer = element_buffer_.data();
+#pragma omp parallel
+    for (size_t b = 0; b <= kBlocks; ++b) {
+      if (b > 0) {
+        // One thread adds block b - 1 while the others start on block b (the other half of
+        // the buffer); it joins them when done.
+#pragma omp single nowait
+        for (size_t n = (b - 1) * size; n < std::min(b * size, num_elements); ++n) {
+          add(n, buffer[(b - 1) % 2 * size + n % size]);
+        }
+      }
+      if (b < kBlocks) {
+#pragma omp for schedule(dynamic, 16)
+        for (size_t n = b * size; n < std::min((b + 1) * size, num_elements); ++n) {
+          kernel(n, &buffer[b % 2 * size + n % size]);
+        }
+      }
+    }
+  } else
+#endif
+  {
+    ElementOutput out;
+    for (size_t n = 0; n < num_elements; ++n) {
+      kernel(n, &out);
+      add(n, out);
+    }
   }
+  kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient,
+                       static_cast<long>(num_elements));
 
   const std::vector<NodalLoad>& loads = model_.nodal_loads();
   for (size_t n = 0; n < loads.size(); ++n) {
@@ -189,6 +272,7 @@ double StaticSystem::StrainEnergy(const Eigen::VectorXd& q, double lambda) const
   for (size_t n = 0; n < elements.size(); ++n) {
     U += elements[n].element.Energy(Local<8>(elements[n].gather, element_slots_[n], q, lambda));
   }
+  kernel_counters::Add(kernel_counters::kEnergy, static_cast<long>(elements.size()));
   return U;
 }
 

@@ -81,6 +81,31 @@ class StaticSystem {
   static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots,
                                            const Eigen::VectorXd& q, double lambda);
 
+  // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
+  // kParallelElements elements on): the
+  // elements are cut into kBlocks blocks; the kernels of a block run in parallel into
+  // element_buffer_, and the scatter of each block into R and K runs on one thread in element
+  // order, overlapped with the kernels of the next block (two blocks in the buffer). Every
+  // entry of R and K is thus summed in the same order for any thread count: the results are
+  // bit-identical. A fixed number of blocks keeps the barriers few (each one costs a time
+  // slice when another process holds a core). The buffer is sized here, so Evaluate
+  // allocates nothing, and makes Evaluate unsafe to call concurrently on one StaticSystem.
+  struct ElementOutput {
+    Vector8 force;
+    Matrix8 stiffness;
+  };
+  // Where the kernel outputs of an element whose gather is a selection go: the entry of R
+  // per row and the value slot of K per entry (column-major), -1 for a fixed coordinate. One
+  // indirection per entry: the serial scatter is what limits the threaded assembly.
+  struct ElementTargets {
+    int row[8];
+    int slot[64];
+  };
+  std::vector<ElementTargets> element_targets_;
+  static constexpr size_t kBlocks = 8;
+  size_t block_elements_ = 0;
+  mutable std::vector<ElementOutput> element_buffer_;  // 2 * block_elements_, 576 bytes each
+
   const Model& model_;
   SparseMatrix pattern_;
   std::vector<Slots> element_slots_;

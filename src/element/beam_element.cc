@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "common/kernel_counters.h"
 #include "element_loads.h"
 
 namespace ancf {
@@ -127,6 +128,8 @@ Matrix8 BeamElement::MassMatrix() const {
 Vector8 BeamElement::DistributedLoad(const Eigen::Vector2d& q) const {
   Vector8 Q;
   generated::DistributedLoad(parameters_.length, q.x(), q.y(), &Q);
+  // Counted per call: it runs once per element and load in Model::Build, never per iteration.
+  kernel_counters::Add(kernel_counters::kDistributedLoad, 1);
   return Q;
 }
 

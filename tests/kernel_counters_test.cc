@@ -1,0 +1,78 @@
+// A scene computes only what it needs (common/kernel_counters.h): a static solve never
+// assembles the mass matrix, a dynamic run assembles it once (the output recorder shares the
+// integrator's DynamicSystem), and the distributed-load kernel runs only for scenes with
+// distributed loads or gravity.
+
+#include <gtest/gtest.h>
+
+#include "common/kernel_counters.h"
+#include "model/model.h"
+#include "output/dynamic_output.h"
+#include "solvers/static_solver.h"
+#include "solvers/time_integration.h"
+#include "static_test_scenes.h"
+
+namespace ancf {
+namespace {
+
+// A pinned pendulum released from the horizontal under gravity (D1's beam, 4 elements).
+Scene Pendulum() {
+  Scene scene = testing::Cantilever("gerstmayr_irschik", 4, 0.7e6 * 0.0018, 0.7e6 * 1.215e-8, 1.2);
+  scene.beams[0].section.rhoA = 5540 * 0.0018;
+  scene.supports[0].type = SupportSpec::Type::kPin;
+  LoadSpec gravity;
+  gravity.type = LoadSpec::Type::kGravity;
+  gravity.value = Eigen::Vector2d(0, -9.81);
+  gravity.path = "loads[0]";
+  scene.loads.push_back(gravity);
+  scene.dynamic.end_time = 0.01;
+  scene.dynamic.time_step = 1e-3;
+  return scene;
+}
+
+TEST(KernelCounters, StaticNewtonSolveNeverAssemblesTheMassMatrix) {
+  const Scene scene = testing::S1("gerstmayr_irschik", 16, 3.0, 3);
+  kernel_counters::Reset();
+  const Model model = Model::Build(scene);
+  const StaticSummary summary = SolveStatic(model, scene.analysis);
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  const kernel_counters::Snapshot counts = kernel_counters::Read();
+  EXPECT_EQ(counts.mass_matrix, 0);
+  EXPECT_EQ(counts.damping, 0);
+  // Each Newton iteration evaluates all 16 stiffness kernels once.
+  EXPECT_GT(counts.hessian, 0);
+  EXPECT_EQ(counts.hessian % 16, 0);
+  EXPECT_EQ(counts.gradient % 16, 0);
+}
+
+TEST(KernelCounters, SceneWithoutGravityNeverCallsTheDistributedLoadKernel) {
+  const Scene scene = testing::S1("gerstmayr_irschik", 16, 3.0, 3);
+  kernel_counters::Reset();
+  const Model model = Model::Build(scene);
+  ASSERT_TRUE(SolveStatic(model, scene.analysis).usable());
+  EXPECT_EQ(kernel_counters::Read().distributed_load, 0);
+
+  // The check can fail: with gravity, Build calls the kernel once per element.
+  kernel_counters::Reset();
+  const Model pendulum = Model::Build(Pendulum());
+  EXPECT_EQ(kernel_counters::Read().distributed_load, 4);
+}
+
+TEST(KernelCounters, GeneralizedAlphaRunAssemblesTheMassMatrixOnce) {
+  const Scene scene = Pendulum();
+  kernel_counters::Reset();
+  const Model model = Model::Build(scene);
+  const DynamicSystem system(model);
+  DynamicRecorder recorder(system);  // as ancf dynamic runs it: the recorder shares M
+  const DynamicSummary summary = Integrate(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+                                           [&](const DynamicState& s) { recorder.Observe(s); });
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  ASSERT_EQ(summary.steps, 10);
+  const kernel_counters::Snapshot counts = kernel_counters::Read();
+  EXPECT_EQ(counts.mass_matrix, 1);
+  EXPECT_GT(counts.hessian, 0);  // implicit: Newton on the exact tangent
+  EXPECT_EQ(counts.damping, 0);  // no damping in the scene
+}
+
+}  // namespace
+}  // namespace ancf
