@@ -74,5 +74,40 @@ TEST(KernelCounters, GeneralizedAlphaRunAssemblesTheMassMatrixOnce) {
   EXPECT_EQ(counts.damping, 0);  // no damping in the scene
 }
 
+// The explicit schemes evaluate forces only: no stiffness kernel runs (their stiffness
+// estimate applies K as a difference of forces), and no damping kernel without damping.
+TEST(KernelCounters, ExplicitRunsNeverEvaluateAStiffnessKernel) {
+  for (auto integrator : {DynamicOptions::Integrator::kRk4, DynamicOptions::Integrator::kDopri5}) {
+    Scene scene = Pendulum();
+    scene.dynamic.integrator = integrator;
+    scene.dynamic.time_step = 1e-4;
+    kernel_counters::Reset();
+    const Model model = Model::Build(scene);
+    const DynamicSummary summary =
+        Integrate(model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [](const DynamicState&) {});
+    ASSERT_TRUE(summary.usable()) << summary.message;
+    const kernel_counters::Snapshot counts = kernel_counters::Read();
+    EXPECT_EQ(counts.hessian, 0);
+    EXPECT_EQ(counts.gradient, 4 * summary.force_evaluations);  // 4 elements per force evaluation
+    EXPECT_EQ(counts.mass_matrix, 1);
+    EXPECT_EQ(counts.damping, 0);
+    EXPECT_EQ(counts.strain_residuals, 0);
+  }
+}
+
+// Damping kernels run only when the scene sets damping, and then at every force evaluation.
+TEST(KernelCounters, DampingKernelsRunOnlyWithDamping) {
+  Scene scene = Pendulum();
+  scene.dynamic.damping.strain_rate = 1e-3;
+  kernel_counters::Reset();
+  const Model model = Model::Build(scene);
+  const DynamicSummary summary =
+      Integrate(model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [](const DynamicState&) {});
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  const kernel_counters::Snapshot counts = kernel_counters::Read();
+  EXPECT_GT(counts.damping, 0);
+  EXPECT_EQ(counts.strain_residuals, 4 * counts.damping);
+}
+
 }  // namespace
 }  // namespace ancf

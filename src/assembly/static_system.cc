@@ -326,6 +326,8 @@ void StaticSystem::AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::V
       for (int i = 0; i < m; ++i) damping->valuePtr()[slots.value_index[i + m * j]] += C(i, j);
     }
   }
+  kernel_counters::Add(kernel_counters::kStrainResiduals, static_cast<long>(elements.size()));
+  kernel_counters::Add(kernel_counters::kDamping, 1);
 }
 
 }  // namespace ancf

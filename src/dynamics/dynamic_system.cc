@@ -5,6 +5,7 @@
 
 #include "assembly/mass_matrix.h"
 #include "common/input_error.h"
+#include "common/kernel_counters.h"
 
 namespace ancf {
 
@@ -39,6 +40,7 @@ void DynamicSystem::Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, d
   }
   if (damping_.strain_rate > 0) statics_.AddStrainRateDamping(q, v, damping_.strain_rate, F, C);
   if (damping_.mass_proportional > 0) {
+    kernel_counters::Add(kernel_counters::kDamping, 1);
     *F += damping_.mass_proportional * (M_ * v);
     if (C != nullptr) {
       Eigen::Map<Eigen::VectorXd>(C->valuePtr(), C->nonZeros()) +=
