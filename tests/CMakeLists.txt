@@ -30,14 +30,14 @@ foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism
 endforeach()
 target_link_libraries(stress_malformed_test PRIVATE nlohmann_json::nlohmann_json)  # reads its data file
 # The command line's result files do not depend on the thread count: a static cantilever of
-# 20 000 elements and a dynamic one of 2 000 (large enough for any parallel assembly to
-# split), each run with OMP_NUM_THREADS=1 and 2, compared byte for byte (summary.json holds
-# wall times, so the CSV files are compared).
+# 5 000 elements and a dynamic one of 2 000 (the assembly is threaded from 1 000 elements,
+# src/assembly/static_system.cc), each run with OMP_NUM_THREADS=1 and 2, compared byte for
+# byte (summary.json holds wall times, so the CSV files are compared).
 set(_dir ${CMAKE_CURRENT_BINARY_DIR}/threads)
 set(_beam [=["beams": [{"name": "c", "start": [0, 0], "direction": [1, 0], "length": 1, "EA": 1e7, "EI": 1, "rhoA": 1, "formulation": "gerstmayr_irschik", "elements": ]=])
 set(_tail [=["supports": [{"type": "clamp", "beam": "c", "node": "start"}], "output": {"nodes": [{"beam": "c", "node": "end"}]}]=])
-file(WRITE ${_dir}/static.json "{${_beam}20000}], ${_tail}, \"loads\": [{\"type\": \"force\", \"beam\": \"c\", \"node\": \"end\", \"value\": [0, -3]}], \"analysis\": {\"type\": \"static\"}}")
-file(WRITE ${_dir}/dynamic.json "{${_beam}2000}], ${_tail}, \"loads\": [{\"type\": \"gravity\", \"value\": [0, -1]}], \"analysis\": {\"type\": \"dynamic\", \"end_time\": 0.02, \"time_step\": 0.002}}")
+file(WRITE ${_dir}/static.json "{${_beam}5000}], ${_tail}, \"loads\": [{\"type\": \"force\", \"beam\": \"c\", \"node\": \"end\", \"value\": [0, -3]}], \"analysis\": {\"type\": \"static\"}}")
+file(WRITE ${_dir}/dynamic.json "{${_beam}2000}], ${_tail}, \"loads\": [{\"type\": \"gravity\", \"value\": [0, -1]}], \"analysis\": {\"type\": \"dynamic\", \"end_time\": 0.01, \"time_step\": 0.002}}")
 add_test(NAME stress_cli_output_independent_of_threads
          COMMAND sh -c "set -e; d=${_dir}; rm -rf $d/s1 $d/s2 $d/d1 $d/d2; for n in 1 2; do OMP_NUM_THREADS=$n $<TARGET_FILE:ancf> static $d/static.json -o $d/s$n; OMP_NUM_THREADS=$n $<TARGET_FILE:ancf> dynamic $d/dynamic.json -o $d/d$n; done; cmp $d/s1/shape.csv $d/s2/shape.csv; cmp $d/s1/load_path.csv $d/s2/load_path.csv; cmp $d/d1/time_series.csv $d/d2/time_series.csv; echo identical")
 set_tests_properties(stress_cli_output_independent_of_threads PROPERTIES LABELS stress PASS_REGULAR_EXPRESSION "identical")

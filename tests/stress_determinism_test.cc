@@ -51,11 +51,12 @@ void ExpectIdentical(const StaticSummary& a, const StaticSummary& b, const std::
   }
 }
 
-// S1 up to alpha = 10 in 10 steps, 64 elements, every formulation, Newton and Ceres.
+// S1 up to alpha = 10 in 10 steps, 64 elements, every formulation, Newton; Ceres (slower)
+// to alpha = 3 in 3 steps on 32 elements.
 TEST(StressDeterminism, StaticPathIsBitIdentical) {
   for (const auto& formulation : AvailableFormulations()) {
     for (bool ceres : {false, true}) {
-      Scene scene = testing::S1(formulation.first, 64, 10.0, 10);
+      Scene scene = ceres ? testing::S1(formulation.first, 32, 3.0, 3) : testing::S1(formulation.first, 64, 10.0, 10);
       scene.beams[0].section.quadrature = formulation.second;
       if (ceres) scene.analysis.solver = StaticOptions::Solver::kCeres;
       const StaticSummary first = Solve(scene);

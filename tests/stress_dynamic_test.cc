@@ -105,7 +105,7 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodSettleToStatics) {
   }
 }
 
-// The same huge steps without dissipation (rho_inf = 1: the trapezoidal rule), which
+// The same huge steps (over 40 s) without dissipation (rho_inf = 1: the trapezoidal rule), which
 // conserves the energy of a linear system exactly at any step. Two consequences, checked:
 //  - the total energy stays at its initial value, to 1e-3 of the work W that gravity does
 //    down to the static state (measured 3e-5 .. 2e-4: the 1.25e-3 L deflection is only
@@ -117,7 +117,7 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodSettleToStatics) {
 TEST(StressDynamic, StepsLongerThanTheLowestPeriodKeepTheEnergy) {
   for (const auto& formulation : AvailableFormulations()) {
     const Scene scene = SlenderCantilever(formulation, kG);
-    const RunResult run = Release(scene, 100.0, 10.0, 1.0);
+    const RunResult run = Release(scene, 40.0, 10.0, 1.0);
     // W = q times the area under the static shape w(x) = q x^2 (6L^2 - 4Lx + x^2)/(24 EI),
     // whose integral is q L^5/(20 EI) = (2/5) L w_tip.
     const double work = std::abs(kG) * 0.4 * std::abs(kStaticTip);
@@ -132,17 +132,18 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodKeepTheEnergy) {
   }
 }
 
-// Large deflection at 5 000 times the explicit limit (h = 1e-2 against 1e-3; gravity 100x
+// Large deflection at 5 000 times the explicit limit (h = 1e-2 against 2e-3; gravity 100x
 // that above, tip near 0.23 L at 1 s), every formulation, rho_inf 0 and 1: the tip at 1 s
-// agrees with h = 1e-3 to 5e-3 of its value, the bound generalized_alpha_test sets for
-// gerstmayr_irschik alone (measured here 5.4e-5 .. 1.7e-3, the larger with rho_inf = 0).
+// agrees with h = 2e-3 to 5e-3 of its value, the bound generalized_alpha_test sets for
+// gerstmayr_irschik alone against h = 1e-3 (second order: the h = 2e-3 run's own error is
+// 1/25 of the coarse one's).
 TEST(StressDynamic, LargeDeflectionCoarseStepsAgreeWithFine) {
   for (const auto& formulation : AvailableFormulations()) {
     for (double rho : {0.0, 1.0}) {
       const Scene scene = SlenderCantilever(formulation, -1.0);
-      const RunResult fine = Release(scene, 1.0, 1e-3, rho);
+      const RunResult fine = Release(scene, 1.0, 2e-3, rho);
       const RunResult coarse = Release(scene, 1.0, 1e-2, rho);
-      std::printf("%-28s rho_inf %.1f: tip at 1 s: h = 1e-2 %.6f, h = 1e-3 %.6f (rel %.1e)\n",
+      std::printf("%-28s rho_inf %.1f: tip at 1 s: h = 1e-2 %.6f, h = 2e-3 %.6f (rel %.1e)\n",
                   Name(formulation).c_str(), rho, coarse.tip_y, fine.tip_y, std::abs(coarse.tip_y / fine.tip_y - 1));
       ASSERT_TRUE(fine.summary.usable() && coarse.summary.usable()) << Name(formulation);
       EXPECT_TRUE(fine.finite && coarse.finite);

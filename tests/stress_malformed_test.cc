@@ -26,8 +26,6 @@ struct Case {
   std::string name, text, error;
 };
 
-void PrintTo(const Case& c, std::ostream* out) { *out << c.name; }
-
 std::string DataPath() {
   const std::string source = __FILE__;
   return source.substr(0, source.rfind('/')) + "/data/malformed_scenes.json";
@@ -73,14 +71,15 @@ TEST(StressMalformed, BaseSceneIsValid) {
   EXPECT_EQ(ErrorOf(Json::parse(text.str()).at("base").dump()), "no error");
 }
 
-class StressMalformedScene : public ::testing::TestWithParam<Case> {};
-
-TEST_P(StressMalformedScene, RejectedWithExactMessage) {
-  EXPECT_EQ(ErrorOf(GetParam().text), GetParam().error) << GetParam().text;
+// One test for all cases (a process per case costs ~0.4 s under the sanitizers); a failure
+// names its case.
+TEST(StressMalformed, EveryCaseRejectedWithExactMessage) {
+  const std::vector<Case> cases = LoadCases();
+  EXPECT_GE(cases.size(), 100u);
+  for (const Case& c : cases) {
+    EXPECT_EQ(ErrorOf(c.text), c.error) << "case " << c.name << ":\n" << c.text;
+  }
 }
-
-INSTANTIATE_TEST_SUITE_P(Data, StressMalformedScene, ::testing::ValuesIn(LoadCases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace ancf
