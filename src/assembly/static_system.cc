@@ -22,8 +22,8 @@ constexpr size_t kParallelElements = 1000;
 #ifdef _OPENMP
 // Opt-in: OpenMP's thread count when OMP_NUM_THREADS is set, else one thread. On a machine
 // whose cores other processes keep busy, each barrier waits a time slice for the thread that
-// lost its core: measured 15-80 ms per assembly of 30 to 3000 elements, against 0.02-1.7 ms
-// on one thread (benchmarks/README.md).
+// lost its core: measured up to 80 ms per assembly of 30 to 3000 elements, against at most
+// 1.7 ms on one thread (benchmarks/README.md).
 int AssemblyThreads() { return std::getenv("OMP_NUM_THREADS") != nullptr ? omp_get_max_threads() : 1; }
 #endif
 
