@@ -56,6 +56,14 @@ DynamicRecorder::DynamicRecorder(const DynamicSystem& system, const std::string&
     columns_.push_back(label + "_ux");
     columns_.push_back(label + "_uy");
   }
+  // The balance error is judged against at least a thousandth of the energy the whole mass
+  // has moving its size in the run's duration, so round-off in the first, nearly
+  // motionless steps is not taken for divergence.
+  double mass = 0;
+  for (const BeamSpec& beam : scene.beams) mass += beam.section.rhoA * beam.length;
+  for (const BodySpec& body : scene.bodies) mass += body.mass;
+  const double speed = model_.length_scale() / scene.dynamic.end_time;
+  energy_in_play_ = 1e-3 * mass * speed * speed;
   if (directory_.empty()) return;
   csv_.open(directory_ + "/time_series.csv", std::ios::trunc);
   if (!csv_) throw std::runtime_error("cannot write " + directory_ + "/time_series.csv");
@@ -129,8 +137,21 @@ void DynamicRecorder::Observe(const DynamicState& s) {
     csv_ << "\n" << std::flush;
     if (!csv_) throw std::runtime_error("cannot write " + directory_ + "/time_series.csv");
   }
+  for (const double e : {kinetic, strain, std::abs(work_), dissipated_, std::abs(drive_work_)}) {
+    energy_in_play_ = std::max(energy_in_play_, e);
+  }
+  const double total = row[Column("total")];
   rows_.push_back(std::move(row));
   if (scene.output.vtk && !directory_.empty()) WriteVtk(s, x);
+  if (energy_in_play_ > 0) {
+    balance_error_ = std::max(balance_error_, std::abs(total - rows_[0][Column("total")]) / energy_in_play_);
+  }
+  if (balance_error_ > kDivergence) {
+    std::ostringstream reason;
+    reason << "the energy balance is lost (error " << balance_error_ << " of the energy in play) at t = " << s.t
+           << ": the run diverged or its step is far too large";
+    throw StopRun{reason.str()};
+  }
 }
 
 void DynamicRecorder::WriteVtk(const DynamicState& s, const Eigen::VectorXd& x) {

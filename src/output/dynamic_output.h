@@ -33,6 +33,13 @@ class DynamicRecorder {
   void Observe(const DynamicState& state);
   // max |total(t) - total(0)| over the rows, relative to the largest kinetic energy (or |total(0)|).
   double EnergyDrift() const;
+  // The energy balance error relative to the energy in play (the largest of kinetic, strain,
+  // |potential|, dissipated and |drive work| seen so far, and at least 1e-3 m (L / T)^2 for
+  // the total mass m, size L and duration T), updated at every row: above
+  // kDivergence the run has lost its energy balance (it diverged, or its step is far too
+  // large), and Observe throws StopRun.
+  static constexpr double kDivergence = 0.5;
+  double BalanceError() const { return balance_error_; }
   // The largest change of linear momentum (norm) and of angular momentum over the rows.
   Eigen::Vector2d MomentumDrift() const;
   const std::vector<std::string>& columns() const { return columns_; }
@@ -54,6 +61,7 @@ class DynamicRecorder {
   DynamicState previous_;
   Eigen::VectorXd x_previous_;
   double work_ = 0, dissipated_ = 0, drive_work_ = 0;
+  double energy_in_play_ = 0, balance_error_ = 0;
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;
   std::vector<std::pair<double, std::string>> vtk_files_;

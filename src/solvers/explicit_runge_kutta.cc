@@ -201,14 +201,19 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
     next.a = next.qdd;
     state = std::move(next);
     ++summary.steps;
-    observe(state);
+    try {
+      observe(state);
+    } catch (const StopRun& stop) {
+      failure = stop.reason;
+      break;
+    }
   }
   if (!failure.empty()) {
     std::ostringstream message;
     message << failure << " at t = " << state.t;
     summary.message = message.str();
   }
-  if (state.t == options.end_time) summary.status = StaticSummary::Status::kConverged;
+  if (state.t == options.end_time && failure.empty()) summary.status = StaticSummary::Status::kConverged;
   summary.time_reached = state.t;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

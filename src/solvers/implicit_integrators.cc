@@ -144,6 +144,10 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   ImplicitStepMatrix solver(system);
   const ConsistentStart consistent = MakeConsistentStart(system, &solver, q0, v0, 0.0);
   DynamicSummary summary;
+  if (!midpoint && !constraints.empty() && rho >= 1) {
+    summary.warning = "rho_infinity = 1 leaves the index-3 multipliers undamped (Arnold & Bruls): "
+                      "with multiplier constraints use rho_infinity < 1, e.g. 0.8";
+  }
   DynamicState state;
   state.q = q0;
   state.v = consistent.v;
@@ -153,6 +157,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   observe(state);
 
   Workspace workspace;
+  bool stopped = false;
   double h = options.time_step;
   while (state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
@@ -229,10 +234,16 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     }
     state = std::move(next);
     ++summary.steps;
-    observe(state);
+    try {
+      observe(state);
+    } catch (const StopRun& stop) {
+      summary.message = stop.reason;
+      stopped = true;
+      break;
+    }
     if (outcome.iterations <= kEasyStep && h < options.time_step) h = std::min(2 * h, options.time_step);
   }
-  if (state.t == options.end_time) summary.status = StaticSummary::Status::kConverged;
+  if (state.t == options.end_time && !stopped) summary.status = StaticSummary::Status::kConverged;
   summary.time_reached = state.t;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

@@ -66,6 +66,12 @@ struct DynamicSummary {
   bool usable() const { return status == StaticSummary::Status::kConverged; }
 };
 
+// Thrown by an observer to stop a run (e.g. when its energy balance shows divergence): the
+// integrator ends with status not converged, message `reason`, and what it computed so far.
+struct StopRun {
+  std::string reason;
+};
+
 // The dofs' velocities of the scene's initial rigid motion (scene.h, InitialMotion).
 Eigen::VectorXd InitialVelocities(const Model& model);
 
