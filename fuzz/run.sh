@@ -24,6 +24,13 @@ cmake -S fuzz -B "$build" -DCMAKE_CXX_COMPILER="$compiler" >"$build.configure.lo
   { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j2 --target scene_fuzzer
 
+# The reproducers of past findings first: each must now run clean.
+if compgen -G "fuzz/crashes/*" >/dev/null; then
+  echo "+ fuzz: replaying fuzz/crashes/ ($(ls fuzz/crashes | wc -l) reproducers)"
+  "$build/scene_fuzzer" -timeout=10 -rss_limit_mb=2048 fuzz/crashes/* >"$build.replay.log" 2>&1 ||
+    { tail -n 60 "$build.replay.log"; echo "fuzz: a past finding is back (fuzz/crashes/)" >&2; exit 1; }
+fi
+
 work=$(mktemp -d /tmp/ancf-fuzz.XXXXXX)
 mkdir -p "$work/corpus" "$work/artifacts"
 cp fuzz/corpus/* "$work/corpus/"

@@ -26,19 +26,15 @@ namespace {
 // exercised) but not built, so memory and time per input stay bounded (~1 MB, < 10 ms).
 constexpr long long kMaxTotalElements = 2000;
 
-// With ANCF_FUZZ_MESSAGES set, an InputError whose printed message (what(), a C string, as
-// the command line prints it) lacks the documented "<path>: <problem>" form is a finding too.
-// Off by default: field names are not escaped, so a NUL in one cuts the message short
-// (fuzz/crashes/nul-in-field-name.json, found within a minute), and CI would fail on it
-// until the reader escapes names.
-const bool kCheckMessages = std::getenv("ANCF_FUZZ_MESSAGES") != nullptr;
-
 void Run(const std::string& text) {
   ancf::Scene scene;
   try {
     scene = ancf::ParseScene(text);
   } catch (const ancf::InputError& error) {
-    if (kCheckMessages && std::string(error.what()).find(": ") == std::string::npos) {
+    // The message as the command line prints it (what(), a C string) must keep the documented
+    // "<path>: <problem>" form: a NUL in a field name once cut it short
+    // (fuzz/crashes/nul-in-field-name.json).
+    if (std::string(error.what()).find(": ") == std::string::npos) {
       std::fprintf(stderr, "InputError without \"path: problem\": %s\n", error.what());
       std::abort();
     }

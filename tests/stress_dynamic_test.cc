@@ -108,12 +108,14 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodSettleToStatics) {
 // The same huge steps (over 40 s) without dissipation (rho_inf = 1: the trapezoidal rule), which
 // conserves the energy of a linear system exactly at any step. Two consequences, checked:
 //  - the total energy stays at its initial value, to 1e-3 of the work W that gravity does
-//    down to the static state (measured 3e-5 .. 2e-4: the 1.25e-3 L deflection is only
+//    down to the static state (measured 1.9e-5 .. 4.2e-5: the 1.25e-3 L deflection is only
 //    nearly linear);
 //  - the tip stays within the energy bound: with y = q - q_static, y^T K y <= W, and by
 //    Cauchy-Schwarz in the K-norm |w_tip - w_static| <= sqrt(W c), c = L^3/(3 EI) the tip
-//    compliance; here 2.033 x the static deflection (measured 2.028: the suddenly applied load's
-//    amplification, slightly above 2 because the modes' contributions have mixed signs).
+//    compliance; here 2.033 x the static deflection (measured 2.026 .. 2.028: the suddenly
+//    applied load's amplification, above 2 because the modes' contributions have mixed signs).
+// Newton does not converge at h = 10 without dissipation: the step is cut and regrown, and
+// the run takes 433 .. 954 steps (docs/stress-matrix.md).
 TEST(StressDynamic, StepsLongerThanTheLowestPeriodKeepTheEnergy) {
   for (const auto& formulation : AvailableFormulations()) {
     const Scene scene = SlenderCantilever(formulation, kG);
@@ -136,7 +138,7 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodKeepTheEnergy) {
 // that above, tip near 0.23 L at 1 s), every formulation, rho_inf 0 and 1: the tip at 1 s
 // agrees with h = 2e-3 to 5e-3 of its value, the bound generalized_alpha_test sets for
 // gerstmayr_irschik alone against h = 1e-3 (second order: the h = 2e-3 run's own error is
-// 1/25 of the coarse one's).
+// 1/25 of the coarse one's; measured 9.9e-5 .. 1.5e-3, the larger with rho_inf = 0).
 TEST(StressDynamic, LargeDeflectionCoarseStepsAgreeWithFine) {
   for (const auto& formulation : AvailableFormulations()) {
     for (double rho : {0.0, 1.0}) {
