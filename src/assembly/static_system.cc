@@ -245,6 +245,7 @@ Eigen::VectorXd StaticSystem::RawResidual(const Eigen::VectorXd& q, double lambd
     e.element.EnergyForce(xe, &force);
     for (int c = 0; c < 8; ++c) r(e.gather.raw[c]) += force(c);
   }
+  kernel_counters::Add(kernel_counters::kGradient, static_cast<long>(model_.elements().size()));
   for (const NodalLoad& load : model_.nodal_loads()) {
     Eigen::Vector4d Q;
     Eigen::Matrix4d unused;

@@ -8,6 +8,7 @@
 
 #include "assembly/static_system.h"
 #include "common/input_error.h"
+#include "common/kernel_counters.h"
 
 namespace ancf {
 namespace {
@@ -331,6 +332,12 @@ class CeresStepSolver : public StepSolver {
         options_.ceres.form == CeresOptions::Form::kEnergy ? options_.tolerance * start_scale : 0.0;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options_, problem_.get(), &summary);
+    // Ceres evaluates the energy form's residuals element by element: counted here, once.
+    if (options_.ceres.form == CeresOptions::Form::kEnergy) {
+      kernel_counters::Add(kernel_counters::kStrainResiduals,
+                           static_cast<long>(summary.num_residual_evaluations + summary.num_jacobian_evaluations) *
+                               static_cast<long>(model_.elements().size()));
+    }
     result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
     *q = q_;
     result.force_scale = system_.Evaluate(q_, lambda, &R, nullptr);
