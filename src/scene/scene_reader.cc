@@ -964,7 +964,6 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
   } else {
     f.Forbid("initial", "only a \"dynamic\" analysis takes initial velocities");
     f.Forbid("bodies", "rigid bodies need a \"dynamic\" analysis");
-    f.Forbid("drives", "prescribed motions need a \"dynamic\" analysis");
     if (!scene.point_joints.empty()) {
       throw InputError(scene.point_joints.front().path, "joints with points (multipliers) need a \"dynamic\" analysis");
     }
