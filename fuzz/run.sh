@@ -6,8 +6,9 @@
 #
 #   bash fuzz/run.sh [SECONDS]          (needs clang and libclang-rt-14-dev)
 #
-# FUZZ_SEED=N FUZZ_RUNS=M replay a fixed sequence of M inputs (still capped at SECONDS):
-# what CI does, so that a CI failure is a reproducible regression, not a roll of the dice.
+# FUZZ_SEED=N FUZZ_RUNS=M run M inputs from a fixed seed (still capped at SECONDS): what CI
+# does, so that runs start alike (libFuzzer is not fully deterministic: its corpus pruning
+# sees timing) and CI does not depend on luck; a finding is replayed from its reproducer.
 # Without them every run explores new inputs (random seed, until SECONDS).
 set -euo pipefail
 cd "$(dirname "$0")/.."
