@@ -18,6 +18,7 @@ add_library(ancf_static STATIC
   solvers/explicit_runge_kutta.cc
   solvers/static_solver.cc
   solvers/newton_solver.cc
+  assembly/sparse_ldlt.cc
   solvers/ceres_solver.cc
   output/static_output.cc
   output/dynamic_output.cc)

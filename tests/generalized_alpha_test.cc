@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -78,6 +79,41 @@ TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
     EXPECT_GT(largest_kinetic, 10.0);  // it really swings: m g L/2 = 70 J available
     EXPECT_LT(drift / largest_kinetic, 1e-3) << "rho_inf " << rho;
   }
+}
+
+// Modified Newton (the default) keeps the factorized matrix across steps while it contracts
+// fast; full Newton forms one every step. On D1 at h = 5e-4 both solve the same step
+// equations to the tolerance (1e-10 of L per step), so their tips agree within the 2000
+// steps' sum of it, 2.4e-7 m, far below the scheme's own error (~1e-4 m at this step;
+// measured 2.4e-11 m). Modified Newton refreshes its matrix every 33 steps (its age limit)
+// and when the contraction slows: measured 72 factorizations in 2000 steps.
+TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
+  const Model model = Model::Build(Pendulum(8));
+  const int tip = model.RawIndex(0, 8, 0);
+  DynamicSummary summaries[2];
+  std::vector<Eigen::Vector2d> tips[2];
+  for (int modified = 0; modified < 2; ++modified) {
+    DynamicOptions options;
+    options.end_time = 1.0;
+    options.time_step = 5e-4;
+    options.rho_infinity = 0.6;
+    options.modified_newton = modified == 1;
+    summaries[modified] = Integrate(model, options, model.ReferenceDofs(), Eigen::VectorXd::Zero(model.num_dofs()),
+                                    [&](const DynamicState& s) {
+                                      tips[modified].push_back(model.Expand(s.q, 1.0).segment<2>(tip));
+                                    });
+    ASSERT_TRUE(summaries[modified].usable()) << summaries[modified].message;
+  }
+  ASSERT_EQ(tips[0].size(), tips[1].size());
+  double largest = 0;
+  for (size_t k = 0; k < tips[0].size(); ++k) largest = std::max(largest, (tips[0][k] - tips[1][k]).norm());
+  std::printf("full Newton: %d iterations, %d factorizations, %.1f ms; modified: %d iterations, %d factorizations, "
+              "%.1f ms; tips differ by %.2e m at most\n",
+              summaries[0].iterations, summaries[0].factorizations, summaries[0].wall_time_seconds * 1e3,
+              summaries[1].iterations, summaries[1].factorizations, summaries[1].wall_time_seconds * 1e3, largest);
+  EXPECT_GE(summaries[0].factorizations, summaries[0].steps);
+  EXPECT_LE(summaries[1].factorizations, summaries[1].steps / 10);
+  EXPECT_LT(largest, summaries[1].steps * 1e-10 * 1.2);
 }
 
 // D3: a free beam spinning at omega about its midpoint, no loads. Linear momentum M v summed

@@ -62,27 +62,38 @@ Drifts Conservation(const Scene& scene) {
 }
 
 // Linear momentum is conserved to round-off by every scheme (the internal forces sum to
-// zero). Angular momentum, a quadratic invariant, is conserved to round-off (of the
-// solved step equations) by the midpoint rule only: generalized-alpha and RK4 drift.
+// zero). Angular momentum, a quadratic invariant, is conserved by the midpoint rule only, to
+// the accuracy its step equations are solved to: round-off with a fresh matrix every step,
+// the Newton tolerance with modified Newton. Generalized-alpha and RK4 drift.
 TEST(Integrators, MidpointConservesAngularMomentumExactly) {
   for (auto integrator : {DynamicOptions::Integrator::kMidpoint, DynamicOptions::Integrator::kGeneralizedAlpha,
                           DynamicOptions::Integrator::kRk4}) {
-    Scene scene = FreeSpinner();
-    scene.dynamic.integrator = integrator;
-    if (integrator == DynamicOptions::Integrator::kRk4) scene.dynamic.time_step = 2e-4;  // its stability limit ~7e-4
-    const Drifts d = Conservation(scene);
-    std::printf("integrator %d: linear momentum drift %.1e, angular %.1e of %.3f, energy %.1e\n",
-                static_cast<int>(integrator), d.linear, d.angular, d.angular_scale, d.energy);
-    // Round-off only: the midpoint's step solve is scaled by s = h^2/4, so its round-off
-    // enters the momentum amplified by 1/s (measured 7.6e-13 over 2000 steps; 2e-15 for
-    // generalized-alpha and RK4).
-    EXPECT_LT(d.linear, 1e-11);
-    if (integrator == DynamicOptions::Integrator::kMidpoint) {
-      EXPECT_LT(d.angular, 2e-12 * d.angular_scale);  // measured 1.9e-13 of 0.5
-      EXPECT_LT(d.energy, 1e-3);  // symplectic: bounded, not conserved
-    } else if (integrator == DynamicOptions::Integrator::kGeneralizedAlpha) {
-      EXPECT_GT(d.angular, 1e-7 * d.angular_scale);  // measured 9e-6 of 0.5: the contrast
-    }  // RK4 at this small step drifts by its h^4 error only (measured 2.6e-13)
+    for (bool modified_newton : {false, true}) {
+      if (integrator == DynamicOptions::Integrator::kRk4 && modified_newton) continue;
+      Scene scene = FreeSpinner();
+      scene.dynamic.integrator = integrator;
+      scene.dynamic.modified_newton = modified_newton;
+      if (integrator == DynamicOptions::Integrator::kRk4) scene.dynamic.time_step = 2e-4;  // its stability limit ~7e-4
+      const Drifts d = Conservation(scene);
+      std::printf("integrator %d, modified Newton %d: linear momentum drift %.1e, angular %.1e of %.3f, energy %.1e\n",
+                  static_cast<int>(integrator), modified_newton, d.linear, d.angular, d.angular_scale, d.energy);
+      // Round-off only: the midpoint's step solve is scaled by s = h^2/4, so its round-off
+      // enters the momentum amplified by 1/s (measured 7.6e-13 over 2000 steps; 2e-15 for
+      // generalized-alpha and RK4; 9e-13 with modified Newton).
+      EXPECT_LT(d.linear, 1e-11);
+      if (integrator == DynamicOptions::Integrator::kMidpoint) {
+        if (modified_newton) {
+          // Each step leaves at most the tolerance (1e-10, relative) in q: over 2000 steps at
+          // most 2000 * 1e-10 of the momentum. Measured 1.6e-10 of 0.5.
+          EXPECT_LT(d.angular, 2000 * scene.dynamic.tolerance * d.angular_scale);
+        } else {
+          EXPECT_LT(d.angular, 2e-12 * d.angular_scale);  // measured 1.9e-13 of 0.5
+        }
+        EXPECT_LT(d.energy, 1e-3);  // symplectic: bounded, not conserved
+      } else if (integrator == DynamicOptions::Integrator::kGeneralizedAlpha) {
+        EXPECT_GT(d.angular, 1e-7 * d.angular_scale);  // measured 9e-6 of 0.5: the contrast
+      }  // RK4 at this small step drifts by its h^4 error only (measured 2.6e-13)
+    }
   }
 }
 

@@ -384,7 +384,7 @@ const BadScene kBadScenes[] = {
     {"dynamic_static_field", Analysis(R"({"type": "dynamic", "load_steps": 4})"),
      "analysis.load_steps: unknown field; known: type, integrator, end_time, time_step, min_time_step, "
      "rho_infinity, max_iterations, tolerance, output_interval, max_steps, relative_tolerance, "
-     "absolute_tolerance, damping"},
+     "absolute_tolerance, damping, modified_newton"},
     {"body_negative_mass", Dynamic(R"(, "bodies": [{"name": "h", "position": [0, 0], "mass": -1, "inertia": 1}])"),
      "bodies[0].mass: must be > 0, got -1"},
     {"joint_unknown_body", Dynamic(kHub + R"(, "joints": [{"type": "revolute", "points": [{"body": "x"}, {"ground": [0, 0]}]}])"),

@@ -59,15 +59,16 @@ TEST(StaticExtreme, SlendernessFrom1e2To1e9) {
 
 // The seed's chord-frame model on a stubby beam (EA L^2/EI = 100, elements far shorter than
 // thick): its discrete equilibrium path has a limit point near alpha = 1.63 that the
-// inextensible and the Gauss models do not have. Newton stops there loudly, naming the
-// singular tangent as a limit point and keeping the path up to it, rather than jumping to
-// another branch.
+// inextensible and the Gauss models do not have. Newton stops there loudly, calling it a
+// limit point and keeping the path up to it, rather than jumping to another branch. (Whether
+// it sees a zero pivot or just fails to converge there depends on the factorization's
+// ordering: singular with AMD, not converged with the natural order.)
 TEST(StaticExtreme, ChordFrameOnStubbyBeamStopsAtItsLimitPoint) {
   Scene scene = testing::S1("chord_frame", 64, 3.0, 1, 1e2);
   const Model model = Model::Build(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
-  EXPECT_EQ(summary.status, StaticSummary::Status::kSingular) << summary.message;
-  EXPECT_NE(summary.message.find("limit or bifurcation point"), std::string::npos) << summary.message;
+  EXPECT_FALSE(summary.usable()) << summary.message;
+  EXPECT_NE(summary.message.find("limit point"), std::string::npos) << summary.message;
   EXPECT_NEAR(summary.load_factor, 0.5436, 5e-3);
   EXPECT_GT(summary.steps, 1);
 }

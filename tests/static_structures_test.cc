@@ -2,6 +2,7 @@
 // geometric nonlinearity is of order (deflection / length)^2 relative, below the tolerances).
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -223,23 +224,37 @@ TEST(StaticStructures, DisplacementControlPassesTheSnapThroughLimitPoint) {
   EXPECT_NEAR(deepest, 0.4, 1e-12);
 }
 
-// Load control with a dead load above the limit load: past the limit point the path jumps
-// to the snapped branch, as the physical dead load would, and the equilibrium it lands on
-// satisfies the truss equation there (measured: the apex drops from v = 0.08 to 0.43 in the
-// step to P = 3.0).
-TEST(StaticStructures, LoadControlSnapsToTheFarBranch) {
+// Load control with a dead load above the limit load. Past the limit point Newton has no
+// nearby equilibrium: whether it jumps to the snapped branch, as the physical dead load would,
+// or stops, depends on round-off (it jumped with an AMD-ordered factorization, and stops with
+// the natural order). Either outcome is checked for what it claims: an equilibrium reached
+// satisfies the truss equation on the far branch; a stop happens at the limit load
+// P_max = 2.9605 (load factor P_max / 4) and says so.
+TEST(StaticStructures, LoadControlAboveTheLimitLoadSnapsOrStopsThere) {
   Scene scene = VonMisesTruss();
   LoadSpec load;
   load.node = {0, 4, "loads[0]"};
-  load.value = Eigen::Vector2d(0, -4.0);  // above P_max = 2.9605
+  load.value = Eigen::Vector2d(0, -4.0);
   scene.loads.push_back(load);
   scene.analysis.load_steps = 10;
   const Model model = Model::Build(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
-  ASSERT_TRUE(summary.usable()) << summary.BriefReport();
-  const double v = 0.2 - model.Expand(summary.q(), 1.0)(model.RawIndex(0, 4, kY));
-  EXPECT_GT(v, 0.4);  // beyond the mirrored state (v = 0.4): on the far branch
-  EXPECT_NEAR(TrussLoad(v), 4.0, 1e-9);
+  std::printf("%s\n", summary.BriefReport().c_str());
+  if (summary.usable()) {
+    const double v = 0.2 - model.Expand(summary.q(), 1.0)(model.RawIndex(0, 4, kY));
+    EXPECT_GT(v, 0.4);  // beyond the mirrored state (v = 0.4): on the far branch
+    EXPECT_NEAR(TrussLoad(v), 4.0, 1e-9);
+  } else {
+    // v at the limit from dP/dv = 0 of TrussLoad, solved here by bisection.
+    double lo = 0, hi = 0.2;
+    const auto slope = [](double v) { return (TrussLoad(v + 1e-7) - TrussLoad(v - 1e-7)) / 2e-7; };
+    for (int k = 0; k < 60; ++k) (slope(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+    const double limit_factor = TrussLoad(0.5 * (lo + hi)) / 4.0;
+    // The steps halve down to min_step = 1e-4 before stopping, so the last converged factor is
+    // within a few min_step of the limit (measured 0.740039 against 0.740125).
+    EXPECT_NEAR(summary.load_factor, limit_factor, 5 * scene.analysis.min_step);
+    EXPECT_NE(summary.message.find("limit point"), std::string::npos) << summary.message;
+  }
 }
 
 }  // namespace

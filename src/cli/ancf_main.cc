@@ -216,7 +216,7 @@ int Dynamic(int argc, char** argv) {
             << kIntegrators[static_cast<int>(scene.dynamic.integrator)] << ": " << ancf::StatusName(summary.status)
             << (summary.message.empty() ? "" : " (" + summary.message + ")") << "\n  t = " << summary.time_reached
             << ", " << summary.steps << " steps (" << summary.rejected_steps << " rejected), " << summary.iterations
-            << " Newton iterations, " << summary.wall_time_seconds * 1e3 << " ms\n  energy balance drift "
+            << " Newton iterations (" << summary.factorizations << " factorizations), " << summary.wall_time_seconds * 1e3 << " ms\n  energy balance drift "
             << recorder.EnergyDrift() << " of the largest kinetic energy\n";
   if (!summary.warning.empty()) std::cout << "  warning: " << summary.warning << "\n";
   std::cout << "  results in " << directory << "/\n";

@@ -86,6 +86,7 @@ double DynamicSystem::DampingPower(const Eigen::VectorXd& q, const Eigen::Vector
 bool ImplicitStepMatrix::Factorize(const SparseMatrix& K, const SparseMatrix* C, double s, double s_C,
                            const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, const RowSparseMatrix* G) {
   const SparseMatrix& M = system_.mass();
+  s_ = s_C_ = -1;
   if (S_.nonZeros() != M.nonZeros()) S_ = M;
   auto values = [](const SparseMatrix& A) { return Eigen::Map<const Eigen::VectorXd>(A.valuePtr(), A.nonZeros()); };
   Eigen::Map<Eigen::VectorXd> S(S_.valuePtr(), S_.nonZeros());
@@ -93,30 +94,29 @@ bool ImplicitStepMatrix::Factorize(const SparseMatrix& K, const SparseMatrix* C,
   if (C != nullptr) S += s_C * values(*C);
   if (G == nullptr) {
     saddle_ = false;
-    if (!ldlt_analyzed_) {
-      ldlt_.analyzePattern(S_);
-      ldlt_analyzed_ = true;
-    }
-    ldlt_.factorize(S_);
-    return ldlt_.info() == Eigen::Success;
+    if (!ldlt_.analyzed()) ldlt_.Analyze(S_);
+    if (!ldlt_.Factorize(S_)) return false;
+    s_ = s;
+    s_C_ = s_C;
+    return true;
   }
   std::vector<Eigen::Triplet<double>> H;
   system_.constraints().AddHessianPattern(&H);
   const size_t pattern_end = H.size();
   system_.constraints().AddMultiplierHessian(q, lambda, &H);
   for (size_t k = pattern_end; k < H.size(); ++k) H[k] = Eigen::Triplet<double>(H[k].row(), H[k].col(), s * H[k].value());
-  return FactorizeSaddle(S_, *G, H);
+  if (!FactorizeSaddle(S_, *G, H)) return false;
+  s_ = s;
+  s_C_ = s_C;
+  return true;
 }
 
 bool ImplicitStepMatrix::FactorizeMass(const RowSparseMatrix* G) {
+  s_ = s_C_ = -1;
   if (G == nullptr) {
     saddle_ = false;
-    if (!ldlt_analyzed_) {
-      ldlt_.analyzePattern(system_.mass());
-      ldlt_analyzed_ = true;
-    }
-    ldlt_.factorize(system_.mass());
-    return ldlt_.info() == Eigen::Success;
+    if (!ldlt_.analyzed()) ldlt_.Analyze(system_.mass());
+    return ldlt_.Factorize(system_.mass());
   }
   std::vector<Eigen::Triplet<double>> H;
   system_.constraints().AddHessianPattern(&H);
@@ -153,7 +153,7 @@ bool ImplicitStepMatrix::FactorizeSaddle(const SparseMatrix& S, const RowSparseM
 void ImplicitStepMatrix::Solve(const Eigen::VectorXd& top, const Eigen::VectorXd& bottom, Eigen::VectorXd* dq,
                        Eigen::VectorXd* mu) {
   if (!saddle_) {
-    *dq = ldlt_.solve(top);
+    *dq = ldlt_.Solve(top);
     mu->resize(0);
     return;
   }

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+#include "assembly/sparse_ldlt.h"
 #include "assembly/static_system.h"
 #include "dynamics/constraints.h"
 #include "model/model.h"
@@ -78,6 +78,9 @@ class ImplicitStepMatrix {
                  const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, const RowSparseMatrix* G);
   // The M-block alone (s = 0) with the constraint rows: initial conditions.
   bool FactorizeMass(const RowSparseMatrix* G);
+  // True when the factorized matrix is the iteration matrix of a step with these s, s_C
+  // (at some earlier state): what modified Newton reuses.
+  bool Holds(double s, double s_C) const { return s == s_ && s_C == s_C_; }
   void Solve(const Eigen::VectorXd& top, const Eigen::VectorXd& bottom, Eigen::VectorXd* dq,
              Eigen::VectorXd* mu);
 
@@ -86,9 +89,10 @@ class ImplicitStepMatrix {
 
   const DynamicSystem& system_;
   SparseMatrix S_;
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  SparseLDLT ldlt_;
   Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
-  bool ldlt_analyzed_ = false, lu_analyzed_ = false;
+  bool lu_analyzed_ = false;
+  double s_ = -1, s_C_ = -1;  // of the factorized matrix; -1: none, or M alone
   bool saddle_ = false;
 };
 

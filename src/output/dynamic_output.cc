@@ -241,6 +241,7 @@ void DynamicRecorder::Write(const DynamicSummary& summary) const {
   json["steps"] = summary.steps;
   json["rejected_steps"] = summary.rejected_steps;
   json["iterations"] = summary.iterations;
+  json["factorizations"] = summary.factorizations;
   json["force_evaluations"] = summary.force_evaluations;
   if (summary.omega_max > 0) json["omega_max"] = summary.omega_max;
   json["wall_time_s"] = summary.wall_time_seconds;

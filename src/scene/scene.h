@@ -181,6 +181,9 @@ struct DynamicOptions {
   double rho_infinity = 1.0;     // spectral radius at infinity in [0, 1]; 1: no numerical dissipation
   int max_iterations = 20;       // Newton iterations per step
   double tolerance = 1e-10;      // scaled Newton step, as in the static solver
+  // Implicit schemes: keep a factorized iteration matrix across iterations and steps while
+  // it converges fast (solvers/implicit_integrators.cc); false: a fresh one every step.
+  bool modified_newton = true;
   double output_interval = 0;    // time between written rows; 0: every step
 };
 

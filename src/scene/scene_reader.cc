@@ -64,7 +64,7 @@ constexpr Names kDynamicFields = {"type",           "integrator",         "end_t
                                   "time_step",      "min_time_step",      "rho_infinity",
                                   "max_iterations", "tolerance",          "output_interval",
                                   "max_steps",      "relative_tolerance", "absolute_tolerance",
-                                  "damping"};
+                                  "damping",        "modified_newton"};
 constexpr Names kInitialFields = {"velocity", "angular_velocity", "center"};
 constexpr Names kSolvers = {"newton", "ceres"};
 constexpr Names kControls = {"load", "displacement"};
@@ -773,6 +773,7 @@ DynamicOptions ReadDynamic(const Json& json) {
   }
   dynamic.max_iterations = f.Integer("max_iterations", 1, dynamic.max_iterations);
   dynamic.tolerance = f.Positive("tolerance", dynamic.tolerance);
+  dynamic.modified_newton = f.Bool("modified_newton", dynamic.modified_newton);
   dynamic.output_interval = f.Number("output_interval", dynamic.output_interval);
   if (!(dynamic.output_interval >= 0) || !std::isfinite(dynamic.output_interval)) {
     throw InputError(f.PathOf("output_interval"), "must be >= 0 and finite, got " + Show(dynamic.output_interval));
@@ -790,6 +791,7 @@ DynamicOptions ReadDynamic(const Json& json) {
     f.Forbid("rho_infinity", "only \"generalized_alpha\" takes rho_infinity");
     f.Forbid("max_iterations", "an explicit integrator does no Newton iterations");
     f.Forbid("tolerance", "an explicit integrator does no Newton iterations");
+    f.Forbid("modified_newton", "an explicit integrator does no Newton iterations");
   } else if (dynamic.integrator == DynamicOptions::Integrator::kMidpoint) {
     f.Forbid("rho_infinity", "only \"generalized_alpha\" takes rho_infinity");
   }

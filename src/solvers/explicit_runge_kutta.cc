@@ -3,6 +3,7 @@
 #include <random>
 #include <sstream>
 
+#include "assembly/sparse_ldlt.h"
 #include "common/input_error.h"
 #include "dynamics/dynamic_system.h"
 #include "solvers/time_integration.h"
@@ -65,11 +66,11 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
                      std::string("needs multipliers, which the explicit ") + name +
                          " integrator does not take; use \"generalized_alpha\"");
   }
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> mass;
-  mass.compute(system.mass());
-  if (mass.info() != Eigen::Success) throw InputError("beams", "the mass matrix is singular");
+  SparseLDLT mass;
+  mass.Analyze(system.mass());
+  if (!mass.Factorize(system.mass())) throw InputError("beams", "the mass matrix is singular");
   DynamicSummary summary;
-  auto solve = [&](const Eigen::VectorXd& f) -> Eigen::VectorXd { return mass.solve(f); };
+  auto solve = [&](const Eigen::VectorXd& f) -> Eigen::VectorXd { return mass.Solve(f); };
 
   // Refuse a step or a run that stiffness makes absurd.
   summary.omega_max = HighestFrequency(system, q0, solve, &summary.force_evaluations);

@@ -1,5 +1,6 @@
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "common/input_error.h"
@@ -42,21 +43,40 @@ struct EvaluationPoint {
   Eigen::VectorXd q, v, a;
 };
 
-// Kept across steps so that a step allocates nothing (K and C keep the pattern).
+// Kept across steps so that a step allocates nothing (K and C keep the pattern), with what
+// the reuse of the factorized matrix across steps needs.
 struct Workspace {
-  Eigen::VectorXd F, r, g, dq, mu;
+  Eigen::VectorXd F, r, g, dq, mu, kept_dq, kept_mu;
   SparseMatrix K, C;
   RowSparseMatrix G;
+  double contraction = 1;  // last measured ratio of successive corrections with one matrix
+  int matrix_age = 0;      // steps since the matrix was factorized
+  int factorizations = 0;
 };
+
+// Modified Newton: a matrix is kept while successive corrections shrink by this factor or
+// more, and is refreshed after this many steps whatever they do (its age bounds how far the
+// state may have moved since it was formed).
+constexpr double kReuseContraction = 0.1;
+constexpr int kMaxMatrixAge = 32;
 
 struct NewtonOutcome {
   bool converged = false;
   int iterations = 0;
+  int full_iterations = 0;  // those with a fresh matrix
   std::string failure;
 };
 
 // Newton on M a + F(q, v, t) + G^T lambda = 0, g(q, t) = 0 at the evaluation point; `move`
 // applies a change dq of q (with its v and a). lambda is updated in place.
+//
+// The matrix factorized for an earlier iteration or step is reused (forces only, no
+// stiffness kernels, no factorization) while it contracts fast: with a correction norm n_k
+// and contraction theta = n_k / n_(k-1), the error left after applying a correction is about
+// theta / (1 - theta) n_k (Hairer & Wanner, IV.8). theta is measured in the step, or carried
+// from the last step that measured it. An iterate is accepted, as in full Newton, when its
+// correction is within the tolerance, and with a reused matrix only when theta <= 1/2, so
+// what is left is at most the correction. Otherwise the iterate gets a full Newton iteration.
 template <typename Move>
 NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver, const DynamicOptions& options,
                         const Eigen::VectorXd& scale, double s, double s_C, EvaluationPoint* point,
@@ -81,29 +101,60 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
     solver->Solve(-s * r, constrained ? Eigen::VectorXd(-g) : Eigen::VectorXd(), &dq, &mu);
     return dq.allFinite() && mu.allFinite();
   };
+  // Applies the correction and returns its scaled norm.
   auto apply = [&]() {
     move(dq);
     if (constrained) *lambda += mu / s;
-    return dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>() <= options.tolerance;
+    return dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>();
   };
+  bool undoable = false;  // the last correction came from a reused matrix, and is kept here
+  auto undo = [&]() {
+    dq = -w->kept_dq;
+    mu = -w->kept_mu;
+    apply();
+  };
+  double last_norm = std::numeric_limits<double>::infinity();  // previous correction in this step
   for (outcome.iterations = 1; outcome.iterations <= options.max_iterations; ++outcome.iterations) {
-    // After the first iteration, first try the step with the matrix already factorized (a
-    // modified Newton step, forces only): near convergence it already meets the tolerance,
-    // which saves the stiffness kernels and a factorization in the last iteration.
-    if (outcome.iterations > 1) {
+    // Without modified Newton, a matrix factorized in this step only gets the chance to
+    // accept the next iterate (forces only), as full Newton's last iteration.
+    const bool held = options.modified_newton ? w->matrix_age <= kMaxMatrixAge : std::isfinite(last_norm);
+    if (held && solver->Holds(s, s_C)) {
       if (!residual(false) || !solve()) {
         outcome.failure = "the residual is not finite";
         return outcome;
       }
-      if (dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>() <= options.tolerance) {
-        outcome.converged = apply();
+      const double norm = dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>();
+      const bool measured = std::isfinite(last_norm);
+      const double theta = measured ? norm / last_norm : w->contraction;
+      if (measured) w->contraction = theta;
+      if (norm <= options.tolerance && theta <= 0.5) {
+        apply();
+        outcome.converged = true;
         return outcome;
       }
+      // A step's first correction is kept until the next one tells whether the matrix still
+      // fits (a correction that the next one exceeds is undone); later ones are kept while
+      // the contraction promises convergence within two more, and within the budget.
+      const double passes_left = std::log(options.tolerance / norm) / std::log(theta);
+      if (options.modified_newton && (!measured || (theta <= kReuseContraction &&
+                        passes_left <= std::min(2, options.max_iterations - outcome.iterations)))) {
+        last_norm = apply();
+        w->kept_dq = dq;
+        w->kept_mu = mu;
+        undoable = true;
+        continue;
+      }
+      if (theta >= 1 && undoable) undo();
+      // Too slow to keep: the correction is dropped and this iterate gets a fresh matrix.
     }
+    undoable = false;
     if (!residual(true)) {
       outcome.failure = "the residual is not finite";
       return outcome;
     }
+    ++w->factorizations;
+    ++outcome.full_iterations;
+    w->matrix_age = 0;
     if (!solver->Factorize(K, system.damped() ? &C : nullptr, s, s_C, point->q, *lambda, constrained ? &G : nullptr)) {
       outcome.failure = constrained ? "the iteration matrix [M + sK, G^T; G, 0] is singular"
                                     : "the iteration matrix M + s K is singular";
@@ -113,7 +164,8 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
       outcome.failure = "the Newton step is not finite";
       return outcome;
     }
-    if (apply()) {
+    last_norm = apply();
+    if (last_norm <= options.tolerance) {
       outcome.converged = true;
       return outcome;
     }
@@ -234,6 +286,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     }
     state = std::move(next);
     ++summary.steps;
+    ++workspace.matrix_age;
     try {
       observe(state);
     } catch (const StopRun& stop) {
@@ -241,10 +294,13 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       stopped = true;
       break;
     }
-    if (outcome.iterations <= kEasyStep && h < options.time_step) h = std::min(2 * h, options.time_step);
+    // Easy as the static solver counts it: few Newton iterations (here the full ones; a
+    // full iteration's check by the next residual is part of it).
+    if (outcome.full_iterations < kEasyStep && h < options.time_step) h = std::min(2 * h, options.time_step);
   }
   if (state.t == options.end_time && !stopped) summary.status = StaticSummary::Status::kConverged;
   summary.time_reached = state.t;
+  summary.factorizations = workspace.factorizations;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -1,12 +1,12 @@
 // Newton-Raphson on the exact tangent, with the sparse factorization's symbolic analysis done
 // once and reused for every iteration and step.
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <cmath>
 #include <sstream>
 
 #include "assembly/static_system.h"
+#include "assembly/sparse_ldlt.h"
 #include "solvers/static_solver.h"
 
 namespace ancf {
@@ -31,7 +31,7 @@ class NewtonStepSolver : public StepSolver {
         return result;
       }
       if (!Factorize(&result)) return result;
-      step = system_.symmetric() ? Eigen::VectorXd(ldlt_.solve(-R)) : Eigen::VectorXd(lu_.solve(-R));
+      step = system_.symmetric() ? ldlt_.Solve(-R) : Eigen::VectorXd(lu_.solve(-R));
       if (!step.allFinite()) {
         return Fail(StaticSummary::Status::kSingular, "the Newton step is not finite: singular tangent", &result);
       }
@@ -62,7 +62,7 @@ class NewtonStepSolver : public StepSolver {
   bool Factorize(Result* result) {
     if (!analyzed_) {
       if (system_.symmetric()) {
-        ldlt_.analyzePattern(K_);
+        ldlt_.Analyze(K_);
       } else {
         lu_.analyzePattern(K_);
       }
@@ -77,19 +77,18 @@ class NewtonStepSolver : public StepSolver {
            result);
       return false;
     }
-    ldlt_.factorize(K_);
+    const bool factorized = ldlt_.Factorize(K_);
     // A pivot at round-off marks a singular tangent. Measured: an exact mechanism leaves
     // pivots of 1e-21..5e-18 of the largest diagonal entry (or ~eps of its own); the
     // smallest legitimate ones, at EA L^2/EI = 1e9 or 10 000 elements, are 4e-14.
     int worst = -1;
-    if (ldlt_.info() == Eigen::Success) {
-      const auto& D = ldlt_.vectorD();
-      const auto& p_inverse = ldlt_.permutationPinv().indices();
+    if (factorized) {
+      const Eigen::VectorXd D = ldlt_.D();
       const Eigen::VectorXd diagonal = K_.diagonal().cwiseAbs();
       const double largest = diagonal.maxCoeff();
       double worst_ratio = 1;
       for (int i = 0; i < D.size(); ++i) {
-        const int dof = p_inverse(i);
+        const int dof = ldlt_.RowOfPivot(i);
         const double own = std::abs(D(i)) / std::max(diagonal(dof), 1e-300);
         const double global = std::abs(D(i)) / largest;
         if ((own < kOwnPivotRatio || global < kGlobalPivotRatio) && own < worst_ratio) {
@@ -114,7 +113,7 @@ class NewtonStepSolver : public StepSolver {
   const StaticOptions options_;
   Eigen::VectorXd scale_;
   SparseMatrix K_;
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  SparseLDLT ldlt_;
   Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
   bool analyzed_ = false;
 };

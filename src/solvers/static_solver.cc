@@ -88,6 +88,12 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, Step
       if (result.status == StaticSummary::Status::kSingular && lambda > 0) {
         message << " (a tangent that turns singular along the path marks a limit or bifurcation "
                    "point: displacement control can pass a limit point)";
+      } else if (lambda > 0 && options.control == StaticOptions::Control::kLoad) {
+        // Past a limit point Newton has no nearby equilibrium and wanders; whether it finds
+        // the far branch or its tangent shows a zero pivot first depends on round-off.
+        message << " (a load step that fails at the smallest step after converged ones usually "
+                   "stands at a limit point, where the load stops rising: displacement control can "
+                   "pass it)";
       }
       summary.status = result.status;
       summary.message = message.str();

@@ -59,6 +59,7 @@ struct DynamicSummary {
   std::string message;
   std::string warning;  // e.g. an explicit scheme's step held down by stiffness
   int steps = 0, rejected_steps = 0, iterations = 0;
+  int factorizations = 0;      // implicit schemes: iteration matrices formed and factorized
   long force_evaluations = 0;  // explicit schemes
   double omega_max = 0;        // explicit schemes: the estimated highest frequency [rad/s]
   double time_reached = 0;
