@@ -44,21 +44,44 @@ Eigen::Matrix<double, N, 1> StaticSystem::Local(const Gather& g, const Slots& sl
 }
 
 StaticSystem::StaticSystem(const Model& model) : model_(model) {
-  std::vector<Eigen::Triplet<double>> entries;
-  auto add = [&](const Gather& g) {
-    for (int i : g.dofs) {
-      for (int j : g.dofs) entries.emplace_back(i, j, 0.0);
-    }
-  };
-  for (const ModelElement& e : model.elements()) add(e.gather);
+  // The pattern, built column by column: every pair of dofs a gather couples, and the
+  // diagonal. (Triplets and setFromTriplets took 4x the memory and, with the page faults
+  // of that fresh memory, as long as a whole Newton solve of 512 elements.)
+  std::vector<const Gather*> gathers;
+  for (const ModelElement& e : model.elements()) gathers.push_back(&e.gather);
   for (const NodalLoad& load : model.nodal_loads()) {
-    if (load.type != LoadSpec::Type::kForce) add(load.gather);
+    if (load.type != LoadSpec::Type::kForce) gathers.push_back(&load.gather);
     if (load.type == LoadSpec::Type::kFollower) symmetric_ = false;
   }
-  for (int d = 0; d < model.num_dofs(); ++d) entries.emplace_back(d, d, 0.0);
-  pattern_.resize(model.num_dofs(), model.num_dofs());
-  pattern_.setFromTriplets(entries.begin(), entries.end());
-  pattern_.makeCompressed();
+  const int n = model.num_dofs();
+  std::vector<int> begin(n + 1, 0);
+  for (const Gather* g : gathers) {
+    for (int j : g->dofs) begin[j + 1] += static_cast<int>(g->dofs.size());
+  }
+  for (int d = 0; d < n; ++d) begin[d + 1] += 1 + begin[d];
+  std::vector<int> rows(begin[n]), fill(begin.begin(), begin.end() - 1);
+  for (const Gather* g : gathers) {
+    for (int j : g->dofs) {
+      for (int i : g->dofs) rows[fill[j]++] = i;
+    }
+  }
+  for (int d = 0; d < n; ++d) rows[fill[d]++] = d;
+  pattern_.resize(n, n);
+  pattern_.resizeNonZeros(static_cast<Eigen::Index>(rows.size()));  // an upper bound, trimmed below
+  int* outer = pattern_.outerIndexPtr();
+  int* inner = pattern_.innerIndexPtr();
+  int nonzeros = 0;
+  outer[0] = 0;
+  for (int j = 0; j < n; ++j) {
+    std::sort(rows.begin() + begin[j], rows.begin() + begin[j + 1]);
+    const auto last = std::unique(rows.begin() + begin[j], rows.begin() + begin[j + 1]);
+    nonzeros = static_cast<int>(std::copy(rows.begin() + begin[j], last, inner + nonzeros) - inner);
+    outer[j + 1] = nonzeros;
+  }
+  pattern_.resizeNonZeros(nonzeros);
+  pattern_.coeffs().setZero();
+  element_slots_.reserve(model.elements().size());
+  load_slots_.reserve(model.nodal_loads().size());
   for (const ModelElement& e : model.elements()) element_slots_.push_back(MakeSlots(e.gather));
   for (const NodalLoad& load : model.nodal_loads()) load_slots_.push_back(MakeSlots(load.gather));
   element_targets_.resize(model.elements().size());

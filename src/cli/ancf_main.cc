@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -192,7 +193,10 @@ int Dynamic(int argc, char** argv) {
   RequireAnalysis(scene, ancf::StaticOptions::Type::kDynamic, "dynamic");
   const ancf::Model model = ancf::Model::Build(scene);
   ancf::PrepareOutputDirectory(directory);
+  const auto setup_start = std::chrono::steady_clock::now();
   const ancf::DynamicSystem system(model);
+  // The system's pattern and mass matrix are part of the solve, as for statics.
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   ancf::DynamicRecorder recorder(system, directory);
   const double end = scene.dynamic.end_time;
   int reported = 0;
@@ -208,6 +212,7 @@ int Dynamic(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     summary.message = "out of memory during the run";
   }
+  summary.wall_time_seconds += setup;
   std::fputs("\n", stderr);
   recorder.Write(summary);
   constexpr const char* kIntegrators[] = {"generalized-alpha", "midpoint", "rk4", "dopri5"};

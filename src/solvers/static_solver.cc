@@ -108,10 +108,14 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, Step
 }
 
 StaticSummary SolveStatic(const Model& model, const StaticOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<StepSolver> solver = options.solver == StaticOptions::Solver::kCeres
                                            ? MakeCeresStepSolver(model, options)
                                            : MakeNewtonStepSolver(model, options);
-  return SolveStatic(model, options, solver.get());
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  StaticSummary summary = SolveStatic(model, options, solver.get());
+  summary.wall_time_seconds += setup;  // the solver's pattern and workspace are part of the solve
+  return summary;
 }
 
 }  // namespace ancf

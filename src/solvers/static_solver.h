@@ -45,7 +45,7 @@ struct StaticSummary {
   int iterations = 0;        // Newton (or Ceres) iterations, all attempts
   double residual_norm = 0;  // at the last converged point
   double force_scale = 0;    // largest internal or external force entry there
-  double wall_time_seconds = 0;
+  double wall_time_seconds = 0;  // the solve; with SolveStatic(model, options), the solver's setup too
   std::vector<PathPoint> path;  // starts with the reference state at lambda = 0
 
   bool usable() const { return status == Status::kConverged; }
