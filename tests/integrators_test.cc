@@ -12,12 +12,13 @@
 #include "model/model.h"
 #include "output/dynamic_output.h"
 #include "scene/scene_reader.h"
+#include "scene_files.h"
 #include "solvers/time_integration.h"
 
 namespace ancf {
 namespace {
 
-Scene SceneFile(const std::string& name) { return ReadSceneFile(std::string(ANCF_SOURCE_DIR) + "/scenes/" + name); }
+using testing::SceneFile;
 
 // D3: a free beam spinning at 6 rad/s about its midpoint and drifting.
 Scene FreeSpinner() {

@@ -15,12 +15,13 @@
 #include "model/model.h"
 #include "output/dynamic_output.h"
 #include "scene/scene_reader.h"
+#include "scene_files.h"
 #include "solvers/time_integration.h"
 
 namespace ancf {
 namespace {
 
-Scene SceneFile(const std::string& name) { return ReadSceneFile(std::string(ANCF_SOURCE_DIR) + "/scenes/" + name); }
+using testing::SceneFile;
 
 struct Simulation {
   DynamicSummary summary;

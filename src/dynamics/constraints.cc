@@ -3,6 +3,7 @@
 #include <ceres/jet.h>
 
 #include "common/input_error.h"
+#include "common/planar.h"
 
 namespace ancf {
 namespace {
@@ -10,11 +11,6 @@ namespace {
 constexpr int kMaxLocal = 8;
 using Jet1 = ceres::Jet<double, kMaxLocal>;
 using Jet2 = ceres::Jet<Jet1, kMaxLocal>;
-
-Eigen::Vector2d Rotate(double angle, const Eigen::Vector2d& p) {
-  return Eigen::Vector2d(std::cos(angle) * p.x() - std::sin(angle) * p.y(),
-                         std::sin(angle) * p.x() + std::cos(angle) * p.y());
-}
 
 // A constant as a scalar of type T (nested Jets take no plain doubles in arithmetic).
 template <typename T>

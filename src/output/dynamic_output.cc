@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/planar.h"
 #include "output/static_output.h"
 
 namespace ancf {
@@ -20,11 +21,6 @@ constexpr int kVtkSamples = 4;  // points per element along the cubic shape func
 
 std::string NodeLabel(const Scene& scene, const NodeRef& node) {
   return scene.beams[node.beam].name + "_" + std::to_string(node.node);
-}
-
-Eigen::Vector2d RotateBack(double angle, const Eigen::Vector2d& p) {
-  return Eigen::Vector2d(std::cos(angle) * p.x() + std::sin(angle) * p.y(),
-                         -std::sin(angle) * p.x() + std::cos(angle) * p.y());
 }
 
 }  // namespace
@@ -126,9 +122,9 @@ void DynamicRecorder::Observe(const DynamicState& s) {
   }
   for (const RelativeOutput& r : scene.output.relative) {
     const int v = model_.RawIndex(r.node, 0), body = model_.BodyRawIndex(r.body, 0);
-    const Eigen::Vector2d local = RotateBack(x(body + 2), x.segment<2>(v) - x.segment<2>(body));
-    const Eigen::Vector2d local_ref = RotateBack(model_.reference()(body + 2),
-                                                 model_.reference().segment<2>(v) - model_.reference().segment<2>(body));
+    const Eigen::Vector2d local = Rotate(-x(body + 2), x.segment<2>(v) - x.segment<2>(body));
+    const Eigen::Vector2d local_ref = Rotate(-model_.reference()(body + 2),
+                                             model_.reference().segment<2>(v) - model_.reference().segment<2>(body));
     row.push_back(local.x() - local_ref.x());
     row.push_back(local.y() - local_ref.y());
   }

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/input_error.h"
+#include "common/planar.h"
 
 namespace ancf {
 namespace {
@@ -515,11 +516,6 @@ int FindBody(const Json& value, const std::string& path, const std::vector<BodyS
   }
   throw InputError(path, "no body named " + Quoted(name) +
                              (names.empty() ? std::string("; the scene has no bodies") : "; bodies: " + Join(names)));
-}
-
-Eigen::Vector2d Rotate(double angle, const Eigen::Vector2d& p) {
-  return Eigen::Vector2d(std::cos(angle) * p.x() - std::sin(angle) * p.y(),
-                         std::sin(angle) * p.x() + std::cos(angle) * p.y());
 }
 
 PointRef ReadPoint(const Json& json, const std::string& path, const std::vector<BeamSpec>& beams,
