@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
-"""Whole runs on the scenes of ../shared/reference/peer-figures.md, timed by the solver.
+"""Whole runs on the scenes of ../shared/reference/peer-figures.md, timed by the solver, and
+the D1 and D2 dynamic scenes (scenes/) against element count.
 
     /usr/bin/python3 benchmarks/peer_scenes.py [--ancf build/src/ancf] [--repeat 7]
 
 Writes the scenes to a temporary folder, runs each `repeat` times with `ancf static` (or
-`ancf dynamic`) and prints the median of summary.json's wall_time_s (the solve, not process
-start or scene reading), next to the peer's published figure. gerstmayr_irschik gauss_5_3 is the peer's
-element (epsilon = |r'| - 1, K = r' x r'' / |r'|^2, Gauss 5/3).
+`ancf dynamic`) and prints the median of summary.json's wall_time_s (the solve with the
+solver's setup, not process start, scene reading or model building), next to the peer's
+published figure. gerstmayr_irschik gauss_5_3 is the peer's element (epsilon = |r'| - 1,
+K = r' x r'' / |r'|^2, Gauss 5/3). Dynamic runs are timed with modified Newton (the default)
+and with a fresh matrix every step ("modified_newton": false).
 """
 
 import argparse
+import copy
 import json
 import pathlib
 import statistics
@@ -43,27 +47,67 @@ def scene(n, p):
                        {"nodes": [{"beam": "c", "node": "end"}], "shape": False, "load_path": False})}
 
 
+def run(ancf, path, command, repeat):
+    """Median solve time [ms] over `repeat` runs, and the last summary."""
+    times = []
+    for _ in range(repeat):
+        subprocess.run([ancf, command, str(path), "-o", str(path.with_suffix(""))], check=True, capture_output=True)
+        summary = json.loads((path.with_suffix("") / "summary.json").read_text())
+        times.append(summary["wall_time_s"] * 1e3)
+    return statistics.median(times), summary
+
+
+def with_newton(scene_dict, modified):
+    out = copy.deepcopy(scene_dict)
+    out["analysis"]["modified_newton"] = modified
+    return out
+
+
+# D1 (flexible pendulum, 1 s at h = 5e-4) and D2 (spin-up at 6 rad/s, 30 s at h = 0.01, two
+# multiplier joints and a drive) from scenes/, at these element counts.
+SWEEPS = [("D1 flexible pendulum", "d1_flexible_pendulum.json", [4, 8, 16, 32]),
+          ("D2 spin-up, w = 6", "d2_spin_up_w6.json", [5, 10, 20, 40])]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ancf", default="build/src/ancf")
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
-    print("| scene | elements | iterations | ancf solve [ms] (median) | peer [ms] | peer / ancf |")
-    print("|---|---|---|---|---|---|")
+    root = pathlib.Path(__file__).resolve().parent.parent
+    print("| scene | elements | iterations (factorizations) | ancf solve [ms] (median) | peer [ms] | peer / ancf |"
+          " full Newton [ms] |")
+    print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
-        for name, n, peer_ms, p in CASES:
-            path = pathlib.Path(tmp) / f"scene_{len(name)}_{n}.json"
+        for k, (name, n, peer_ms, p) in enumerate(CASES):
+            path = pathlib.Path(tmp) / f"peer_{k}.json"
+            command = "dynamic" if p.get("dynamic") else "static"
             path.write_text(json.dumps(scene(n, p)))
-            times = []
-            for _ in range(args.repeat):
-                command = "dynamic" if p.get("dynamic") else "static"
-                subprocess.run([args.ancf, command, str(path), "-o", str(path.with_suffix(""))],
-                               check=True, capture_output=True)
-                summary = json.loads((path.with_suffix("") / "summary.json").read_text())
-                times.append(summary["wall_time_s"] * 1e3)
-            ms = statistics.median(times)
-            print(f"| {name} | {n} | {summary['iterations']} | {ms:.2f} | {peer_ms} | {peer_ms / ms:.1f} |",
-                  flush=True)
+            ms, summary = run(args.ancf, path, command, args.repeat)
+            work = f"{summary['iterations']}" + (f" ({summary['factorizations']})" if p.get("dynamic") else "")
+            full = ""
+            if p.get("dynamic"):
+                path.write_text(json.dumps(with_newton(scene(n, p), False)))
+                full = f"{run(args.ancf, path, command, args.repeat)[0]:.1f}"
+            print(f"| {name} | {n} | {work} | {ms:.2f} | {peer_ms} | {peer_ms / ms:.1f} | {full} |", flush=True)
+
+        print()
+        print("| scene | elements | steps | iterations (factorizations) | solve [ms] (median) | ns per element"
+              " and step | full Newton [ms] | full / modified |")
+        print("|---|---|---|---|---|---|---|---|")
+        for name, file, counts in SWEEPS:
+            base = json.loads((root / "scenes" / file).read_text())
+            for n in counts:
+                scene_dict = copy.deepcopy(base)
+                scene_dict["beams"][0]["elements"] = n
+                path = pathlib.Path(tmp) / f"sweep_{n}_{file}"
+                path.write_text(json.dumps(scene_dict))
+                ms, summary = run(args.ancf, path, "dynamic", args.repeat)
+                path.write_text(json.dumps(with_newton(scene_dict, False)))
+                full_ms, _ = run(args.ancf, path, "dynamic", args.repeat)
+                per = ms * 1e6 / (n * summary["steps"])
+                print(f"| {name} | {n} | {summary['steps']} | {summary['iterations']} ({summary['factorizations']}) |"
+                      f" {ms:.1f} | {per:.0f} | {full_ms:.1f} | {full_ms / ms:.2f} |", flush=True)
 
 
 if __name__ == "__main__":
