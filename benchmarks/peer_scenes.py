@@ -8,8 +8,9 @@ Writes the scenes to a temporary folder, runs each `repeat` times with `ancf sta
 `ancf dynamic`) and prints the median of summary.json's wall_time_s (the solve with the
 solver's setup, not process start, scene reading or model building), next to the peer's
 published figure. gerstmayr_irschik gauss_5_3 is the peer's element (epsilon = |r'| - 1,
-K = r' x r'' / |r'|^2, Gauss 5/3). Dynamic runs are timed with modified Newton (the default)
-and with a fresh matrix every step ("modified_newton": false).
+K = r' x r'' / |r'|^2, Gauss 5/3). Static runs are timed with Newton (the default) and with
+Ceres; dynamic runs with modified Newton (the default) and with a fresh matrix every step
+("modified_newton": false).
 """
 
 import argparse
@@ -57,9 +58,9 @@ def run(ancf, path, command, repeat):
     return statistics.median(times), summary
 
 
-def with_newton(scene_dict, modified):
+def with_analysis(scene_dict, **fields):
     out = copy.deepcopy(scene_dict)
-    out["analysis"]["modified_newton"] = modified
+    out["analysis"].update(fields)
     return out
 
 
@@ -76,7 +77,7 @@ def main():
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parent.parent
     print("| scene | elements | iterations (factorizations) | ancf solve [ms] (median) | peer [ms] | peer / ancf |"
-          " full Newton [ms] |")
+          " Ceres (static) or full Newton (dynamic) [ms] |")
     print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for k, (name, n, peer_ms, p) in enumerate(CASES):
@@ -85,11 +86,10 @@ def main():
             path.write_text(json.dumps(scene(n, p)))
             ms, summary = run(args.ancf, path, command, args.repeat)
             work = f"{summary['iterations']}" + (f" ({summary['factorizations']})" if p.get("dynamic") else "")
-            full = ""
-            if p.get("dynamic"):
-                path.write_text(json.dumps(with_newton(scene(n, p), False)))
-                full = f"{run(args.ancf, path, command, args.repeat)[0]:.1f}"
-            print(f"| {name} | {n} | {work} | {ms:.2f} | {peer_ms} | {peer_ms / ms:.1f} | {full} |", flush=True)
+            other = with_analysis(scene(n, p), **({"modified_newton": False} if p.get("dynamic") else {"solver": "ceres"}))
+            path.write_text(json.dumps(other))
+            other_ms = run(args.ancf, path, command, args.repeat)[0]
+            print(f"| {name} | {n} | {work} | {ms:.2f} | {peer_ms} | {peer_ms / ms:.1f} | {other_ms:.1f} |", flush=True)
 
         print()
         print("| scene | elements | steps | iterations (factorizations) | solve [ms] (median) | ns per element"
@@ -103,7 +103,7 @@ def main():
                 path = pathlib.Path(tmp) / f"sweep_{n}_{file}"
                 path.write_text(json.dumps(scene_dict))
                 ms, summary = run(args.ancf, path, "dynamic", args.repeat)
-                path.write_text(json.dumps(with_newton(scene_dict, False)))
+                path.write_text(json.dumps(with_analysis(scene_dict, modified_newton=False)))
                 full_ms, _ = run(args.ancf, path, "dynamic", args.repeat)
                 per = ms * 1e6 / (n * summary["steps"])
                 print(f"| {name} | {n} | {summary['steps']} | {summary['iterations']} ({summary['factorizations']}) |"

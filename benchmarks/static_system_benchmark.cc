@@ -10,12 +10,12 @@
 #include <cstdlib>
 #include <string>
 
-#include <Eigen/SparseCholesky>
 #include <benchmark/benchmark.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+#include "assembly/sparse_ldlt.h"
 #include "assembly/static_system.h"
 #include "model/model.h"
 #include "static_test_scenes.h"
@@ -116,12 +116,12 @@ void BM_NewtonIteration(benchmark::State& state) {
   Eigen::VectorXd R, step;
   SparseMatrix K;
   system.Evaluate(q, 1.0, &R, &K);
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-  ldlt.analyzePattern(K);
+  SparseLDLT ldlt;  // as the Newton solver: the natural order on this banded tangent
+  ldlt.Analyze(K);
   for (auto _ : state) {
     system.Evaluate(q, 1.0, &R, &K);
-    ldlt.factorize(K);
-    step = ldlt.solve(-R);
+    ldlt.Factorize(K);
+    step = ldlt.Solve(-R);
     benchmark::DoNotOptimize(step.data());
   }
   PerElement(state, n);
