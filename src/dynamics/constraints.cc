@@ -138,6 +138,7 @@ ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
     ANCF_CHECK(item.size_a + item.size_b <= kMaxLocal);
     item.first_row = num_rows_;
     num_rows_ += item.rows;
+    G_nonzeros_ += item.rows * static_cast<int>(item.gather.dofs.size());
     row_item_.insert(row_item_.end(), item.rows, static_cast<int>(k));
   }
 }
@@ -178,7 +179,21 @@ void ConstraintSet::EvaluateItem(const Item& item, const Eigen::VectorXd& q, Eig
 void ConstraintSet::Evaluate(const Eigen::VectorXd& q, double t, Eigen::VectorXd* g,
                              Eigen::SparseMatrix<double, Eigen::RowMajor, int>* G) const {
   g->setZero(num_rows_);
-  std::vector<Eigen::Triplet<double>> entries;
+  // Row r of G holds exactly its item's dofs, ascending, and the items' rows follow one
+  // another: the values in row-major order are the items' Gq, row by row. The pattern is
+  // set once; later calls write the values in place.
+  if (G != nullptr && (G->rows() != num_rows_ || G->cols() != num_dofs_ || G->nonZeros() != G_nonzeros_)) {
+    std::vector<Eigen::Triplet<double>> pattern;
+    for (const Item& item : items_) {
+      for (int r = 0; r < item.rows; ++r) {
+        for (int dof : item.gather.dofs) pattern.emplace_back(item.first_row + r, dof, 0.0);
+      }
+    }
+    G->resize(num_rows_, num_dofs_);
+    G->setFromTriplets(pattern.begin(), pattern.end());
+    ANCF_CHECK(G->nonZeros() == G_nonzeros_);
+  }
+  double* values = G != nullptr ? G->valuePtr() : nullptr;
   Eigen::VectorXd gi;
   Eigen::MatrixXd Ji;
   for (const Item& item : items_) {
@@ -188,12 +203,9 @@ void ConstraintSet::Evaluate(const Eigen::VectorXd& q, double t, Eigen::VectorXd
     if (G == nullptr) continue;
     const Eigen::MatrixXd Gq = Ji * item.gather.T;
     for (int r = 0; r < item.rows; ++r) {
-      for (size_t j = 0; j < item.gather.dofs.size(); ++j) entries.emplace_back(item.first_row + r, item.gather.dofs[j], Gq(r, j));
+      for (Eigen::Index j = 0; j < Gq.cols(); ++j) *values++ = Gq(r, j);
     }
   }
-  if (G == nullptr) return;
-  G->resize(num_rows_, num_dofs_);
-  G->setFromTriplets(entries.begin(), entries.end());
 }
 
 void ConstraintSet::AddMultiplierHessian(const Eigen::VectorXd& q, const Eigen::VectorXd& mu,

@@ -72,6 +72,7 @@ class ConstraintSet {
   std::vector<int> row_item_;
   int num_rows_ = 0;
   int num_dofs_ = 0;
+  int G_nonzeros_ = 0;
 };
 
 }  // namespace ancf

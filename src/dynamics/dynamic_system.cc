@@ -100,12 +100,10 @@ bool ImplicitStepMatrix::Factorize(const SparseMatrix& K, const SparseMatrix* C,
     s_C_ = s_C;
     return true;
   }
-  std::vector<Eigen::Triplet<double>> H;
-  system_.constraints().AddHessianPattern(&H);
-  const size_t pattern_end = H.size();
-  system_.constraints().AddMultiplierHessian(q, lambda, &H);
-  for (size_t k = pattern_end; k < H.size(); ++k) H[k] = Eigen::Triplet<double>(H[k].row(), H[k].col(), s * H[k].value());
-  if (!FactorizeSaddle(S_, *G, H)) return false;
+  H_.clear();
+  system_.constraints().AddMultiplierHessian(q, lambda, &H_);
+  for (Eigen::Triplet<double>& h : H_) h = Eigen::Triplet<double>(h.row(), h.col(), s * h.value());
+  if (!FactorizeSaddle(S_, *G, H_)) return false;
   s_ = s;
   s_C_ = s_C;
   return true;
@@ -118,35 +116,69 @@ bool ImplicitStepMatrix::FactorizeMass(const RowSparseMatrix* G) {
     if (!ldlt_.analyzed()) ldlt_.Analyze(system_.mass());
     return ldlt_.Factorize(system_.mass());
   }
-  std::vector<Eigen::Triplet<double>> H;
-  system_.constraints().AddHessianPattern(&H);
-  return FactorizeSaddle(system_.mass(), *G, H);
+  return FactorizeSaddle(system_.mass(), *G, {});
 }
 
+namespace {
+
+// Index into A's values of entry (row, col), which must be in A's pattern.
+int SlotOf(const SparseMatrix& A, int row, int col) {
+  const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[col];
+  const int* end = A.innerIndexPtr() + A.outerIndexPtr()[col + 1];
+  const int* found = std::lower_bound(begin, end, row);
+  ANCF_CHECK(found != end && *found == row);
+  return static_cast<int>(found - A.innerIndexPtr());
+}
+
+}  // namespace
+
 bool ImplicitStepMatrix::FactorizeSaddle(const SparseMatrix& S, const RowSparseMatrix& G,
-                                 const std::vector<Eigen::Triplet<double>>& H) {
+                                         const std::vector<Eigen::Triplet<double>>& H) {
   saddle_ = true;
   const int n = static_cast<int>(S.rows()), m = static_cast<int>(G.rows());
-  std::vector<Eigen::Triplet<double>> entries(H);
-  entries.reserve(H.size() + S.nonZeros() + 2 * G.nonZeros() + m);
-  for (int j = 0; j < S.outerSize(); ++j) {
-    for (SparseMatrix::InnerIterator it(S, j); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
-  }
-  for (int i = 0; i < G.outerSize(); ++i) {
-    for (RowSparseMatrix::InnerIterator it(G, i); it; ++it) {
-      entries.emplace_back(n + i, it.col(), it.value());
-      entries.emplace_back(it.col(), n + i, it.value());
+  // The pattern once (S's, G's in both blocks, every multiplier Hessian entry, the zero
+  // diagonal of the multiplier block whatever G's values), with where each source entry
+  // goes; then every factorization only writes values.
+  if (A_.rows() != n + m) {
+    std::vector<Eigen::Triplet<double>> entries;
+    system_.constraints().AddHessianPattern(&entries);
+    for (int j = 0; j < S.outerSize(); ++j) {
+      for (SparseMatrix::InnerIterator it(S, j); it; ++it) entries.emplace_back(it.row(), it.col(), 0.0);
     }
-    entries.emplace_back(n + i, n + i, 0.0);  // keeps the pattern whatever G's values
+    for (int i = 0; i < G.outerSize(); ++i) {
+      for (RowSparseMatrix::InnerIterator it(G, i); it; ++it) {
+        entries.emplace_back(n + i, it.col(), 0.0);
+        entries.emplace_back(it.col(), n + i, 0.0);
+      }
+      entries.emplace_back(n + i, n + i, 0.0);
+    }
+    A_.resize(n + m, n + m);
+    A_.setFromTriplets(entries.begin(), entries.end());
+    A_.makeCompressed();
+    for (int j = 0; j < S.outerSize(); ++j) {
+      for (SparseMatrix::InnerIterator it(S, j); it; ++it) S_slots_.push_back(SlotOf(A_, it.row(), it.col()));
+    }
+    for (int i = 0; i < G.outerSize(); ++i) {
+      for (RowSparseMatrix::InnerIterator it(G, i); it; ++it) {
+        G_slots_.push_back(SlotOf(A_, n + i, it.col()));
+        G_slots_.push_back(SlotOf(A_, it.col(), n + i));
+      }
+    }
+    lu_.analyzePattern(A_);
   }
-  SparseMatrix A(n + m, n + m);
-  A.setFromTriplets(entries.begin(), entries.end());
-  A.makeCompressed();
-  if (!lu_analyzed_) {
-    lu_.analyzePattern(A);
-    lu_analyzed_ = true;
+  // The Hessian's triplets come in the same order every call.
+  if (H_slots_.size() != H.size()) {
+    H_slots_.clear();
+    for (const Eigen::Triplet<double>& h : H) H_slots_.push_back(SlotOf(A_, h.row(), h.col()));
   }
-  lu_.factorize(A);
+  ANCF_CHECK(static_cast<size_t>(S.nonZeros()) == S_slots_.size() &&
+             static_cast<size_t>(2 * G.nonZeros()) == G_slots_.size());
+  double* a = A_.valuePtr();
+  A_.coeffs().setZero();
+  for (size_t k = 0; k < S_slots_.size(); ++k) a[S_slots_[k]] += S.valuePtr()[k];
+  for (size_t k = 0; k < G_slots_.size(); ++k) a[G_slots_[k]] = G.valuePtr()[k / 2];
+  for (size_t k = 0; k < H_slots_.size(); ++k) a[H_slots_[k]] += H[k].value();
+  lu_.factorize(A_);
   return lu_.info() == Eigen::Success;
 }
 

@@ -91,7 +91,9 @@ class ImplicitStepMatrix {
   SparseMatrix S_;
   SparseLDLT ldlt_;
   Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
-  bool lu_analyzed_ = false;
+  SparseMatrix A_;  // the saddle-point matrix; its pattern is fixed on first use
+  std::vector<int> S_slots_, G_slots_, H_slots_;  // where each source entry goes in A_
+  std::vector<Eigen::Triplet<double>> H_;
   double s_ = -1, s_C_ = -1;  // of the factorized matrix; -1: none, or M alone
   bool saddle_ = false;
 };
