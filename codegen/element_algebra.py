@@ -31,6 +31,26 @@ s_A = sp.Matrix(rho[4:6])
 #: rho as a function of e: the only place e enters the elastic kernels.
 RHO_OF_E = [e[4] - e[0], e[5] - e[1], e[2], e[3], e[6], e[7]]
 
+#: Coordinates of the Gauss terms, reached from rho in three linear steps (each undone by one
+#: stage when gradient and Hessian are mapped back): the slopes' sum s_s and difference s_d;
+#: u = d/l and their mean s_m = s_s/2; then w = u - s_m, the chord's deviation from the mean
+#: slope. In (w, s_m, s_d) the Hermite slope at any xi is a w + s_m + b s_d and l r'' is
+#: c w + e s_d, with pure numbers a, b, c, e (l N3' + N2' + N4' = 1 and l N3'' + N2'' + N4'' = 0),
+#: and the mirror image xi -> 1 - xi, which exchanges s_O and s_A, only flips the sign of s_d
+#: (MIRROR_SIGN).
+inv_l = sp.Symbol("inv_l", positive=True)  # 1/l, computed once per kernel
+s_s = sp.Matrix(sp.symbols("ss_x ss_y", real=True))
+s_d = sp.Matrix(sp.symbols("sd_x sd_y", real=True))
+u = sp.Matrix(sp.symbols("u_x u_y", real=True))
+s_m = sp.Matrix(sp.symbols("sm_x sm_y", real=True))
+w = sp.Matrix(sp.symbols("w_x w_y", real=True))
+COORDINATE_STEPS = [
+    (list(d) + list(s_s) + list(s_d), list(d) + list(s_O + s_A) + list(s_O - s_A)),
+    (list(u) + list(s_m) + list(s_d), list(inv_l * d) + list(s_s / 2) + list(s_d)),
+    (list(w) + list(s_m) + list(s_d), list(u - s_m) + list(s_m) + list(s_d)),
+]
+MIRROR_SIGN = [1, 1, 1, 1, -1, -1]
+
 #: e[k] maps to (index into rho, sign): d/de of a rho-function is sign * d/drho.
 E_TO_RHO = [(0, -1), (1, -1), (2, 1), (3, 1), (0, 1), (1, 1), (4, 1), (5, 1)]
 
@@ -115,6 +135,15 @@ def _integral_floats_exact(expr):
                           for f in expr.atoms(sp.Float)})
 
 
+def _coefficient(v):
+    """A coefficient of B~ (20 digits) as the double it becomes, with zeros and whole numbers
+    exact: identities such as l N3' + N2' + N4' = 1 hold to 20 digits, not exactly."""
+    v = sp.Float(v, 20)
+    if abs(v) < 1e-15:
+        return sp.Integer(0)
+    return sp.Integer(int(float(v))) if float(v) == int(float(v)) else sp.Float(float(v), 17)
+
+
 class Term:
     """One piece of the strain energy, U_term = 1/2 (z - z0)^T W (z - z0), with
 
@@ -124,7 +153,8 @@ class Term:
     """
 
     def __init__(self, p_of_rho, strains, W, z0=None):
-        self.p_of_rho = [_integral_floats_exact(sp.expand(v)) for v in p_of_rho]
+        self.inputs = [sp.expand(v) for v in p_of_rho]  # as given (quadrature to 20 digits)
+        self.p_of_rho = [_integral_floats_exact(v) for v in self.inputs]
         self.strains = strains  # callable: list of p symbols -> list of z expressions
         self.W = sp.Matrix(W)
         self.z0 = sp.Matrix(z0 if z0 is not None else [0] * self.W.rows)
@@ -140,11 +170,21 @@ class Derivation:
     Stage 2, quadratic forms in symbols for stage 1: with sigma = W (z - z0),
         U = 1/2 sum (z - z0)^T sigma,   grad_rho = sum B^T J^T sigma,
         hess_rho = sum B^T (J^T W J + sum_k sigma_k Z_k) B.
-    For the Hessian, a term whose inputs are not rho itself first gets its local force
-    J^T sigma and local stiffness J^T W J + sum_k sigma_k Z_k as symbols (local_definitions,
-    a stage of its own), and only these are mapped through the constant B: the mapping is
-    then a short linear combination per entry instead of products of strain derivatives
-    spread over every entry (15-17 % fewer operations for the Gauss formulations).
+
+    A term whose inputs are not rho itself (a Gauss point) is written in the coordinates
+    rho_hat = (w, s_m, s_d) of COORDINATE_STEPS as p = Lambda p~, p~ = B~ rho_hat, with B~ pure
+    numbers and Lambda a diagonal of powers of l (1/l for r''); its strains are differentiated
+    with respect to p~. Gradient and Hessian are formed in rho_hat and mapped back to rho one
+    coordinate step at a time (sums, differences, halves and 1/l).
+
+    For the Hessian, each such term first gets its local force J^T sigma and local stiffness
+    J^T W J + sum_k sigma_k Z_k as symbols (a stage of its own); terms whose inputs are among
+    another's (the axial and bending points at the same xi) are added into it first. Two terms
+    that are mirror images (xi -> 1 - xi: B~' = S B~ T, S a sign per input, T = diag(MIRROR_SIGN))
+    are then summed and differenced, K + S K' S and K - S K' S (likewise the forces): the sum
+    maps to the mirror-even blocks of the rho_hat Hessian, the difference to the odd-even ones,
+    so a pair costs about what one point costs. The rho_hat gradient and Hessian, and each
+    coordinate step back, are named too, so each output is a short combination.
     The emitter runs CSE on each stage, so the code keeps this structure instead of
     differentiating an expanded energy.
 
@@ -154,25 +194,50 @@ class Derivation:
     """
 
     def __init__(self, terms):
-        self.p_definitions = []  # (symbol, expression in rho), shared between terms
+        self.coordinate_definitions = []  # (symbol, expression), if any term is mapped
+        self.p_definitions = []  # (symbol, expression in rho or rho_hat), shared between terms
         self.strain_definitions = {"energy": [], "gradient": [], "hessian": []}
-        self.local_definitions = []  # (symbol, expression in stage-1 symbols), Hessian only
+        self.hessian_stages = []  # (comment, prefix, [(symbol, expression)]), Hessian only
         self.energy = sp.Integer(0)
         self.grad = sp.zeros(6, 1)
         self.grad_local = sp.zeros(6, 1)  # the same gradient, through the local forces
         self.hess = sp.zeros(6, 6)
         self.residuals = []      # strain residuals, in z symbols
         self.residual_rows = []  # their gradients with respect to rho (6 entries each)
-        seen = {}
+        steps, previous = [], list(rho)
+        for symbols, expressions in COORDINATE_STEPS:
+            steps.append((symbols, expressions, sp.Matrix(
+                [[sp.diff(v, r) for r in previous] for v in expressions]).xreplace({inv_l: 1 / l})))
+            previous = symbols
+        rho_hat = sp.Matrix(previous)
+        R_total = sp.eye(6)
+        for _, _, R in steps:
+            R_total = R * R_total
+        R_inv = R_total.inv()  # rho = R_inv rho_hat
+        R_steps = [R.xreplace({l: 1 / inv_l}) for _, _, R in steps]
+        R_total = R_total.xreplace({l: 1 / inv_l})
+        seen, rows = {}, {}
+        groups = []  # mapped terms: [inputs, B~ rows, force, stiffness], merged when shared
+        grad_hat = sp.zeros(6, 1)  # through J, for the gradient and residual kernels
         for t, term in enumerate(terms):
+            B = sp.Matrix([[sp.diff(v, r) for r in rho] for v in term.p_of_rho])
+            is_mapped = B != sp.eye(len(rho))
+            if is_mapped:
+                B_hat, scale = _split_powers_of_l(
+                    sp.Matrix([[sp.diff(v, r) for r in rho] for v in term.inputs]) * R_inv)
+                B_hat = B_hat.applyfunc(_coefficient)
+                inputs = list(B_hat * rho_hat)
+            else:
+                B_hat, scale, inputs = B, [1] * B.rows, term.p_of_rho
             p = []
-            for v in term.p_of_rho:
+            for i, v in enumerate(inputs):
+                v = _integral_floats_exact(sp.expand(v))
                 if v not in seen:
                     seen[v] = sp.Symbol(f"p{len(seen)}", real=True)
                     self.p_definitions.append((seen[v], v))
+                    rows[seen[v]] = (B_hat.row(i), scale[i])
                 p.append(seen[v])
-            B = sp.Matrix([[sp.diff(v, r) for r in rho] for v in term.p_of_rho])
-            z_expr = list(term.strains(p))
+            z_expr = [sp.factor_terms(z) for z in term.strains([s * q for s, q in zip(scale, p)])]
             n = len(z_expr)
             z = sp.Matrix([self._strain("energy", f"z{t}_{k}", z_expr[k]) for k in range(n)])
             J = sp.Matrix(n, len(p), lambda k, i: self._strain(
@@ -180,45 +245,174 @@ class Derivation:
             sigma = term.W * (z - term.z0)
             root = term.W.cholesky(hermitian=False).T  # L^T
             r = root * (z - term.z0)
-            dr = root * J * B
+            dr = root * J * B_hat
+            if is_mapped:
+                dr = (dr * R_total).applyfunc(_as_emitted)
             for k in range(n):
                 self.residuals.append(sp.expand(r[k]))
                 self.residual_rows.append([dr[k, i] for i in range(6)])
             self.energy += ((z - term.z0).T * sigma)[0] / 2
-            self.grad += B.T * J.T * sigma
-            mapped = B != sp.eye(len(rho))
             force = J.T * sigma
-            if mapped:
-                force = sp.Matrix(len(p), 1, lambda i, _: self._local(f"G{t}_{i}", force[i]))
-            self.grad_local += B.T * force
-            curvature = J.T * term.W * J
+            stiffness = J.T * term.W * J
             for k in range(n):
                 Z = sp.Matrix(len(p), len(p), lambda i, j: self._strain(
                     "hessian", f"Z{t}_{k}_{min(i, j)}_{max(i, j)}",
                     sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)]), unique=(i <= j)))
-                curvature += sigma[k] * Z
-            if mapped:
-                curvature = sp.Matrix(len(p), len(p), lambda i, j: self._local(
-                    f"H{t}_{min(i, j)}_{max(i, j)}", curvature[min(i, j), max(i, j)], unique=(i <= j)))
-            self.hess += B.T * curvature * B
+                stiffness += sigma[k] * Z
+            if not is_mapped:
+                self.grad += B.T * force
+                self.grad_local += B.T * force
+                self.hess += B.T * stiffness * B
+                continue
+            grad_hat += B_hat.T * force
+            _add_to_groups(groups, t, p, force, stiffness)
+        if not groups:
+            return
 
-    def _local(self, name, expr, unique=True):
-        """A symbol for a nonzero local force or stiffness entry (0 stays 0), recorded once."""
-        if expr == 0:
-            return sp.Integer(0)
-        symbol = sp.Symbol(name, real=True)
-        if unique:
-            self.local_definitions.append((symbol, expr))
-        return symbol
+        # Local force and stiffness of each group, then sums and differences of mirror pairs.
+        local, pair, named = [], [], []
+        for t, p, force, stiffness in groups:
+            m = len(p)
+            B_hat = sp.Matrix([rows[q][0] for q in p])
+            f = sp.Matrix(m, 1, lambda i, _: _named(local, f"G{t}_{i}", force[i]))
+            K = sp.Matrix(m, m, lambda i, j: _named(
+                local, f"H{t}_{min(i, j)}_{max(i, j)}", stiffness[min(i, j), max(i, j)],
+                unique=(i <= j)))
+            named.append((t, p, B_hat, f, K))
+        T = sp.diag(*MIRROR_SIGN)
+        even = sp.diag(*[(1 + s) // 2 for s in MIRROR_SIGN])
+        odd = sp.eye(6) - even
+        grad_hat_local, hess_hat = sp.zeros(6, 1), sp.zeros(6, 6)
+        paired = set()
+        for a, (t, p, B_hat, f, K) in enumerate(named):
+            if a in paired:
+                continue
+            partner = next((b for b in range(a + 1, len(named)) if b not in paired
+                            and [rows[q][1] for q in named[b][1]] == [rows[q][1] for q in p]
+                            and _mirror_signs(B_hat, named[b][2] * T) is not None), None)
+            if partner is None:
+                grad_hat_local += B_hat.T * f
+                hess_hat += B_hat.T * K * B_hat
+                continue
+            paired.update((a, partner))
+            S = sp.diag(*_mirror_signs(B_hat, named[partner][2] * T))
+            f2, K2 = S * named[partner][3], S * named[partner][4] * S
+            m = len(p)
+            f_even = sp.Matrix(m, 1, lambda i, _: _named(pair, f"Gs{t}_{i}", f[i] + f2[i]))
+            f_odd = sp.Matrix(m, 1, lambda i, _: _named(pair, f"Gd{t}_{i}", f[i] - f2[i]))
+            K_even = sp.Matrix(m, m, lambda i, j: _named(
+                pair, f"Hs{t}_{min(i, j)}_{max(i, j)}",
+                K[min(i, j), max(i, j)] + K2[min(i, j), max(i, j)], unique=(i <= j)))
+            K_odd = sp.Matrix(m, m, lambda i, j: _named(
+                pair, f"Hd{t}_{min(i, j)}_{max(i, j)}",
+                K[min(i, j), max(i, j)] - K2[min(i, j), max(i, j)], unique=(i <= j)))
+            grad_hat_local += even * B_hat.T * f_even + odd * B_hat.T * f_odd
+            mapped_even, mapped_odd = B_hat.T * K_even * B_hat, B_hat.T * K_odd * B_hat
+            hess_hat += (even * mapped_even * even + odd * mapped_even * odd
+                         + even * mapped_odd * odd + odd * mapped_odd * even)
+
+        # Back to rho, one coordinate step at a time.
+        self.hessian_stages = [
+            ("Local force J^T sigma and stiffness J^T W J + sigma Z of each term", "k", local),
+            ("Sums and differences of mirror-image terms", "m", pair)]
+        g, h = grad_hat_local, hess_hat
+        for k in reversed(range(len(steps))):
+            symbols, defs = steps[k][0], []
+            g = sp.Matrix(6, 1, lambda i, _: _named(defs, f"g{k}_{symbols[i]}", g[i]))
+            h = sp.Matrix(6, 6, lambda i, j: _named(
+                defs, f"h{k}_{symbols[min(i, j)]}_{symbols[max(i, j)]}", h[min(i, j), max(i, j)],
+                unique=(i <= j)))
+            names = ", ".join(str(v)[:-2] for v in symbols[::2])
+            self.hessian_stages.append((f"Gradient and Hessian in ({names})", f"q{k}_", defs))
+            R = R_steps[k]
+            g, h = (R.T * g).applyfunc(_as_emitted), (R.T * h * R).applyfunc(_as_emitted)
+        self.grad_local += g
+        self.hess += h
+        self.hessian_stages = [s for s in self.hessian_stages if s[2]]
+        self.coordinate_definitions = [(inv_l, 1 / l)]
+        for symbols, expressions, _ in steps:
+            for symbol, v in zip(symbols, expressions):
+                if symbol != v:
+                    self.coordinate_definitions.append((symbol, _as_emitted(v)))
+        self.grad += (R_total.T * grad_hat).applyfunc(_as_emitted)
 
     def _strain(self, stage, name, expr, unique=True):
         """A symbol for a nonzero stage-1 quantity (0 stays 0), recorded once."""
-        if expr == 0:
-            return sp.Integer(0)
-        symbol = sp.Symbol(name, real=True)
-        if unique:
-            self.strain_definitions[stage].append((symbol, expr))
-        return symbol
+        return _named(self.strain_definitions[stage], name, expr, unique)
+
+
+def _named(definitions, name, expr, unique=True):
+    """A symbol for a quantity, recorded once in definitions; 0 and symbols stay themselves."""
+    if expr == 0 or expr.is_Symbol:
+        return expr
+    symbol = sp.Symbol(name, real=True)
+    if unique:
+        definitions.append((symbol, expr))
+    return symbol
+
+
+def _as_emitted(v):
+    """An expression as the generated code computes it: fractions as doubles (0.5 x, not
+    (1.0/2.0) x), and c (a + b) one product and one sum."""
+    v = sp.sympify(v)
+    fractions = {q: sp.Float(q, 17) for q in v.atoms(sp.Rational) if not q.is_Integer}
+    if not fractions:
+        return v
+    if v.is_Mul:
+        return sp.Mul(*[_as_emitted(a) for a in v.args], evaluate=False)
+    if v.is_Add:
+        return sp.Add(*[_as_emitted(a) for a in v.args], evaluate=False)
+    return v.xreplace(fractions)
+
+
+def _add_to_groups(groups, t, p, force, stiffness):
+    """Adds a term's local force and stiffness into a group whose inputs contain its own, or
+    the group into it if its inputs contain the group's; else starts a group.
+    A group is [t, inputs, force, stiffness], named after its term with the most inputs."""
+    for group in groups:
+        if len(p) > len(group[1]):
+            if set(group[1]) <= set(p):
+                group[0], group[1], group[2], group[3], t, p, force, stiffness = (
+                    t, p, force, stiffness, *group)
+            else:
+                continue
+        if set(p) <= set(group[1]):
+            at = [group[1].index(q) for q in p]
+            for i, a in enumerate(at):
+                group[2][a] += force[i]
+                for j, b in enumerate(at):
+                    group[3][a, b] += stiffness[i, j]
+            return
+    groups.append([t, p, force, stiffness])
+
+
+def _split_powers_of_l(B):
+    """B = Lambda B~ with B~ free of l and Lambda = diag(l^k): (B~, [l^k per row])."""
+    B_num, scale = sp.zeros(*B.shape), []
+    for i in range(B.rows):
+        row = [sp.expand(v) for v in B.row(i)]
+        powers = {sp.degree(sp.numer(sp.together(v)), l) - sp.degree(sp.denom(sp.together(v)), l)
+                  for v in row if v != 0}
+        assert len(powers) == 1, f"row {i} of B mixes powers of l: {row}"
+        k = powers.pop()
+        scale.append(l**k if k >= 0 else inv_l**-k)
+        for j, v in enumerate(row):
+            B_num[i, j] = sp.expand(v / l**k)
+            assert not B_num[i, j].has(l), f"B entry {v} is not a power of l times a number"
+    return B_num, scale
+
+
+def _mirror_signs(B, B_mirrored):
+    """Signs s with B_mirrored = diag(s) B, if any (rows of zeros excluded)."""
+    signs = []
+    for i in range(B.rows):
+        if B.row(i) == B_mirrored.row(i) and any(v != 0 for v in B.row(i)):
+            signs.append(1)
+        elif B.row(i) == -B_mirrored.row(i) and any(v != 0 for v in B.row(i)):
+            signs.append(-1)
+        else:
+            return None
+    return signs
 
 
 def energy_in_e(terms):

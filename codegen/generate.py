@@ -118,14 +118,21 @@ def elastic_kernel(module, rule, derivation, variant):
 
     body = cpp.Body()
     body.comment("Inputs")
-    local = derivation.local_definitions if variant == "EnergyGradientHessian" else []
-    needed = set().union(*(sp.sympify(x).free_symbols
-                           for x in outputs + [v for _, v in strains + local]))
+    stages = derivation.hessian_stages if variant == "EnergyGradientHessian" else []
+    later = [v for _, v in strains] + [v for _, _, defs in stages for _, v in defs]
+    needed = set().union(*(sp.sympify(x).free_symbols for x in outputs + later))
+    coordinates = [(s, v) for s, v in derivation.coordinate_definitions]
+    needed |= set().union(set(), *(v.free_symbols for _, v in derivation.p_definitions + coordinates))
     for param in PARAMS:
-        if param in needed or any(param in v.free_symbols for _, v in derivation.p_definitions):
+        if param in needed:
             body.raw(f"const double {param} = in.{param};")
     for r, v in zip(ea.rho, ea.RHO_OF_E):
         body.define(str(r), v.subs({ek: sp.Symbol(f"e({k})") for k, ek in enumerate(ea.e)}))
+    if coordinates:
+        body.comment("Coordinates of the Gauss terms: slope sum and difference, u = d/l, mean slope, "
+                     "w = u - s_m")
+        for symbol, v in coordinates:
+            body.define(str(symbol), v)
     body.comment("Strain inputs p: slope and r'' components at the quadrature points, or rho")
     reduced_p = cpp.cse_block(body, [v for _, v in derivation.p_definitions], prefix="c")
     for (symbol, _), v in zip(derivation.p_definitions, reduced_p):
@@ -134,10 +141,10 @@ def elastic_kernel(module, rule, derivation, variant):
     reduced_strains = cpp.cse_block(body, [v for _, v in strains], prefix="s")
     for (symbol, _), v in zip(strains, reduced_strains):
         body.define(str(symbol), v)
-    if local:
-        body.comment("Local force J^T sigma and stiffness J^T W J + sigma Z of each term")
-        reduced_local = cpp.cse_block(body, [v for _, v in local], prefix="k")
-        for (symbol, _), v in zip(local, reduced_local):
+    for comment, prefix, defs in stages:
+        body.comment(comment)
+        reduced_stage = cpp.cse_block(body, [v for _, v in defs], prefix=prefix)
+        for (symbol, _), v in zip(defs, reduced_stage):
             body.define(str(symbol), v)
     body.comment("Quadratic forms in the strains")
     reduced = cpp.cse_block(body, outputs)

@@ -9,69 +9,69 @@ namespace ancf::generated {
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
-// Operations: 204 (+ - * / and sqrt, as emitted).
+// Operations: 162 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss53Energy(const Vector8& e, const KernelInput& in);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
 // Strain energy U(e) and its gradient dU/de (the internal force).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 405 (+ - * / and sqrt, as emitted).
+// Operations: 387 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss53EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 1356 (+ - * / and sqrt, as emitted).
+// Operations: 904 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss53EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
 // Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 189 (+ - * / and sqrt, as emitted).
+// Operations: 147 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss53StrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
 // Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 340 (+ - * / and sqrt, as emitted).
+// Operations: 305 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss53StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
-// Operations: 156 (+ - * / and sqrt, as emitted).
+// Operations: 130 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss42Energy(const Vector8& e, const KernelInput& in);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
 // Strain energy U(e) and its gradient dU/de (the internal force).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 301 (+ - * / and sqrt, as emitted).
+// Operations: 284 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss42EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 956 (+ - * / and sqrt, as emitted).
+// Operations: 703 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss42EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
 // Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 145 (+ - * / and sqrt, as emitted).
+// Operations: 119 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss42StrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
 // Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 260 (+ - * / and sqrt, as emitted).
+// Operations: 236 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss42StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
 }  // namespace ancf::generated
