@@ -177,8 +177,9 @@ class Derivation:
     with respect to p~. Gradient and Hessian are formed in rho_hat and mapped back to rho one
     coordinate step at a time (sums, differences, halves and 1/l).
 
-    For the Hessian, each such term first gets its local force J^T sigma and local stiffness
-    J^T W J + sum_k sigma_k Z_k as symbols (a stage of its own); terms whose inputs are among
+    For the Hessian, each such term first gets its stresses sigma and (z - z0)^T sigma (the
+    energy is half their sum), then its local force J^T sigma and local stiffness
+    J^T W J + sum_k sigma_k Z_k as symbols (a stage each); terms whose inputs are among
     another's (the axial and bending points at the same xi) are added into it first. Two terms
     that are mirror images (xi -> 1 - xi: B~' = S B~ T, S a sign per input, T = diag(MIRROR_SIGN))
     are then summed and differenced, K + S K' S and K - S K' S (likewise the forces): the sum
@@ -199,6 +200,7 @@ class Derivation:
         self.strain_definitions = {"energy": [], "gradient": [], "hessian": []}
         self.hessian_stages = []  # (comment, prefix, [(symbol, expression)]), Hessian only
         self.energy = sp.Integer(0)
+        self.energy_local = sp.Integer(0)  # the same energy, through the named stresses
         self.grad = sp.zeros(6, 1)
         self.grad_local = sp.zeros(6, 1)  # the same gradient, through the local forces
         self.hess = sp.zeros(6, 6)
@@ -217,6 +219,7 @@ class Derivation:
         R_steps = [R.xreplace({l: 1 / inv_l}) for _, _, R in steps]
         R_total = R_total.xreplace({l: 1 / inv_l})
         seen, rows = {}, {}
+        stresses, twice_energy = [], []
         groups = []  # mapped terms: [inputs, B~ rows, force, stiffness], merged when shared
         grad_hat = sp.zeros(6, 1)  # through J, for the gradient and residual kernels
         for t, term in enumerate(terms):
@@ -252,22 +255,33 @@ class Derivation:
                 self.residuals.append(sp.expand(r[k]))
                 self.residual_rows.append([dr[k, i] for i in range(6)])
             self.energy += ((z - term.z0).T * sigma)[0] / 2
+            if is_mapped:  # stresses and twice the term's energy, named for the Hessian kernel
+                sigma_named = sp.Matrix(n, 1, lambda k, _: _named(stresses, f"sigma{t}_{k}", sigma[k]))
+                twice_energy.append(_named(stresses, f"U{t}", ((z - term.z0).T * sigma_named)[0]))
+            else:
+                self.energy_local += ((z - term.z0).T * sigma)[0] / 2
             force = J.T * sigma
             stiffness = J.T * term.W * J
+            Z_of = []
             for k in range(n):
-                Z = sp.Matrix(len(p), len(p), lambda i, j: self._strain(
+                Z_of.append(sp.Matrix(len(p), len(p), lambda i, j: self._strain(
                     "hessian", f"Z{t}_{k}_{min(i, j)}_{max(i, j)}",
-                    sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)]), unique=(i <= j)))
-                stiffness += sigma[k] * Z
+                    sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)]), unique=(i <= j))))
+                stiffness += sigma[k] * Z_of[k]
             if not is_mapped:
                 self.grad += B.T * force
                 self.grad_local += B.T * force
                 self.hess += B.T * stiffness * B
                 continue
             grad_hat += B_hat.T * force
+            force = J.T * sigma_named
+            stiffness = J.T * term.W * J
+            for k in range(n):
+                stiffness += sigma_named[k] * Z_of[k]
             _add_to_groups(groups, t, p, force, stiffness)
         if not groups:
             return
+        self.energy_local += sp.Mul(sp.Float(0.5), sp.Add(*twice_energy), evaluate=False)
 
         # Local force and stiffness of each group, then sums and differences of mirror pairs.
         local, pair, named = [], [], []
@@ -313,6 +327,7 @@ class Derivation:
 
         # Back to rho, one coordinate step at a time.
         self.hessian_stages = [
+            ("Stresses sigma = W (z - z0)", "r", stresses),
             ("Local force J^T sigma and stiffness J^T W J + sigma Z of each term", "k", local),
             ("Sums and differences of mirror-image terms", "m", pair)]
         g, h = grad_hat_local, hess_hat

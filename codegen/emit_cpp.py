@@ -66,9 +66,14 @@ class Body:
         self.lines.append(f"  {line}")
 
 
-def cse_block(body, outputs, prefix="t"):
-    """CSE over all outputs together; defines intermediates in body, returns reduced outputs."""
+def cse_block(body, outputs, prefix="t", defined_later=()):
+    """CSE over all outputs together; defines intermediates in body, returns reduced outputs.
+    defined_later: symbols the caller defines after the intermediates (outputs may use them,
+    intermediates must not)."""
     replacements, reduced = sp.cse(outputs, symbols=sp.numbered_symbols(prefix), order="canonical")
+    later = set(defined_later)
+    assert not any(later & expr.free_symbols for _, expr in replacements), \
+        "an intermediate uses a symbol of its own stage"
     if replacements:
         body.comment(f"Intermediate terms ({len(replacements)})")
     for symbol, expr in replacements:

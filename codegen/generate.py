@@ -73,7 +73,7 @@ def variant_outputs(derivation, variant):
         if variant == "StrainResidualsJacobian":
             outputs += [v for row in derivation.residual_rows for v in row]
         return outputs
-    outputs = [derivation.energy]
+    outputs = [derivation.energy_local if variant == "EnergyGradientHessian" else derivation.energy]
     if variant == "EnergyGradient":
         outputs += list(derivation.grad)
     if variant == "EnergyGradientHessian":
@@ -143,7 +143,8 @@ def elastic_kernel(module, rule, derivation, variant):
         body.define(str(symbol), v)
     for comment, prefix, defs in stages:
         body.comment(comment)
-        reduced_stage = cpp.cse_block(body, [v for _, v in defs], prefix=prefix)
+        reduced_stage = cpp.cse_block(body, [v for _, v in defs], prefix=prefix,
+                                      defined_later=[symbol for symbol, _ in defs])
         for (symbol, _), v in zip(defs, reduced_stage):
             body.define(str(symbol), v)
     body.comment("Quadratic forms in the strains")

@@ -23,7 +23,7 @@ double GerstmayrIrschikGauss53EnergyGradient(const Vector8& e, const KernelInput
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 904 (+ - * / and sqrt, as emitted).
+// Operations: 857 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss53EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
@@ -57,7 +57,7 @@ double GerstmayrIrschikGauss42EnergyGradient(const Vector8& e, const KernelInput
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
-// Operations: 703 (+ - * / and sqrt, as emitted).
+// Operations: 668 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss42EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).

@@ -16,15 +16,15 @@ const FormulationKernels kFormulationKernels[] = {
     {"gerstmayr_irschik", "gauss_5_3", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2",
      true, 8,
      &GerstmayrIrschikGauss53Energy, &GerstmayrIrschikGauss53EnergyGradient, &GerstmayrIrschikGauss53EnergyGradientHessian, &GerstmayrIrschikGauss53StrainResiduals, &GerstmayrIrschikGauss53StrainResidualsJacobian,
-     {162, 387, 904, 147, 305}},
+     {162, 387, 857, 147, 305}},
     {"gerstmayr_irschik", "gauss_4_2", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2",
      true, 6,
      &GerstmayrIrschikGauss42Energy, &GerstmayrIrschikGauss42EnergyGradient, &GerstmayrIrschikGauss42EnergyGradientHessian, &GerstmayrIrschikGauss42StrainResiduals, &GerstmayrIrschikGauss42StrainResidualsJacobian,
-     {130, 284, 703, 119, 236}},
+     {130, 284, 668, 119, 236}},
     {"berzeri_shabana", "gauss_5_3", "Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3",
      false, 8,
      &BerzeriShabanaGauss53Energy, &BerzeriShabanaGauss53EnergyGradient, &BerzeriShabanaGauss53EnergyGradientHessian, &BerzeriShabanaGauss53StrainResiduals, &BerzeriShabanaGauss53StrainResidualsJacobian,
-     {148, 379, 789, 136, 276}},
+     {148, 379, 782, 136, 276}},
 };
 const int kNumFormulationKernels = 4;
 
