@@ -197,7 +197,7 @@ double StaticSystem::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::Ve
     force_scale = std::max(force_scale, out.force.cwiseAbs().maxCoeff());
   };
 #ifdef _OPENMP
-  if (AssemblyThreads() > 1 && !element_buffer_.empty()) {
+  if (!element_buffer_.empty() && AssemblyThreads() > 1) {  // getenv only where threads could run
     const size_t size = block_elements_;
     ElementOutput* buffer = element_buffer_.data();
 #pragma omp parallel

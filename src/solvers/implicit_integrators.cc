@@ -90,7 +90,8 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
   auto residual = [&](bool with_tangent) {
     system.Forces(point->q, point->v, point->t, &F, with_tangent ? &K : nullptr,
                   with_tangent && system.damped() ? &C : nullptr);
-    r = system.mass() * point->a + F;
+    r.noalias() = system.mass() * point->a;
+    r += F;
     if (constrained) {
       constraints.Evaluate(point->q, point->t, &g, &G);
       r += G.transpose() * *lambda;
