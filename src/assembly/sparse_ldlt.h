@@ -1,10 +1,14 @@
 #pragma once
 
-// Sparse LDL^T of a symmetric matrix stored in full (both triangles), with the fill-reducing
-// ordering chosen once from the pattern: a scene of beams numbered along their length is
-// banded, and then the natural order fills no more than AMD would while saving the two
-// permutations of every factorization and solve (measured: ~9 % of a dynamic run's time
-// went to Eigen permuting the matrix).
+// Sparse LDL^T of a symmetric matrix stored in full (both triangles), with the storage chosen
+// once from the pattern. A scene of beams numbered along their length is banded: then the
+// factor is kept in the matrix's envelope (each row of L from its first nonzero on, the most
+// it can fill) and factorized and solved by plain loops over contiguous rows, with no ordering
+// to compute or apply (measured: Eigen's AMD-ordered LDL^T spent ~9 % of a dynamic run
+// permuting, and its simplicial factorization ~100 instructions per entry of L). Otherwise
+// Eigen's simplicial LDL^T with AMD ordering.
+
+#include <vector>
 
 #include <Eigen/SparseCholesky>
 
@@ -17,7 +21,7 @@ class SparseLDLT {
   // Symbolic analysis; the pattern must stay the same for every later Factorize.
   void Analyze(const SparseMatrix& A);
   bool analyzed() const { return analyzed_; }
-  // False when Eigen reports a zero pivot.
+  // False on a zero pivot.
   bool Factorize(const SparseMatrix& A);
   Eigen::VectorXd Solve(const Eigen::VectorXd& b) const;
   // D of L D L^T, in factorization order, and the row of A each entry belongs to.
@@ -25,13 +29,16 @@ class SparseLDLT {
   int RowOfPivot(int i) const;
   bool natural_order() const { return natural_; }
 
-  // True when the natural order's envelope (the most L can fill) holds at most twice the
-  // entries of A's lower triangle: then AMD has little to gain.
+  // True when the natural order's envelope holds at most twice the entries of A's lower
+  // triangle: then a fill-reducing order has little to gain.
   static bool NaturalOrderIsBanded(const SparseMatrix& A);
 
  private:
-  // Upper for the natural order: Eigen then reads A's upper triangle in place (no copy).
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> natural_ldlt_;
+  // Envelope storage: row i of L holds columns first_[i] .. i-1 at envelope_[begin_[i]...].
+  std::vector<int> first_;
+  std::vector<long> begin_;
+  std::vector<double> envelope_;
+  Eigen::VectorXd diagonal_;
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> amd_ldlt_;
   bool natural_ = false, analyzed_ = false;
 };
