@@ -109,11 +109,12 @@ StaticSystem::Slots StaticSystem::MakeSlots(const Gather& g) const {
   Slots s;
   const int m = static_cast<int>(g.dofs.size());
   s.value_index.resize(m * m);
+  // dofs and each column's rows are both ascending: one merge per column finds them all.
   for (int j = 0; j < m; ++j) {
-    const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[g.dofs[j]];
+    const int* found = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[g.dofs[j]];
     const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[g.dofs[j] + 1];
     for (int i = 0; i < m; ++i) {
-      const int* found = std::lower_bound(begin, end, g.dofs[i]);
+      while (found != end && *found < g.dofs[i]) ++found;
       ANCF_CHECK(found != end && *found == g.dofs[i]);
       s.value_index[i + m * j] = static_cast<int>(found - pattern_.innerIndexPtr());
     }
