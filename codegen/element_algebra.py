@@ -144,6 +144,21 @@ def _coefficient(v):
     return sp.Integer(int(float(v))) if float(v) == int(float(v)) else sp.Float(float(v), 17)
 
 
+def _coordinate_steps():
+    """COORDINATE_STEPS with the matrix R of each step (new = R old, in l), and
+    (steps, rho_hat, R_total in 1/l, R_inv) with rho_hat = R_total rho, rho = R_inv rho_hat.
+    R_inv turns a term's B into B~; R_total maps its residual rows and gradient back at once."""
+    steps, previous = [], list(rho)
+    for symbols, expressions in COORDINATE_STEPS:
+        steps.append((symbols, expressions, sp.Matrix(
+            [[sp.diff(v, r) for r in previous] for v in expressions]).xreplace({inv_l: 1 / l})))
+        previous = symbols
+    R_total = sp.eye(6)
+    for _, _, R in steps:
+        R_total = R * R_total
+    return steps, sp.Matrix(previous), R_total.xreplace({l: 1 / inv_l}), R_total.inv()
+
+
 class Term:
     """One piece of the strain energy, U_term = 1/2 (z - z0)^T W (z - z0), with
 
@@ -206,106 +221,154 @@ class Derivation:
         self.hess = sp.zeros(6, 6)
         self.residuals = []      # strain residuals, in z symbols
         self.residual_rows = []  # their gradients with respect to rho (6 entries each)
-        steps, previous = [], list(rho)
-        for symbols, expressions in COORDINATE_STEPS:
-            steps.append((symbols, expressions, sp.Matrix(
-                [[sp.diff(v, r) for r in previous] for v in expressions]).xreplace({inv_l: 1 / l})))
-            previous = symbols
-        rho_hat = sp.Matrix(previous)
-        R_total = sp.eye(6)
-        for _, _, R in steps:
-            R_total = R * R_total
-        R_inv = R_total.inv()  # rho = R_inv rho_hat
-        R_steps = [R.xreplace({l: 1 / inv_l}) for _, _, R in steps]
-        R_total = R_total.xreplace({l: 1 / inv_l})
-        seen, rows = {}, {}
-        stresses, twice_energy = [], []
-        groups = []  # mapped terms: [inputs, B~ rows, force, stiffness], merged when shared
-        grad_hat = sp.zeros(6, 1)  # through J, for the gradient and residual kernels
+
+        self._steps, self._rho_hat, self._R_total, self._R_inv = _coordinate_steps()
+        self._seen, self._rows = {}, {}  # p symbol of each distinct input; its (B~ row, scale)
+        self._stresses, self._twice_energy = [], []  # named for the Hessian kernel
+        self._groups = []  # mapped terms: [t, inputs, force, stiffness], merged when shared
+        self._grad_hat = sp.zeros(6, 1)  # through J, for the gradient and residual kernels
         for t, term in enumerate(terms):
-            B = sp.Matrix([[sp.diff(v, r) for r in rho] for v in term.p_of_rho])
-            is_mapped = B != sp.eye(len(rho))
-            if is_mapped:
-                B_hat, scale = _split_powers_of_l(
-                    sp.Matrix([[sp.diff(v, r) for r in rho] for v in term.inputs]) * R_inv)
-                B_hat = B_hat.applyfunc(_coefficient)
-                inputs = list(B_hat * rho_hat)
-            else:
-                B_hat, scale, inputs = B, [1] * B.rows, term.p_of_rho
-            p = []
-            for i, v in enumerate(inputs):
-                v = _integral_floats_exact(sp.expand(v))
-                if v not in seen:
-                    seen[v] = sp.Symbol(f"p{len(seen)}", real=True)
-                    self.p_definitions.append((seen[v], v))
-                    rows[seen[v]] = (B_hat.row(i), scale[i])
-                p.append(seen[v])
-            z_expr = [sp.factor_terms(z) for z in term.strains([s * q for s, q in zip(scale, p)])]
-            n = len(z_expr)
-            z = sp.Matrix([self._strain("energy", f"z{t}_{k}", z_expr[k]) for k in range(n)])
-            J = sp.Matrix(n, len(p), lambda k, i: self._strain(
-                "gradient", f"J{t}_{k}_{i}", sp.diff(z_expr[k], p[i])))
-            sigma = term.W * (z - term.z0)
-            root = term.W.cholesky(hermitian=False).T  # L^T
-            r = root * (z - term.z0)
-            dr = root * J * B_hat
-            if is_mapped:
-                dr = (dr * R_total).applyfunc(_as_emitted)
-            for k in range(n):
-                self.residuals.append(sp.expand(r[k]))
-                self.residual_rows.append([dr[k, i] for i in range(6)])
-            self.energy += ((z - term.z0).T * sigma)[0] / 2
-            if is_mapped:  # stresses and twice the term's energy, named for the Hessian kernel
-                sigma_named = sp.Matrix(n, 1, lambda k, _: _named(stresses, f"sigma{t}_{k}", sigma[k]))
-                twice_energy.append(_named(stresses, f"U{t}", ((z - term.z0).T * sigma_named)[0]))
-            else:
-                self.energy_local += ((z - term.z0).T * sigma)[0] / 2
+            self._add_term(t, term)
+        if not self._groups:
+            return  # rho itself is every term's input: nothing to fold or map back
+        self.energy_local += sp.Mul(sp.Float(0.5), sp.Add(*self._twice_energy), evaluate=False)
+        local, named = self._name_local_quantities()
+        pair, grad_hat, hess_hat = self._fold_mirror_pairs(named)
+        self.hessian_stages = [
+            ("Stresses sigma = W (z - z0)", "r", self._stresses),
+            ("Local force J^T sigma and stiffness J^T W J + sigma Z of each term", "k", local),
+            ("Sums and differences of mirror-image terms", "m", pair)]
+        g, h = self._map_back(grad_hat, hess_hat)
+        self.grad_local += g
+        self.hess += h
+        self.hessian_stages = [s for s in self.hessian_stages if s[2]]
+        self.coordinate_definitions = [(inv_l, 1 / l)]
+        for symbols, expressions, _ in self._steps:
+            for symbol, v in zip(symbols, expressions):
+                if symbol != v:
+                    self.coordinate_definitions.append((symbol, _as_emitted(v)))
+        self.grad += (self._R_total.T * self._grad_hat).applyfunc(_as_emitted)
+
+    def _term_inputs(self, term):
+        """(B, B~, scale, inputs, is_mapped) of a term: B = dp/drho; a Gauss term's inputs are
+        rewritten as Lambda B~ rho_hat (numeric B~, so mirror pairs and shared points are
+        recognised by comparing numbers), rho itself stays as it is."""
+        B = sp.Matrix([[sp.diff(v, r) for r in rho] for v in term.p_of_rho])
+        if B == sp.eye(len(rho)):
+            return B, B, [1] * B.rows, term.p_of_rho, False
+        B_hat, scale = _split_powers_of_l(
+            sp.Matrix([[sp.diff(v, r) for r in rho] for v in term.inputs]) * self._R_inv)
+        B_hat = B_hat.applyfunc(_coefficient)
+        return B, B_hat, scale, list(B_hat * self._rho_hat), True
+
+    def _input_symbols(self, B_hat, scale, inputs):
+        """One p symbol per distinct input expression, shared between terms (the axial and
+        bending points at the same xi read the same slope)."""
+        p = []
+        for i, v in enumerate(inputs):
+            v = _integral_floats_exact(sp.expand(v))
+            if v not in self._seen:
+                self._seen[v] = sp.Symbol(f"p{len(self._seen)}", real=True)
+                self.p_definitions.append((self._seen[v], v))
+                self._rows[self._seen[v]] = (B_hat.row(i), scale[i])
+            p.append(self._seen[v])
+        return p
+
+    def _add_term(self, t, term):
+        """One term's contributions: energy and strain residuals; gradient and Hessian directly
+        in rho for a term in rho, else its rho_hat gradient (for the gradient kernels) and its
+        local force and stiffness in named stresses, into a group (mapped back later)."""
+        B, B_hat, scale, inputs, is_mapped = self._term_inputs(term)
+        p = self._input_symbols(B_hat, scale, inputs)
+        z, J, Z_of = self._strain_quantities(t, term, p, scale)
+        n = len(z)
+        sigma = term.W * (z - term.z0)
+        root = term.W.cholesky(hermitian=False).T  # L^T
+        r = root * (z - term.z0)
+        dr = root * J * B_hat
+        if is_mapped:
+            dr = (dr * self._R_total).applyfunc(_as_emitted)
+        for k in range(n):
+            self.residuals.append(sp.expand(r[k]))
+            self.residual_rows.append([dr[k, i] for i in range(6)])
+        self.energy += ((z - term.z0).T * sigma)[0] / 2
+        if is_mapped:  # stresses and twice the term's energy, named for the Hessian kernel
+            sigma_named = sp.Matrix(n, 1, lambda k, _: _named(
+                self._stresses, f"sigma{t}_{k}", sigma[k]))
+            self._twice_energy.append(_named(
+                self._stresses, f"U{t}", ((z - term.z0).T * sigma_named)[0]))
+        else:
+            self.energy_local += ((z - term.z0).T * sigma)[0] / 2
+        if not is_mapped:
             force = J.T * sigma
             stiffness = J.T * term.W * J
-            Z_of = []
             for k in range(n):
-                Z_of.append(sp.Matrix(len(p), len(p), lambda i, j: self._strain(
-                    "hessian", f"Z{t}_{k}_{min(i, j)}_{max(i, j)}",
-                    sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)]), unique=(i <= j))))
                 stiffness += sigma[k] * Z_of[k]
-            if not is_mapped:
-                self.grad += B.T * force
-                self.grad_local += B.T * force
-                self.hess += B.T * stiffness * B
-                continue
-            grad_hat += B_hat.T * force
-            force = J.T * sigma_named
-            stiffness = J.T * term.W * J
-            for k in range(n):
-                stiffness += sigma_named[k] * Z_of[k]
-            _add_to_groups(groups, t, p, force, stiffness)
-        if not groups:
+            self.grad += B.T * force
+            self.grad_local += B.T * force
+            self.hess += B.T * stiffness * B
             return
-        self.energy_local += sp.Mul(sp.Float(0.5), sp.Add(*twice_energy), evaluate=False)
+        self._grad_hat += B_hat.T * (J.T * sigma)
+        # The Hessian kernel reads the stresses by name: they enter every stiffness entry.
+        force = J.T * sigma_named
+        stiffness = J.T * term.W * J
+        for k in range(n):
+            stiffness += sigma_named[k] * Z_of[k]
+        _add_to_groups(self._groups, t, p, force, stiffness)
 
-        # Local force and stiffness of each group, then sums and differences of mirror pairs.
-        local, pair, named = [], [], []
-        for t, p, force, stiffness in groups:
+    def _strain_quantities(self, t, term, p, scale):
+        """Stage 1 of one term: z, J = dz/dp and each Z_k = d2z_k/dp2 (upper triangle named),
+        as symbols. The strains see p scaled by Lambda, so they differentiate in p~."""
+        z_expr = [sp.factor_terms(z) for z in term.strains([s * q for s, q in zip(scale, p)])]
+        n, m = len(z_expr), len(p)
+        z = sp.Matrix([self._strain("energy", f"z{t}_{k}", z_expr[k]) for k in range(n)])
+        J = sp.Matrix(n, m, lambda k, i: self._strain(
+            "gradient", f"J{t}_{k}_{i}", sp.diff(z_expr[k], p[i])))
+        Z_of = [sp.Matrix(m, m, lambda i, j: self._strain(
+            "hessian", f"Z{t}_{k}_{min(i, j)}_{max(i, j)}",
+            sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)]), unique=(i <= j))) for k in range(n)]
+        return z, J, Z_of
+
+    def _name_local_quantities(self):
+        """Each group's local force and stiffness (upper triangle) as symbols of one stage:
+        (definitions, [(t, p, B~, f, K)])."""
+        local, named = [], []
+        for t, p, force, stiffness in self._groups:
             m = len(p)
-            B_hat = sp.Matrix([rows[q][0] for q in p])
+            B_hat = sp.Matrix([self._rows[q][0] for q in p])
             f = sp.Matrix(m, 1, lambda i, _: _named(local, f"G{t}_{i}", force[i]))
             K = sp.Matrix(m, m, lambda i, j: _named(
                 local, f"H{t}_{min(i, j)}_{max(i, j)}", stiffness[min(i, j), max(i, j)],
                 unique=(i <= j)))
             named.append((t, p, B_hat, f, K))
+        return local, named
+
+    def _mirror_partner(self, named, a, paired):
+        """Index of the first unpaired group after a that is a's mirror image (same powers of
+        l per input, B~' = S B~ T), or None."""
+        T = sp.diag(*MIRROR_SIGN)
+        _, p, B_hat, _, _ = named[a]
+        scales = [self._rows[q][1] for q in p]
+        return next((b for b in range(a + 1, len(named)) if b not in paired
+                     and [self._rows[q][1] for q in named[b][1]] == scales
+                     and _mirror_signs(B_hat, named[b][2] * T) is not None), None)
+
+    def _fold_mirror_pairs(self, named):
+        """Gradient and Hessian in rho_hat from the named local quantities. A mirror pair is
+        summed and differenced first: the sum only reaches the mirror-even blocks, the
+        difference only the odd-even ones, so the pair costs about one point.
+        Returns (pair definitions, gradient, Hessian)."""
         T = sp.diag(*MIRROR_SIGN)
         even = sp.diag(*[(1 + s) // 2 for s in MIRROR_SIGN])
         odd = sp.eye(6) - even
-        grad_hat_local, hess_hat = sp.zeros(6, 1), sp.zeros(6, 6)
+        pair, grad_hat, hess_hat = [], sp.zeros(6, 1), sp.zeros(6, 6)
         paired = set()
         for a, (t, p, B_hat, f, K) in enumerate(named):
             if a in paired:
                 continue
-            partner = next((b for b in range(a + 1, len(named)) if b not in paired
-                            and [rows[q][1] for q in named[b][1]] == [rows[q][1] for q in p]
-                            and _mirror_signs(B_hat, named[b][2] * T) is not None), None)
+            partner = self._mirror_partner(named, a, paired)
             if partner is None:
-                grad_hat_local += B_hat.T * f
+                grad_hat += B_hat.T * f
                 hess_hat += B_hat.T * K * B_hat
                 continue
             paired.update((a, partner))
@@ -320,36 +383,27 @@ class Derivation:
             K_odd = sp.Matrix(m, m, lambda i, j: _named(
                 pair, f"Hd{t}_{min(i, j)}_{max(i, j)}",
                 K[min(i, j), max(i, j)] - K2[min(i, j), max(i, j)], unique=(i <= j)))
-            grad_hat_local += even * B_hat.T * f_even + odd * B_hat.T * f_odd
+            grad_hat += even * B_hat.T * f_even + odd * B_hat.T * f_odd
             mapped_even, mapped_odd = B_hat.T * K_even * B_hat, B_hat.T * K_odd * B_hat
             hess_hat += (even * mapped_even * even + odd * mapped_even * odd
                          + even * mapped_odd * odd + odd * mapped_odd * even)
+        return pair, grad_hat, hess_hat
 
-        # Back to rho, one coordinate step at a time.
-        self.hessian_stages = [
-            ("Stresses sigma = W (z - z0)", "r", stresses),
-            ("Local force J^T sigma and stiffness J^T W J + sigma Z of each term", "k", local),
-            ("Sums and differences of mirror-image terms", "m", pair)]
-        g, h = grad_hat_local, hess_hat
-        for k in reversed(range(len(steps))):
-            symbols, defs = steps[k][0], []
+    def _map_back(self, g, h):
+        """Gradient and Hessian from rho_hat back to rho, one coordinate step at a time: each
+        step's results are named (a Hessian stage each), so every entry is a short sum."""
+        for k in reversed(range(len(self._steps))):
+            symbols, _, R = self._steps[k]
+            defs = []
             g = sp.Matrix(6, 1, lambda i, _: _named(defs, f"g{k}_{symbols[i]}", g[i]))
             h = sp.Matrix(6, 6, lambda i, j: _named(
                 defs, f"h{k}_{symbols[min(i, j)]}_{symbols[max(i, j)]}", h[min(i, j), max(i, j)],
                 unique=(i <= j)))
             names = ", ".join(str(v)[:-2] for v in symbols[::2])
             self.hessian_stages.append((f"Gradient and Hessian in ({names})", f"q{k}_", defs))
-            R = R_steps[k]
+            R = R.xreplace({l: 1 / inv_l})
             g, h = (R.T * g).applyfunc(_as_emitted), (R.T * h * R).applyfunc(_as_emitted)
-        self.grad_local += g
-        self.hess += h
-        self.hessian_stages = [s for s in self.hessian_stages if s[2]]
-        self.coordinate_definitions = [(inv_l, 1 / l)]
-        for symbols, expressions, _ in steps:
-            for symbol, v in zip(symbols, expressions):
-                if symbol != v:
-                    self.coordinate_definitions.append((symbol, _as_emitted(v)))
-        self.grad += (R_total.T * grad_hat).applyfunc(_as_emitted)
+        return g, h
 
     def _strain(self, stage, name, expr, unique=True):
         """A symbol for a nonzero stage-1 quantity (0 stays 0), recorded once."""
