@@ -167,8 +167,11 @@ class Term:
     W           a constant weight matrix (stiffness times quadrature weight times length).
     """
 
-    def __init__(self, p_of_rho, strains, W, z0=None):
+    def __init__(self, p_of_rho, strains, W, z0=None, rotation_invariant=False):
         self.inputs = [sp.expand(v) for v in p_of_rho]  # as given (quadrature to 20 digits)
+        # strains(Q^T rho) = strains(rho) for every rotation Q of the plane (inputs rho only):
+        # the derivation then works in the chord frame (Derivation._add_chord_frame_term).
+        self.rotation_invariant = rotation_invariant
         self.p_of_rho = [_integral_floats_exact(v) for v in self.inputs]
         self.strains = strains  # callable: list of p symbols -> list of z expressions
         self.W = sp.Matrix(W)
@@ -211,6 +214,8 @@ class Derivation:
 
     def __init__(self, terms):
         self.coordinate_definitions = []  # (symbol, expression), if any term is mapped
+        self.coordinate_comment = ("Coordinates of the Gauss terms: slope sum and difference, "
+                                   "u = d/l, mean slope, w = u - s_m")
         self.p_definitions = []  # (symbol, expression in rho or rho_hat), shared between terms
         self.strain_definitions = {"energy": [], "gradient": [], "hessian": []}
         self.hessian_stages = []  # (comment, prefix, [(symbol, expression)]), Hessian only
@@ -278,6 +283,8 @@ class Derivation:
         """One term's contributions: energy and strain residuals; gradient and Hessian directly
         in rho for a term in rho, else its rho_hat gradient (for the gradient kernels) and its
         local force and stiffness in named stresses, into a group (mapped back later)."""
+        if term.rotation_invariant:
+            return self._add_chord_frame_term(t, term)
         B, B_hat, scale, inputs, is_mapped = self._term_inputs(term)
         p = self._input_symbols(B_hat, scale, inputs)
         z, J, Z_of = self._strain_quantities(t, term, p, scale)
@@ -316,17 +323,72 @@ class Derivation:
             stiffness += sigma_named[k] * Z_of[k]
         _add_to_groups(self._groups, t, p, force, stiffness)
 
-    def _strain_quantities(self, t, term, p, scale):
+    def _add_chord_frame_term(self, t, term):
+        """A rotation-invariant term in rho, evaluated at rho' = Q^T rho, Q = diag(R, R, R) with
+        R = [i j] the chord frame (i = d/|d|, j = k x i): there d' = (|d|, 0), so J and Z lose
+        most of their entries (d'_y = 0 is substituted after differentiating). Invariance gives
+        grad = Q grad', hess = Q hess' Q^T and dr/drho = dr/drho' Q^T."""
+        assert [v for v in term.p_of_rho] == list(rho), "chord frame: inputs must be rho"
+        _assert_rotation_invariant(term)
+        chord, inv_chord = sp.symbols("chord inv_chord", positive=True)
+        i = sp.Matrix(sp.symbols("i_x i_y", real=True))
+        self.coordinate_comment = "Chord frame: |d|, i = d/|d|, j = (-i_y, i_x)"
+        self.coordinate_definitions = [(chord, sp.sqrt(d[0]**2 + d[1]**2)),
+                                       (inv_chord, 1 / chord),  # the only division by |d|
+                                       (i[0], d[0] * inv_chord), (i[1], d[1] * inv_chord)]
+        p = [sp.Symbol("p0", positive=True)] + list(sp.symbols("p1:6", real=True))
+        for s, q in ((s_O, p[2:4]), (s_A, p[4:6])):  # components along i and j
+            self.p_definitions += [(q[0], i[0] * s[0] + i[1] * s[1]),
+                                   (q[1], i[0] * s[1] - i[1] * s[0])]
+        self.p_definitions.insert(0, (p[0], chord))
+        def frame(v):  # at d'_y = 0, with 1/|d| read from inv_chord
+            return v.xreplace({p[1]: 0}).replace(
+                lambda a: a.is_Pow and a.base == p[0] and a.exp.is_negative,
+                lambda a: inv_chord**-a.exp)
+        z, J, Z_of = self._strain_quantities(t, term, p, [1] * 6, frame)
+        n = len(z)
+        R = sp.Matrix([[i[0], -i[1]], [i[1], i[0]]])
+        Q = sp.diag(R, R, R)
+        sigma = term.W * (z - term.z0)
+        root = term.W.cholesky(hermitian=False).T  # L^T
+        r = root * (z - term.z0)
+        dr = root * J * Q.T
+        for k in range(n):
+            self.residuals.append(sp.expand(r[k]))
+            self.residual_rows.append([dr[k, c] for c in range(6)])
+        self.energy += ((z - term.z0).T * sigma)[0] / 2
+        self.grad += Q * (J.T * sigma)
+        # The Hessian kernel names the stresses (they enter the energy, force and stiffness)
+        # and the chord-frame Hessian, which is then rotated.
+        stresses = []
+        sigma = sp.Matrix(n, 1, lambda k, _: _named(stresses, f"sigma{t}_{k}", sigma[k]))
+        self.energy_local += ((z - term.z0).T * sigma)[0] / 2
+        self.grad_local += Q * (J.T * sigma)
+        stiffness = J.T * term.W * J
+        for k in range(n):
+            stiffness += sigma[k] * Z_of[k]
+        local = []
+        K = sp.Matrix(6, 6, lambda a, b: _named(
+            local, f"H{t}_{min(a, b)}_{max(a, b)}", stiffness[min(a, b), max(a, b)],
+            unique=(a <= b)))
+        self.hessian_stages += [("Stresses sigma = W (z - z0)", "r", stresses),
+                                ("Hessian in the chord frame", "k", local)]
+        self.hess += Q * K * Q.T
+
+    def _strain_quantities(self, t, term, p, scale, frame=None):
         """Stage 1 of one term: z, J = dz/dp and each Z_k = d2z_k/dp2 (upper triangle named),
-        as symbols. The strains see p scaled by Lambda, so they differentiate in p~."""
+        as symbols. The strains see p scaled by Lambda, so they differentiate in p~; frame, if
+        given, rewrites each derivative for the point where it is evaluated."""
         z_expr = [sp.factor_terms(z) for z in term.strains([s * q for s, q in zip(scale, p)])]
         n, m = len(z_expr), len(p)
-        z = sp.Matrix([self._strain("energy", f"z{t}_{k}", z_expr[k]) for k in range(n)])
+        at = (lambda v: sp.factor_terms(frame(v))) if frame else (lambda v: v)
+        z = sp.Matrix([self._strain("energy", f"z{t}_{k}", at(z_expr[k])) for k in range(n)])
         J = sp.Matrix(n, m, lambda k, i: self._strain(
-            "gradient", f"J{t}_{k}_{i}", sp.diff(z_expr[k], p[i])))
+            "gradient", f"J{t}_{k}_{i}", at(sp.diff(z_expr[k], p[i]))))
         Z_of = [sp.Matrix(m, m, lambda i, j: self._strain(
             "hessian", f"Z{t}_{k}_{min(i, j)}_{max(i, j)}",
-            sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)]), unique=(i <= j))) for k in range(n)]
+            at(sp.diff(z_expr[k], p[min(i, j)], p[max(i, j)])), unique=(i <= j)))
+            for k in range(n)]
         return z, J, Z_of
 
     def _name_local_quantities(self):
@@ -408,6 +470,18 @@ class Derivation:
     def _strain(self, stage, name, expr, unique=True):
         """A symbol for a nonzero stage-1 quantity (0 stays 0), recorded once."""
         return _named(self.strain_definitions[stage], name, expr, unique)
+
+
+def _assert_rotation_invariant(term):
+    """strains(Q^T rho) = strains(rho) at a sample point and angle (the chord frame needs it)."""
+    c, s = sp.cos(sp.Rational(7, 10)), sp.sin(sp.Rational(7, 10))
+    point = [sp.Rational(v, 7) for v in (9, 2, 8, -3, 5, 4)]
+    turned = []
+    for x, y in zip(point[0::2], point[1::2]):
+        turned += [c * x - s * y, s * x + c * y]
+    values = {l: sp.Rational(3, 2)}
+    for a, b in zip(term.strains(point), term.strains(turned)):
+        assert abs(sp.N((a - b).subs(values), 30)) < 1e-25, "term is not rotation invariant"
 
 
 def _named(definitions, name, expr, unique=True):

@@ -129,8 +129,7 @@ def elastic_kernel(module, rule, derivation, variant):
     for r, v in zip(ea.rho, ea.RHO_OF_E):
         body.define(str(r), v.subs({ek: sp.Symbol(f"e({k})") for k, ek in enumerate(ea.e)}))
     if coordinates:
-        body.comment("Coordinates of the Gauss terms: slope sum and difference, u = d/l, mean slope, "
-                     "w = u - s_m")
+        body.comment(derivation.coordinate_comment)
         for symbol, v in coordinates:
             body.define(str(symbol), v)
     body.comment("Strain inputs p: slope and r'' components at the quadrature points, or rho")

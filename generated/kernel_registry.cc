@@ -12,7 +12,7 @@ const FormulationKernels kFormulationKernels[] = {
     {"chord_frame", "exact", "Chord-frame linear beam theory (seed paper, Eq. 9-12)",
      false, 5,
      &ChordFrameExactEnergy, &ChordFrameExactEnergyGradient, &ChordFrameExactEnergyGradientHessian, &ChordFrameExactStrainResiduals, &ChordFrameExactStrainResidualsJacobian,
-     {83, 145, 464, 62, 145}},
+     {81, 116, 289, 60, 123}},
     {"gerstmayr_irschik", "gauss_5_3", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2",
      true, 8,
      &GerstmayrIrschikGauss53Energy, &GerstmayrIrschikGauss53EnergyGradient, &GerstmayrIrschikGauss53EnergyGradientHessian, &GerstmayrIrschikGauss53StrainResiduals, &GerstmayrIrschikGauss53StrainResidualsJacobian,

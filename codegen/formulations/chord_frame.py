@@ -11,6 +11,10 @@ transverse components beta = s.j (N3' l + N2' + N4' = 1 absorbs the "-1" exactly
 energy is then two constant quadratic forms in (lambda/l, alpha_O, alpha_A) and
 (beta_O, beta_A): no quadrature, and the strain quantities are formed before any squaring,
 so a rigid placement gives zero to round-off instead of a difference of O(l) numbers.
+
+The strains do not change when rho is rotated (rotation_invariant), so the derivation
+evaluates them in the chord frame itself, where d = (|d|, 0) and the slopes' components are
+(alpha + 1, beta): there J and Z are nearly empty, and gradient and Hessian are rotated back.
 """
 
 import sympy as sp
@@ -46,4 +50,4 @@ def terms(rule, EA, EI, eps0, kappa0):
                 (dx * sAy - dy * sAx) / L]       # beta_A
 
     W = sp.diag(EA * l * _axial_form(), EI * _bending_form())
-    return [Term(list(rho), strains, W)]
+    return [Term(list(rho), strains, W, rotation_invariant=True)]
