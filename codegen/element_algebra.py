@@ -485,8 +485,9 @@ def _assert_rotation_invariant(term):
 
 
 def _named(definitions, name, expr, unique=True):
-    """A symbol for a quantity, recorded once in definitions; 0 and symbols stay themselves."""
-    if expr == 0 or expr.is_Symbol:
+    """A symbol for a quantity, recorded once in definitions; numbers and symbols stay
+    themselves (a J or Z entry of 1 must not become a multiplication)."""
+    if expr.is_Number or expr.is_Symbol:
         return expr
     symbol = sp.Symbol(name, real=True)
     if unique:

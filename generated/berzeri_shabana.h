@@ -23,7 +23,7 @@ double BerzeriShabanaGauss53EnergyGradient(const Vector8& e, const KernelInput& 
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
-// Operations: 782 (+ - * / and sqrt, as emitted).
+// Operations: 772 (+ - * / and sqrt, as emitted).
 double BerzeriShabanaGauss53EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
 // Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).

@@ -16,14 +16,14 @@ double ChordFrameExactEnergy(const Vector8& e, const KernelInput& in);
 // Strain energy U(e) and its gradient dU/de (the internal force).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
-// Operations: 116 (+ - * / and sqrt, as emitted).
+// Operations: 112 (+ - * / and sqrt, as emitted).
 double ChordFrameExactEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
 
 // Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
-// Operations: 289 (+ - * / and sqrt, as emitted).
+// Operations: 269 (+ - * / and sqrt, as emitted).
 double ChordFrameExactEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
 // Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
@@ -37,7 +37,7 @@ void ChordFrameExactStrainResiduals(const Vector8& e, const KernelInput& in, dou
 // Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
-// Operations: 123 (+ - * / and sqrt, as emitted).
+// Operations: 107 (+ - * / and sqrt, as emitted).
 void ChordFrameExactStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
 }  // namespace ancf::generated

@@ -12,7 +12,7 @@ const FormulationKernels kFormulationKernels[] = {
     {"chord_frame", "exact", "Chord-frame linear beam theory (seed paper, Eq. 9-12)",
      false, 5,
      &ChordFrameExactEnergy, &ChordFrameExactEnergyGradient, &ChordFrameExactEnergyGradientHessian, &ChordFrameExactStrainResiduals, &ChordFrameExactStrainResidualsJacobian,
-     {81, 116, 289, 60, 123}},
+     {81, 112, 269, 60, 107}},
     {"gerstmayr_irschik", "gauss_5_3", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2",
      true, 8,
      &GerstmayrIrschikGauss53Energy, &GerstmayrIrschikGauss53EnergyGradient, &GerstmayrIrschikGauss53EnergyGradientHessian, &GerstmayrIrschikGauss53StrainResiduals, &GerstmayrIrschikGauss53StrainResidualsJacobian,
@@ -24,7 +24,7 @@ const FormulationKernels kFormulationKernels[] = {
     {"berzeri_shabana", "gauss_5_3", "Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3",
      false, 8,
      &BerzeriShabanaGauss53Energy, &BerzeriShabanaGauss53EnergyGradient, &BerzeriShabanaGauss53EnergyGradientHessian, &BerzeriShabanaGauss53StrainResiduals, &BerzeriShabanaGauss53StrainResidualsJacobian,
-     {148, 379, 782, 136, 276}},
+     {148, 379, 772, 136, 276}},
 };
 const int kNumFormulationKernels = 4;
 
