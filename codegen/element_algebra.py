@@ -214,6 +214,9 @@ class Derivation:
 
     def __init__(self, terms):
         self.coordinate_definitions = []  # (symbol, expression), if any term is mapped
+        self.norm_definitions = []  # (symbol, expression in p), see _half_powers
+        self._norms = {}
+        self._ladder_bases = set()
         self.coordinate_comment = ("Coordinates of the Gauss terms: slope sum and difference, "
                                    "u = d/l, mean slope, w = u - s_m")
         self.p_definitions = []  # (symbol, expression in rho or rho_hat), shared between terms
@@ -234,6 +237,7 @@ class Derivation:
         self._grad_hat = sp.zeros(6, 1)  # through J, for the gradient and residual kernels
         for t, term in enumerate(terms):
             self._add_term(t, term)
+        self._norms_everywhere()
         if not self._groups:
             return  # rho itself is every term's input: nothing to fold or map back
         self.energy_local += sp.Mul(sp.Float(0.5), sp.Add(*self._twice_energy), evaluate=False)
@@ -381,6 +385,9 @@ class Derivation:
         given, rewrites each derivative for the point where it is evaluated."""
         z_expr = [sp.factor_terms(z) for z in term.strains([s * q for s, q in zip(scale, p)])]
         n, m = len(z_expr), len(p)
+        for v in z_expr:  # bases whose second derivatives reach N^(-5/2): see _half_powers
+            self._ladder_bases |= {a.base for a in sp.diff(v, p[0], p[0]).atoms(sp.Pow)
+                                   if _is_half_power(a) and a.exp <= -sp.Rational(5, 2)}
         at = (lambda v: sp.factor_terms(frame(v))) if frame else (lambda v: v)
         z = sp.Matrix([self._strain("energy", f"z{t}_{k}", at(z_expr[k])) for k in range(n)])
         J = sp.Matrix(n, m, lambda k, i: self._strain(
@@ -469,7 +476,48 @@ class Derivation:
 
     def _strain(self, stage, name, expr, unique=True):
         """A symbol for a nonzero stage-1 quantity (0 stays 0), recorded once."""
-        return _named(self.strain_definitions[stage], name, expr, unique)
+        return _named(self.strain_definitions[stage], name, self._half_powers(expr), unique)
+
+    def _half_powers(self, expr):
+        """Half-integer powers of a sum of squares N (|r'|^2 at a point) through one square
+        root and one division per N: N^(1/2+k) = N^k rn and N^(-1/2-k) = n nn^k, with N,
+        rn = sqrt(N), n = 1/rn and nn = n^2 named once (norm_definitions). Otherwise each
+        power is its own sqrt and division, and N^(-5/2) a call of std::pow. Only for bases
+        that reach N^(-5/2) (kappa = r' x r'' / |r'|^3): up to N^(-3/2) the printed
+        sqrt and division cost the same (gerstmayr_irschik keeps its code)."""
+        def rewrite(a):
+            N, r, n, nn = self._norm(a.base)
+            k = a.exp - sp.Rational(1, 2)
+            return N**k * r if k >= 0 else n * nn**(-k - 1)
+        return expr.replace(
+            lambda a: _is_half_power(a) and a.base in self._ladder_bases, rewrite).xreplace({base: N for base, (N, _, _, _) in self._norms.items()})
+
+    def _norm(self, base):
+        """(N, r, n, nn) named for a base N, defined once."""
+        if base not in self._norms:
+            k = len(self._norms)
+            N, r, n, nn = (sp.Symbol(f"{name}{k}", positive=True)
+                           for name in ("N", "rn", "n", "nn"))
+            self._norms[base] = (N, r, n, nn)
+            self.norm_definitions += [(N, base), (r, sp.sqrt(N)), (n, 1 / r), (nn, n * n)]
+        return self._norms[base]
+
+    def _norms_everywhere(self):
+        """N in the stage-1 quantities formed before N was named (the axial point at xi = 1/2
+        comes before the bending point that names its |r'|^2), and N^-k = nn^k: a product
+        instead of a division, since n is formed anyway."""
+        nn_of = {N: nn for N, _, _, nn in self._norms.values()}
+        for definitions in self.strain_definitions.values():
+            for k, (symbol, v) in enumerate(definitions):
+                for base, (N, _, _, _) in self._norms.items():
+                    v = v.subs(base, N)
+                v = v.replace(lambda a: a.is_Pow and a.base in nn_of and a.exp.is_Integer
+                              and a.exp < 0, lambda a: nn_of[a.base]**-a.exp)
+                definitions[k] = (symbol, v)
+
+
+def _is_half_power(a):
+    return a.is_Pow and a.exp.is_Rational and a.exp.q == 2
 
 
 def _assert_rotation_invariant(term):

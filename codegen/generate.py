@@ -136,6 +136,16 @@ def elastic_kernel(module, rule, derivation, variant):
     reduced_p = cpp.cse_block(body, [v for _, v in derivation.p_definitions], prefix="c")
     for (symbol, _), v in zip(derivation.p_definitions, reduced_p):
         body.define(str(symbol), v)
+    norms = [(s, v) for s, v in derivation.norm_definitions]
+    for symbol, v in reversed(norms):  # only those this variant reads
+        if symbol in needed:
+            needed |= v.free_symbols
+    norms = [(s, v) for s, v in norms if s in needed]
+    if norms:
+        body.comment("N = |r'|^2 at the points, rn = |r'|, n = 1/|r'|, nn = n^2 "
+                     "(half-integer powers)")
+        for symbol, v in norms:
+            body.define(str(symbol), v)
     body.comment("Strains z, their first (J) and second (Z) derivatives with respect to p")
     reduced_strains = cpp.cse_block(body, [v for _, v in strains], prefix="s")
     for (symbol, _), v in zip(strains, reduced_strains):

@@ -16,14 +16,14 @@ double BerzeriShabanaGauss53Energy(const Vector8& e, const KernelInput& in);
 // Strain energy U(e) and its gradient dU/de (the internal force).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
-// Operations: 379 (+ - * / and sqrt, as emitted).
+// Operations: 387 (+ - * / and sqrt, as emitted).
 double BerzeriShabanaGauss53EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
 
 // Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
-// Operations: 772 (+ - * / and sqrt, as emitted).
+// Operations: 783 (+ - * / and sqrt, as emitted).
 double BerzeriShabanaGauss53EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
 // Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).
@@ -37,7 +37,7 @@ void BerzeriShabanaGauss53StrainResiduals(const Vector8& e, const KernelInput& i
 // Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
-// Operations: 276 (+ - * / and sqrt, as emitted).
+// Operations: 284 (+ - * / and sqrt, as emitted).
 void BerzeriShabanaGauss53StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
 }  // namespace ancf::generated

@@ -24,7 +24,7 @@ const FormulationKernels kFormulationKernels[] = {
     {"berzeri_shabana", "gauss_5_3", "Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3",
      false, 8,
      &BerzeriShabanaGauss53Energy, &BerzeriShabanaGauss53EnergyGradient, &BerzeriShabanaGauss53EnergyGradientHessian, &BerzeriShabanaGauss53StrainResiduals, &BerzeriShabanaGauss53StrainResidualsJacobian,
-     {148, 379, 772, 136, 276}},
+     {148, 387, 783, 136, 284}},
 };
 const int kNumFormulationKernels = 4;
 
