@@ -481,7 +481,7 @@ class Derivation:
     def _half_powers(self, expr):
         """Half-integer powers of a sum of squares N (|r'|^2 at a point) through one square
         root and one division per N: N^(1/2+k) = N^k rn and N^(-1/2-k) = n nn^k, with N,
-        rn = sqrt(N), n = 1/rn and nn = n^2 named once (norm_definitions). Otherwise each
+        rn = sqrt(N), nn = 1/N and n = rn nn named once (norm_definitions). Otherwise each
         power is its own sqrt and division, and N^(-5/2) a call of std::pow. Only for bases
         that reach N^(-5/2) (kappa = r' x r'' / |r'|^3): up to N^(-3/2) the printed
         sqrt and division cost the same (gerstmayr_irschik keeps its code)."""
@@ -499,7 +499,8 @@ class Derivation:
             N, r, n, nn = (sp.Symbol(f"{name}{k}", positive=True)
                            for name in ("N", "rn", "n", "nn"))
             self._norms[base] = (N, r, n, nn)
-            self.norm_definitions += [(N, base), (r, sp.sqrt(N)), (n, 1 / r), (nn, n * n)]
+            # sqrt and division side by side, not one after the other
+            self.norm_definitions += [(N, base), (r, sp.sqrt(N)), (nn, 1 / N), (n, r * nn)]
         return self._norms[base]
 
     def _norms_everywhere(self):

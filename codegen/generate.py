@@ -142,7 +142,7 @@ def elastic_kernel(module, rule, derivation, variant):
             needed |= v.free_symbols
     norms = [(s, v) for s, v in norms if s in needed]
     if norms:
-        body.comment("N = |r'|^2 at the points, rn = |r'|, n = 1/|r'|, nn = n^2 "
+        body.comment("N = |r'|^2 at the points, rn = |r'|, nn = 1/N, n = 1/|r'| "
                      "(half-integer powers)")
         for symbol, v in norms:
             body.define(str(symbol), v)

@@ -65,19 +65,19 @@ double BerzeriShabanaGauss53Energy(const Vector8& e, const KernelInput& in) {
   const double p17 = -c10 + c11;
   const double p18 = -c12 - sd_x;
   const double p19 = -c13 - sd_y;
-  // N = |r'|^2 at the points, rn = |r'|, n = 1/|r'|, nn = n^2 (half-integer powers)
+  // N = |r'|^2 at the points, rn = |r'|, nn = 1/N, n = 1/|r'| (half-integer powers)
   const double N0 = (p10*p10) + (p11*p11);
   const double rn0 = std::sqrt(N0);
-  const double n0 = (1.0/rn0);
-  const double nn0 = (n0*n0);
+  const double nn0 = (1.0/N0);
+  const double n0 = nn0*rn0;
   const double N1 = (p4*p4) + (p5*p5);
   const double rn1 = std::sqrt(N1);
-  const double n1 = (1.0/rn1);
-  const double nn1 = (n1*n1);
+  const double nn1 = (1.0/N1);
+  const double n1 = nn1*rn1;
   const double N2 = (p16*p16) + (p17*p17);
   const double rn2 = std::sqrt(N2);
-  const double n2 = (1.0/rn2);
-  const double nn2 = (n2*n2);
+  const double nn2 = (1.0/N2);
+  const double n2 = nn2*rn2;
   // Strains z, their first (J) and second (Z) derivatives with respect to p
   const double z0_0 = (1.0/2.0)*((p0*p0) + (p1*p1) - 1);
   const double z1_0 = (1.0/2.0)*((p2*p2) + (p3*p3) - 1);
@@ -158,19 +158,19 @@ double BerzeriShabanaGauss53EnergyGradient(const Vector8& e, const KernelInput& 
   const double p17 = -c10 + c11;
   const double p18 = -c12 - sd_x;
   const double p19 = -c13 - sd_y;
-  // N = |r'|^2 at the points, rn = |r'|, n = 1/|r'|, nn = n^2 (half-integer powers)
+  // N = |r'|^2 at the points, rn = |r'|, nn = 1/N, n = 1/|r'| (half-integer powers)
   const double N0 = (p10*p10) + (p11*p11);
   const double rn0 = std::sqrt(N0);
-  const double n0 = (1.0/rn0);
-  const double nn0 = (n0*n0);
+  const double nn0 = (1.0/N0);
+  const double n0 = nn0*rn0;
   const double N1 = (p4*p4) + (p5*p5);
   const double rn1 = std::sqrt(N1);
-  const double n1 = (1.0/rn1);
-  const double nn1 = (n1*n1);
+  const double nn1 = (1.0/N1);
+  const double n1 = nn1*rn1;
   const double N2 = (p16*p16) + (p17*p17);
   const double rn2 = std::sqrt(N2);
-  const double n2 = (1.0/rn2);
-  const double nn2 = (n2*n2);
+  const double nn2 = (1.0/N2);
+  const double n2 = nn2*rn2;
   // Strains z, their first (J) and second (Z) derivatives with respect to p
   // Intermediate terms (10)
   const double s0 = p10*p13 - p11*p12;
@@ -320,19 +320,19 @@ double BerzeriShabanaGauss53EnergyGradientHessian(const Vector8& e, const Kernel
   const double p17 = -c10 + c11;
   const double p18 = -c12 - sd_x;
   const double p19 = -c13 - sd_y;
-  // N = |r'|^2 at the points, rn = |r'|, n = 1/|r'|, nn = n^2 (half-integer powers)
+  // N = |r'|^2 at the points, rn = |r'|, nn = 1/N, n = 1/|r'| (half-integer powers)
   const double N0 = (p10*p10) + (p11*p11);
   const double rn0 = std::sqrt(N0);
-  const double n0 = (1.0/rn0);
-  const double nn0 = (n0*n0);
+  const double nn0 = (1.0/N0);
+  const double n0 = nn0*rn0;
   const double N1 = (p4*p4) + (p5*p5);
   const double rn1 = std::sqrt(N1);
-  const double n1 = (1.0/rn1);
-  const double nn1 = (n1*n1);
+  const double nn1 = (1.0/N1);
+  const double n1 = nn1*rn1;
   const double N2 = (p16*p16) + (p17*p17);
   const double rn2 = std::sqrt(N2);
-  const double n2 = (1.0/rn2);
-  const double nn2 = (n2*n2);
+  const double nn2 = (1.0/N2);
+  const double n2 = nn2*rn2;
   // Strains z, their first (J) and second (Z) derivatives with respect to p
   // Intermediate terms (35)
   const double s0 = inv_l*n0;
@@ -807,19 +807,19 @@ void BerzeriShabanaGauss53StrainResiduals(const Vector8& e, const KernelInput& i
   const double p17 = -c10 + c11;
   const double p18 = -c12 - sd_x;
   const double p19 = -c13 - sd_y;
-  // N = |r'|^2 at the points, rn = |r'|, n = 1/|r'|, nn = n^2 (half-integer powers)
+  // N = |r'|^2 at the points, rn = |r'|, nn = 1/N, n = 1/|r'| (half-integer powers)
   const double N0 = (p10*p10) + (p11*p11);
   const double rn0 = std::sqrt(N0);
-  const double n0 = (1.0/rn0);
-  const double nn0 = (n0*n0);
+  const double nn0 = (1.0/N0);
+  const double n0 = nn0*rn0;
   const double N1 = (p4*p4) + (p5*p5);
   const double rn1 = std::sqrt(N1);
-  const double n1 = (1.0/rn1);
-  const double nn1 = (n1*n1);
+  const double nn1 = (1.0/N1);
+  const double n1 = nn1*rn1;
   const double N2 = (p16*p16) + (p17*p17);
   const double rn2 = std::sqrt(N2);
-  const double n2 = (1.0/rn2);
-  const double nn2 = (n2*n2);
+  const double nn2 = (1.0/N2);
+  const double n2 = nn2*rn2;
   // Strains z, their first (J) and second (Z) derivatives with respect to p
   const double z0_0 = (1.0/2.0)*((p0*p0) + (p1*p1) - 1);
   const double z1_0 = (1.0/2.0)*((p2*p2) + (p3*p3) - 1);
@@ -915,19 +915,19 @@ void BerzeriShabanaGauss53StrainResidualsJacobian(const Vector8& e, const Kernel
   const double p17 = -c10 + c11;
   const double p18 = -c12 - sd_x;
   const double p19 = -c13 - sd_y;
-  // N = |r'|^2 at the points, rn = |r'|, n = 1/|r'|, nn = n^2 (half-integer powers)
+  // N = |r'|^2 at the points, rn = |r'|, nn = 1/N, n = 1/|r'| (half-integer powers)
   const double N0 = (p10*p10) + (p11*p11);
   const double rn0 = std::sqrt(N0);
-  const double n0 = (1.0/rn0);
-  const double nn0 = (n0*n0);
+  const double nn0 = (1.0/N0);
+  const double n0 = nn0*rn0;
   const double N1 = (p4*p4) + (p5*p5);
   const double rn1 = std::sqrt(N1);
-  const double n1 = (1.0/rn1);
-  const double nn1 = (n1*n1);
+  const double nn1 = (1.0/N1);
+  const double n1 = nn1*rn1;
   const double N2 = (p16*p16) + (p17*p17);
   const double rn2 = std::sqrt(N2);
-  const double n2 = (1.0/rn2);
-  const double nn2 = (n2*n2);
+  const double nn2 = (1.0/N2);
+  const double n2 = nn2*rn2;
   // Strains z, their first (J) and second (Z) derivatives with respect to p
   // Intermediate terms (10)
   const double s0 = p10*p13 - p11*p12;
