@@ -129,14 +129,23 @@ def elastic_kernel(module, rule, derivation, variant):
     for r, v in zip(ea.rho, ea.RHO_OF_E):
         body.define(str(r), v.subs({ek: sp.Symbol(f"e({k})") for k, ek in enumerate(ea.e)}))
     if coordinates:
-        body.comment("Coordinates of the Gauss terms: slope sum and difference, u = d/l, mean slope, "
-                     "w = u - s_m")
+        body.comment(derivation.coordinate_comment)
         for symbol, v in coordinates:
             body.define(str(symbol), v)
     body.comment("Strain inputs p: slope and r'' components at the quadrature points, or rho")
     reduced_p = cpp.cse_block(body, [v for _, v in derivation.p_definitions], prefix="c")
     for (symbol, _), v in zip(derivation.p_definitions, reduced_p):
         body.define(str(symbol), v)
+    norms = [(s, v) for s, v in derivation.norm_definitions]
+    for symbol, v in reversed(norms):  # only those this variant reads
+        if symbol in needed:
+            needed |= v.free_symbols
+    norms = [(s, v) for s, v in norms if s in needed]
+    if norms:
+        body.comment("N = |r'|^2 at the points, rn = |r'|, nn = 1/N, n = 1/|r'| "
+                     "(half-integer powers)")
+        for symbol, v in norms:
+            body.define(str(symbol), v)
     body.comment("Strains z, their first (J) and second (Z) derivatives with respect to p")
     reduced_strains = cpp.cse_block(body, [v for _, v in strains], prefix="s")
     for (symbol, _), v in zip(strains, reduced_strains):
