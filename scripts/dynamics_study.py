@@ -1314,8 +1314,10 @@ def d2_notes(w, d2):
           f"`{r1['status']}`, {r1['steps']} steps ({r1['rejected_steps']} rejected), energy drift "
           f"{r1['energy_drift']:.3g} in summary.json. See the notes at the end.")
     else:
-        w(f"- ρ∞ = 1 on D2 (10 el, h = 0.01, to t = {D2_RHO1_END:g}): status {r1['status']}, "
-          f"energy drift {r1['energy_drift']}.")
+        w(f"- **ρ∞ = 1 on D2 is unstable.** The scene's own setting (10 el, h = 0.01) with "
+          f"`rho_infinity` 1, run to t = {D2_RHO1_END:g}: status `{r1['status']}` at "
+          f"t = {r1.get('time_reached', float('nan')):.4g} s ({r1.get('message', '')}), "
+          f"energy drift {r1['energy_drift']:.3g}.")
     w("")
 
 

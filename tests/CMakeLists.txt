@@ -111,7 +111,7 @@ add_test(NAME cli_dynamic_refuses_absurd_explicit_step
 set_tests_properties(cli_dynamic_refuses_absurd_explicit_step PROPERTIES
   PASS_REGULAR_EXPRESSION "error: analysis.time_step: rk4 is unstable at this step.*exit=2")
 # A run that diverges is stopped, not reported as converged: D2 with rho_inf = 1 (index-3
-# multipliers undamped) blows up near t = 14.8 s; the energy balance guard stops it (exit 1),
+# multipliers undamped) blows up near t = 13.4 s (14.8 s with full Newton); the energy balance guard stops it (exit 1),
 # and the summary carries the warning about rho_inf = 1 with multipliers.
 add_test(NAME cli_dynamic_divergence_is_stopped
          COMMAND sh -c "sed 's/\"rho_infinity\": 0.8/\"rho_infinity\": 1.0/; s/\"end_time\": 30/\"end_time\": 15.5/' ${PROJECT_SOURCE_DIR}/scenes/d2_spin_up_w6.json > ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1.json && $<TARGET_FILE:ancf> dynamic ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1.json -o ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1; echo exit=$?")
