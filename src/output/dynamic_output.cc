@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/input_error.h"
 #include "common/planar.h"
 #include "output/static_output.h"
 
@@ -18,6 +19,7 @@ namespace {
 
 constexpr const char* kIntegratorNames[] = {"generalized_alpha", "midpoint", "rk4", "dopri5"};
 constexpr int kVtkSamples = 4;  // points per element along the cubic shape functions
+constexpr int kTotalColumn = 6;  // "total" in the fixed leading columns below
 
 std::string NodeLabel(const Scene& scene, const NodeRef& node) {
   return scene.beams[node.beam].name + "_" + std::to_string(node.node);
@@ -31,6 +33,7 @@ DynamicRecorder::DynamicRecorder(const DynamicSystem& system, const std::string&
   const Scene& scene = model_.scene();
   columns_ = {"t", "kinetic", "strain", "potential", "dissipated", "drive_work", "total",
               "momentum_x", "momentum_y", "angular_momentum"};
+  ANCF_CHECK(columns_[kTotalColumn] == "total");
   const ConstraintSet& constraints = system_.constraints();
   if (!constraints.empty()) {
     columns_.push_back("constraint_violation");
@@ -136,11 +139,11 @@ void DynamicRecorder::Observe(const DynamicState& s) {
   for (const double e : {kinetic, strain, std::abs(work_), dissipated_, std::abs(drive_work_)}) {
     energy_in_play_ = std::max(energy_in_play_, e);
   }
-  const double total = row[Column("total")];
+  const double total = row[kTotalColumn];
   rows_.push_back(std::move(row));
   if (scene.output.vtk && !directory_.empty()) WriteVtk(s, x);
   if (energy_in_play_ > 0) {
-    balance_error_ = std::max(balance_error_, std::abs(total - rows_[0][Column("total")]) / energy_in_play_);
+    balance_error_ = std::max(balance_error_, std::abs(total - rows_[0][kTotalColumn]) / energy_in_play_);
   }
   if (balance_error_ > kDivergence) {
     std::ostringstream reason;
