@@ -85,12 +85,12 @@ StaticSystem::StaticSystem(const Model& model) : model_(model) {
   for (const ModelElement& e : model.elements()) element_slots_.push_back(MakeSlots(e.gather));
   for (const NodalLoad& load : model.nodal_loads()) load_slots_.push_back(MakeSlots(load.gather));
   element_targets_.resize(model.elements().size());
-  for (size_t n = 0; n < model.elements().size(); ++n) {
-    const Slots& slots = element_slots_[n];
+  for (size_t e = 0; e < model.elements().size(); ++e) {
+    const Slots& slots = element_slots_[e];
     if (!slots.selection) continue;
-    const std::vector<int>& dofs = model.elements()[n].gather.dofs;
+    const std::vector<int>& dofs = model.elements()[e].gather.dofs;
     const int m = static_cast<int>(dofs.size());
-    ElementTargets& t = element_targets_[n];
+    ElementTargets& t = element_targets_[e];
     for (int c = 0; c < 8; ++c) {
       t.row[c] = slots.local[c] >= 0 ? dofs[slots.local[c]] : -1;
       for (int r = 0; r < 8; ++r) {

@@ -92,21 +92,22 @@ bool ImplicitStepMatrix::Factorize(const SparseMatrix& K, const SparseMatrix* C,
   Eigen::Map<Eigen::VectorXd> S(S_.valuePtr(), S_.nonZeros());
   S = values(M) + s * values(K);
   if (C != nullptr) S += s_C * values(*C);
+  bool factorized;
   if (G == nullptr) {
     saddle_ = false;
     if (!ldlt_.analyzed()) ldlt_.Analyze(S_);
-    if (!ldlt_.Factorize(S_)) return false;
+    factorized = ldlt_.Factorize(S_);
+  } else {
+    H_.clear();
+    system_.constraints().AddMultiplierHessian(q, lambda, &H_);
+    for (Eigen::Triplet<double>& h : H_) h = Eigen::Triplet<double>(h.row(), h.col(), s * h.value());
+    factorized = FactorizeSaddle(S_, *G, H_);
+  }
+  if (factorized) {
     s_ = s;
     s_C_ = s_C;
-    return true;
   }
-  H_.clear();
-  system_.constraints().AddMultiplierHessian(q, lambda, &H_);
-  for (Eigen::Triplet<double>& h : H_) h = Eigen::Triplet<double>(h.row(), h.col(), s * h.value());
-  if (!FactorizeSaddle(S_, *G, H_)) return false;
-  s_ = s;
-  s_C_ = s_C;
-  return true;
+  return factorized;
 }
 
 bool ImplicitStepMatrix::FactorizeMass(const RowSparseMatrix* G) {
