@@ -1,8 +1,9 @@
 cmake_minimum_required(VERSION 3.18)
 project(ancf LANGUAGES CXX VERSION 0.1.0)
 
-# Planar ANCF beams: SymPy-generated element kernels (generated/), a C++17 runtime on Eigen
-# and Ceres (src/), GoogleTest suites (tests/) and Google Benchmark (benchmarks/).
+# Planar ANCF beams: SymPy-generated element kernels (generated/), a C++17 library on Eigen
+# and Ceres (public headers include/ancf/, sources src/), the `ancf` tool, GoogleTest suites
+# (tests/), Google Benchmark (benchmarks/) and an installed CMake package (find_package(ancf)).
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,14 +40,13 @@ find_package(OpenMP COMPONENTS CXX)
 
 include(cmake/FindSympyPython.cmake)
 
-# Generated kernels: one translation unit per formulation family, so they compile in parallel.
-file(GLOB ANCF_GENERATED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.cc)
-add_library(ancf_generated STATIC ${ANCF_GENERATED_SOURCES})
-target_include_directories(ancf_generated PUBLIC ${PROJECT_SOURCE_DIR}/generated)
-target_link_libraries(ancf_generated PUBLIC Eigen3::Eigen)
-# The kernels never read errno: sqrt becomes one instruction instead of a call guarded by a
-# domain check (same results).
-target_compile_options(ancf_generated PRIVATE -fno-math-errno)
+# Public headers live in include/ancf/ (the installed API); the generated kernels' public
+# headers reach users as <ancf/generated/...> through a link in the build tree and a copy in
+# the install tree (install(FILES) in src/CMakeLists.txt); ancf/version.h is configured.
+set(ANCF_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${ANCF_BUILD_INCLUDE_DIR}/ancf)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/generated ${ANCF_BUILD_INCLUDE_DIR}/ancf/generated SYMBOLIC)
+configure_file(cmake/version.h.in ${ANCF_BUILD_INCLUDE_DIR}/ancf/version.h @ONLY)
 
 if(ANCF_SYMPY_PYTHON)
   add_custom_target(regenerate
@@ -55,7 +55,9 @@ if(ANCF_SYMPY_PYTHON)
     COMMENT "Regenerating generated/ from codegen/ with ${ANCF_SYMPY_PYTHON}")
 endif()
 
+include(GNUInstallDirs)  # before src/: the targets' install include path uses it
 add_subdirectory(src)
+include(cmake/Install.cmake)
 
 if(ANCF_BUILD_TESTS)
   enable_testing()

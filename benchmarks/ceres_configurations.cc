@@ -10,15 +10,15 @@
 #include <cmath>
 #include <cstdio>
 
-#include "model/model.h"
-#include "solvers/static_solver.h"
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 
 namespace {
 
 using ancf::CeresOptions;
 
-ancf::Scene Cantilever(double ratio) {
+ancf::testing::TestScene Cantilever(double ratio) {
   return ancf::testing::S1("gerstmayr_irschik", 32, 3.0, 1, ratio);
 }
 
@@ -53,8 +53,8 @@ int main() {
   double t_newton[4];
   int it_newton[4];
   for (int k = 0; k < 4; ++k) {
-    const ancf::Scene scene = Cantilever(ratios[k]);
-    const ancf::Model model = ancf::Model::Build(scene);
+    const ancf::testing::TestScene scene = Cantilever(ratios[k]);
+    const ancf::Model model = ancf::testing::BuildModel(scene);
     const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
     w_newton[k] = -model.Expand(summary.q(), 1.0)(model.RawIndex(0, 32, 1));
     t_newton[k] = summary.wall_time_seconds;
@@ -66,11 +66,11 @@ int main() {
   for (const Configuration& c : configurations) {
     std::printf("| %s |", c.name);
     for (int k = 0; k < 4; ++k) {
-      ancf::Scene scene = Cantilever(ratios[k]);
+      ancf::testing::TestScene scene = Cantilever(ratios[k]);
       scene.analysis.solver = ancf::StaticOptions::Solver::kCeres;
       scene.analysis.ceres = c.options;
       scene.analysis.min_step = 1;  // one attempt: measure the configuration, not the cut-backs
-      const ancf::Model model = ancf::Model::Build(scene);
+      const ancf::Model model = ancf::testing::BuildModel(scene);
       const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
       if (!summary.usable()) {
         std::printf(" no convergence (%d it, %.0f ms) |", summary.iterations, summary.wall_time_seconds * 1e3);

@@ -7,7 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "element/beam_element.h"
+#include <ancf/element/beam_element.h>
 
 namespace ancf {
 namespace {

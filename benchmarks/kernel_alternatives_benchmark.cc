@@ -18,8 +18,8 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
-#include "element/beam_element.h"
-#include "expanded_reference.h"
+#include <ancf/element/beam_element.h>
+#include <ancf/generated/expanded_reference.h>
 #include "test_support.h"
 
 namespace ancf {

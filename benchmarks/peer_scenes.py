@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Whole runs on the scenes of ../shared/reference/peer-figures.md, timed by the solver, and
+"""Whole runs on the scenes of docs/peer-comparison.md, timed by the solver, and
 the D1 and D2 dynamic scenes (scenes/) against element count.
 
     /usr/bin/python3 benchmarks/peer_scenes.py [--ancf build/src/ancf] [--repeat 7]

@@ -34,5 +34,6 @@ set(ANCF_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. ancf)
 
 add_executable(scene_fuzzer scene_fuzzer.cc)
-target_link_libraries(scene_fuzzer PRIVATE ancf_static)
+target_include_directories(scene_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # ForceAssembler
+target_link_libraries(scene_fuzzer PRIVATE ancf::ancf nlohmann_json::nlohmann_json)
 target_link_options(scene_fuzzer PRIVATE -fsanitize=fuzzer)

@@ -8,7 +8,7 @@ writes, into --out (default docs/):
   dynamics-study.md    how it was run, the tables, what they show
   dynamics-study.png   error against wall time, log-log, one panel per problem
 
-Problems (../shared/reference/benchmarks.md):
+Problems (docs/reference-problems.md):
 
   D1  flexible pendulum, 1 s: tip position at t = 1 for generalized_alpha (rho_inf 1 and
       0.8), midpoint, rk4 (over h) and dopri5 (over the tolerance), 4, 8, 16 elements,

@@ -3,7 +3,7 @@
 
 Runs `ancf static` on generated scenes for every combination of problem, formulation
 (+ quadrature rule), solver and element count, compares the tip with the closed-form
-answers of ../shared/reference/benchmarks.md and writes, into --out (default docs/):
+answers of docs/reference-problems.md and writes, into --out (default docs/):
 
   static-study.csv   one row per run
   static-study.md    how it was run, one table per problem, observed convergence orders
@@ -62,11 +62,11 @@ SHORT = {
 }
 SOLVERS = ["newton", "ceres"]
 
-# S1: elastica, alpha = P L^2 / EI = 3 (benchmarks.md, table S1).
+# S1: elastica, alpha = P L^2 / EI = 3 (docs/reference-problems.md, table S1).
 S1_ALPHA = 3.0
 S1_U_OVER_L = 0.2544201846
 S1_W_OVER_L = 0.6032534411
-# S2: tip moment M = 2 pi k EI / L, k = 1 (benchmarks.md, S2).
+# S2: tip moment M = 2 pi k EI / L, k = 1 (docs/reference-problems.md, S2).
 S2_K = 1.0
 S2_EXACT_TIP = (L * math.sin(2 * math.pi * S2_K) / (2 * math.pi * S2_K),
                 L * (1 - math.cos(2 * math.pi * S2_K)) / (2 * math.pi * S2_K))
@@ -291,8 +291,8 @@ def write_md(path, rows, elements, repetitions, command, study_seconds, ancf, bu
         f"Cantilever L = {L:g}, EI = {EI:g}, EA = {EA:g}, clamped at the start, the tip tracked; "
         f"element counts {', '.join(map(str, elements))}; solvers newton and ceres; "
         f"`max_iterations` {MAX_ITERATIONS}; subprocess timeout {TIMEOUT_S} s. "
-        "References from `../shared/reference/benchmarks.md`; S1's is the inextensible elastica, "
-        "so its error also holds the axial-strain effect, of order P/EA = 3e-7 (benchmarks.md). "
+        "References from `docs/reference-problems.md`; S1's is the inextensible elastica, "
+        "so its error also holds the axial-strain effect, of order P/EA = 3e-7 (see there). "
         f"{timing} (the solve only, not process start-up). `chord_frame` runs omit "
         "`quadrature` (its default, `exact`).\n")
     out.append(

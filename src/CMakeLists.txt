@@ -1,29 +1,62 @@
-# Runtime libraries, one per layer; data flows scene -> model -> assembly -> solvers -> cli.
-add_library(ancf_element STATIC element/beam_element.cc)
-target_include_directories(ancf_element PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ancf_element PUBLIC ancf_generated Eigen3::Eigen)
+# The library, one target per layer; data flows element -> model -> solvers -> io -> the tool.
+# Each target's public headers are in include/ancf/<layer>/; everything in src/ is internal.
 
-add_library(ancf_scene STATIC scene/scene_reader.cc scene/time_function.cc)
-target_link_libraries(ancf_scene PUBLIC ancf_element PRIVATE nlohmann_json::nlohmann_json)
+# Every layer: the public headers (build and install trees) and, privately, src/.
+function(ancf_layer target export_name)
+  add_library(${target} STATIC ${ARGN})
+  add_library(ancf::${export_name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+  target_include_directories(${target}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${ANCF_BUILD_INCLUDE_DIR}>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_features(${target} PUBLIC cxx_std_17)
+endfunction()
 
-add_library(ancf_static STATIC
-  model/model.cc
+# Element: the generated kernels (one translation unit per formulation family, so they compile
+# in parallel) and BeamElement. The benchmark-only expanded reference is not part of it.
+set(ANCF_KERNEL_SOURCES
+  ${PROJECT_SOURCE_DIR}/generated/chord_frame.cc
+  ${PROJECT_SOURCE_DIR}/generated/gerstmayr_irschik.cc
+  ${PROJECT_SOURCE_DIR}/generated/berzeri_shabana.cc
+  ${PROJECT_SOURCE_DIR}/generated/element_loads.cc
+  ${PROJECT_SOURCE_DIR}/generated/kernel_registry.cc)
+# The kernels never read errno: sqrt becomes one instruction instead of a call guarded by a
+# domain check (same results).
+set_source_files_properties(${ANCF_KERNEL_SOURCES} PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+ancf_layer(ancf_element element element/beam_element.cc ${ANCF_KERNEL_SOURCES})
+target_link_libraries(ancf_element PUBLIC Eigen3::Eigen)
+
+ancf_layer(ancf_model model model/model.cc model/model_builder.cc model/time_function.cc)
+target_link_libraries(ancf_model PUBLIC ancf_element)
+
+ancf_layer(ancf_solvers solvers
   loads/nodal_loads.cc
-  assembly/static_system.cc
+  assembly/force_assembler.cc
   assembly/mass_matrix.cc
-  solvers/modes.cc
+  linalg/sparse_ldlt.cc
   dynamics/constraints.cc
   dynamics/dynamic_system.cc
-  solvers/implicit_integrators.cc
-  solvers/explicit_runge_kutta.cc
+  dynamics/energy_balance.cc
   solvers/static_solver.cc
   solvers/newton_solver.cc
-  assembly/sparse_ldlt.cc
   solvers/ceres_solver.cc
-  output/static_output.cc
-  output/dynamic_output.cc)
-target_link_libraries(ancf_static PUBLIC ancf_scene PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
-target_link_libraries(ancf_static PUBLIC $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
+  solvers/modes.cc
+  solvers/time_integration.cc
+  solvers/implicit_integrators.cc
+  solvers/explicit_runge_kutta.cc)
+target_link_libraries(ancf_solvers PUBLIC ancf_model PRIVATE Ceres::ceres)
+target_link_libraries(ancf_solvers PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
+
+ancf_layer(ancf_io io io/json_fields.cc io/scene_reader.cc io/result_files.cc io/static_output.cc
+           io/dynamic_output.cc)
+target_link_libraries(ancf_io PUBLIC ancf_solvers PRIVATE nlohmann_json::nlohmann_json)
+
+# ancf::ancf: the whole library.
+add_library(ancf_library INTERFACE)
+add_library(ancf::ancf ALIAS ancf_library)
+set_target_properties(ancf_library PROPERTIES EXPORT_NAME ancf)
+target_link_libraries(ancf_library INTERFACE ancf_io)
 
 add_executable(ancf cli/ancf_main.cc)
-target_link_libraries(ancf PRIVATE ancf_static)
+target_link_libraries(ancf PRIVATE ancf::ancf)

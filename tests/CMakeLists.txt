@@ -7,9 +7,9 @@ foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compar
               static_structures modes generalized_alpha mechanisms integrators
               assembly_threads kernel_counters sparse_ldlt)
   add_executable(${suite}_test ${suite}_test.cc)
-  target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
+  target_link_libraries(${suite}_test PRIVATE ancf::ancf GTest::gtest_main)
   # static_extreme's sweeps (slenderness 1e2..1e9, alpha 100, two turns, 10 000 elements)
   # belong to the stress matrix too (docs/stress-matrix.md).
   set(_labels)
@@ -24,14 +24,14 @@ endforeach()
 foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism stress_malformed
               stress_extremes)
   add_executable(${suite}_test ${suite}_test.cc)
-  target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${suite}_test PRIVATE ancf_static GTest::gtest_main)
+  target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${suite}_test PRIVATE ancf::ancf GTest::gtest_main)
   gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 endforeach()
 target_link_libraries(stress_malformed_test PRIVATE nlohmann_json::nlohmann_json)  # reads its data file
 # The command line's result files do not depend on the thread count: a static cantilever of
 # 5 000 elements and a dynamic one of 2 000 (the assembly is threaded from 1 000 elements,
-# src/assembly/static_system.cc), each run with OMP_NUM_THREADS=1 and 2, compared byte for
+# src/assembly/force_assembler.cc), each run with OMP_NUM_THREADS=1 and 2, compared byte for
 # byte (summary.json holds wall times, so the CSV files are compared).
 set(_dir ${CMAKE_CURRENT_BINARY_DIR}/threads)
 set(_beam [=["beams": [{"name": "c", "start": [0, 0], "direction": [1, 0], "length": 1, "EA": 1e7, "EI": 1, "rhoA": 1, "formulation": "gerstmayr_irschik", "elements": ]=])
@@ -117,3 +117,10 @@ add_test(NAME cli_dynamic_divergence_is_stopped
          COMMAND sh -c "sed 's/\"rho_infinity\": 0.8/\"rho_infinity\": 1.0/; s/\"end_time\": 30/\"end_time\": 15.5/' ${PROJECT_SOURCE_DIR}/scenes/d2_spin_up_w6.json > ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1.json && $<TARGET_FILE:ancf> dynamic ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1.json -o ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1; echo exit=$?")
 set_tests_properties(cli_dynamic_divergence_is_stopped PROPERTIES
   PASS_REGULAR_EXPRESSION "not_converged \\(the energy balance is lost.*warning: rho_infinity = 1 leaves the index-3 multipliers undamped.*exit=1")
+
+# The installed package as a user meets it (README, "Using the library"): install into a
+# temporary prefix, build examples/cantilever_tip_load against it with find_package(ancf),
+# run it and compare its tip with the CLI's on the same scene.
+add_test(NAME installed_example_matches_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_example_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_example)
+set_tests_properties(installed_example_matches_cli PROPERTIES PASS_REGULAR_EXPRESSION "installed example agrees with the CLI" TIMEOUT 600)

@@ -1,4 +1,4 @@
-// Threaded element assembly (StaticSystem::Evaluate with OpenMP, opt-in with OMP_NUM_THREADS):
+// Threaded element assembly (ForceAssembler::Evaluate with OpenMP, opt-in with OMP_NUM_THREADS):
 // R and K are bit-identical on 1 and 2 threads, since the kernels run in parallel but every
 // entry is summed in element order on one thread.
 
@@ -11,11 +11,14 @@
 #include <omp.h>
 #endif
 
-#include "assembly/static_system.h"
-#include "model/model.h"
+#include "assembly/force_assembler.h"
+#include <ancf/model/model.h>
 #include "static_test_scenes.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 #ifdef _OPENMP
@@ -30,11 +33,11 @@ TEST(AssemblyThreads, ResidualAndTangentBitIdenticalOnOneAndTwoThreads) {
   setenv("OMP_NUM_THREADS", "2", 1);  // threaded assembly is opt-in
   const int default_threads = omp_get_max_threads();
   for (const auto& [formulation, rule] : AvailableFormulations()) {
-    Scene scene = testing::S1(formulation, 3000, 3.0, 1);
+    TestScene scene = testing::S1(formulation, 3000, 3.0, 1);
     scene.beams[0].direction = Eigen::Vector2d(0.6, 0.8);
     scene.beams[0].section.quadrature = rule;
-    const Model model = Model::Build(scene);
-    const StaticSystem system(model);
+    const Model model = BuildModel(scene);
+    const ForceAssembler system(model);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     Eigen::VectorXd q = model.ReferenceDofs();

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "element/beam_element.h"
+#include <ancf/element/beam_element.h>
 #include "test_support.h"
 
 namespace ancf {

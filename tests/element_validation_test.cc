@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/input_error.h"
-#include "element/beam_element.h"
+#include <ancf/input_error.h>
+#include <ancf/element/beam_element.h>
 #include "test_support.h"
 
 namespace ancf {

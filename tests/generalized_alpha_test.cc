@@ -1,5 +1,5 @@
 // Generalized-alpha time integration on the dynamic reference problems of
-// ../shared/reference/benchmarks.md: D1 (flexible pendulum: energy) and D3 (free spinning
+// docs/reference-problems.md: D1 (flexible pendulum: energy) and D3 (free spinning
 // beam: momentum).
 
 #include <cmath>
@@ -9,18 +9,23 @@
 #include <gtest/gtest.h>
 
 #include "assembly/mass_matrix.h"
-#include "assembly/static_system.h"
-#include "model/model.h"
-#include "output/dynamic_output.h"
-#include "solvers/time_integration.h"
+#include "assembly/force_assembler.h"
+#include <ancf/model/model.h>
+#include <ancf/io/dynamic_output.h>
+#include <ancf/solvers/time_integration.h>
+#include "test_scene.h"
+#include "dynamics/dynamic_system.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 // D1: L = 1.2, EA = 1260, EI = 8.505e-3, rhoA = 5540 * 0.0018, pinned at one end, straight
 // and horizontal at rest, gravity 9.81 down.
-Scene Pendulum(int elements) {
-  Scene scene;
+TestScene Pendulum(int elements) {
+  TestScene scene;
   BeamSpec beam;
   beam.name = "pendulum";
   beam.length = 1.2;
@@ -43,7 +48,7 @@ Scene Pendulum(int elements) {
 }
 
 // Kinetic + strain + gravity energy; the potential is measured from the reference state.
-double TotalEnergy(const Model& model, const StaticSystem& system, const SparseMatrix& M,
+double TotalEnergy(const Model& model, const ForceAssembler& system, const SparseMatrix& M,
                    const DynamicState& s) {
   return 0.5 * s.v.dot(M * s.v) + system.TotalPotential(s.q, 1.0, model.reference());
 }
@@ -53,8 +58,8 @@ double TotalEnergy(const Model& model, const StaticSystem& system, const SparseM
 // the drift is the trapezoidal rule's error on nonlinear forces; 7.2e-5 with rho_inf = 0.6,
 // whose dissipation acts on modes this step resolves only at second order).
 TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
-  const Model model = Model::Build(Pendulum(8));
-  const StaticSystem system(model);
+  const Model model = BuildModel(Pendulum(8));
+  const ForceAssembler system(model);
   const SparseMatrix M = AssembleMassMatrix(model);
   for (double rho : {1.0, 0.6}) {
     DynamicOptions options;
@@ -64,7 +69,7 @@ TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
     double E0 = 0, drift = 0, largest_kinetic = 0;
     bool first = true;
     const DynamicSummary summary = Integrate(
-        model, options, model.ReferenceDofs(), Eigen::VectorXd::Zero(model.num_dofs()),
+        model, options, InitialMotion{},
         [&](const DynamicState& s) {
           const double E = TotalEnergy(model, system, M, s);
           if (first) E0 = E;
@@ -88,7 +93,7 @@ TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
 // measured 2.4e-11 m). Modified Newton refreshes its matrix every 33 steps (its age limit)
 // and when the contraction slows: measured 72 factorizations in 2000 steps.
 TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
-  const Model model = Model::Build(Pendulum(8));
+  const Model model = BuildModel(Pendulum(8));
   const int tip = model.RawIndex(0, 8, 0);
   DynamicSummary summaries[2];
   std::vector<Eigen::Vector2d> tips[2];
@@ -98,7 +103,7 @@ TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
     options.time_step = 5e-4;
     options.rho_infinity = 0.6;
     options.modified_newton = modified == 1;
-    summaries[modified] = Integrate(model, options, model.ReferenceDofs(), Eigen::VectorXd::Zero(model.num_dofs()),
+    summaries[modified] = Integrate(model, options, InitialMotion{},
                                     [&](const DynamicState& s) {
                                       tips[modified].push_back(model.Expand(s.q, 1.0).segment<2>(tip));
                                     });
@@ -120,7 +125,7 @@ TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
 // per direction is conserved to round-off by any Newmark-type update (the internal forces sum
 // to zero); the energy stays bounded.
 TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
-  Scene scene;
+  TestScene scene;
   BeamSpec beam;
   beam.name = "spinner";
   beam.start = Eigen::Vector2d(-0.5, 0);
@@ -134,10 +139,10 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
   // A rigid spin about the midpoint plus a drift (0.3, -0.2).
   scene.initial.angular_velocity = 6.0;
   scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
-  const Model model = Model::Build(scene);
-  const StaticSystem system(model);
+  const Model model = BuildModel(scene);
+  const ForceAssembler system(model);
   const SparseMatrix M = AssembleMassMatrix(model);
-  const Eigen::VectorXd v0 = InitialVelocities(model);
+  const Eigen::VectorXd v0 = InitialVelocities(model, scene.initial);
   Eigen::VectorXd ones_x = Eigen::VectorXd::Zero(model.num_dofs()), ones_y = ones_x;
   for (int d = 0; d < model.num_dofs(); ++d) {
     if (model.DofRaw(d) % 4 == 0) ones_x(d) = 1;
@@ -150,7 +155,7 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
   Eigen::Vector2d p0;
   double E0 = 0, momentum_error = 0, energy_drift = 0;
   bool first = true;
-  const DynamicSummary summary = Integrate(model, options, model.ReferenceDofs(), v0,
+  const DynamicSummary summary = Integrate(model, options, scene.initial,
       [&](const DynamicState& s) {
         const Eigen::VectorXd Mv = M * s.v;
         const Eigen::Vector2d p(ones_x.dot(Mv), ones_y.dot(Mv));
@@ -177,8 +182,8 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
 // 5e-4 to 1.25e-4 the ratio is measured 4.2 (rho_inf = 1) and 4.4 (0.5). A mistake in
 // alpha_m, alpha_f, gamma or beta drops it to first order (ratio 2).
 TEST(GeneralizedAlpha, SecondOrderInTime) {
-  Scene scene = Pendulum(4);
-  const Model model = Model::Build(scene);
+  TestScene scene = Pendulum(4);
+  const Model model = BuildModel(scene);
   const int tip = model.RawIndex(0, 4, kX);
   for (double rho : {1.0, 0.5}) {
     Eigen::Vector2d tips[6];
@@ -188,8 +193,7 @@ TEST(GeneralizedAlpha, SecondOrderInTime) {
       options.time_step = 4e-3 / (1 << k);
       options.rho_infinity = rho;
       Eigen::VectorXd q;
-      const DynamicSummary summary = Integrate(
-          model, options, model.ReferenceDofs(), InitialVelocities(model),
+      const DynamicSummary summary = Integrate(model, options, scene.initial,
           [&](const DynamicState& s) { q = s.q; });
       ASSERT_TRUE(summary.usable()) << summary.message;
       tips[k] = model.Expand(q, 1.0).segment<2>(tip);
@@ -209,7 +213,7 @@ TEST(GeneralizedAlpha, SecondOrderInTime) {
 // deflection: the difference is the coarse run's O(h^2) error, measured 5.6e-4 relative at
 // rho_inf = 1 and 1.7e-3 at rho_inf = 0, whose dissipation reaches furthest down the spectrum.
 TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
-  Scene scene;
+  TestScene scene;
   BeamSpec beam;
   beam.name = "slender";
   beam.length = 1;
@@ -226,7 +230,7 @@ TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
   gravity.type = LoadSpec::Type::kGravity;
   gravity.value = Eigen::Vector2d(0, -1.0);  // static tip deflection q L^4/(8 EI) = 0.125
   scene.loads.push_back(gravity);
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const int tip = model.RawIndex(0, 16, kY);
   auto TipAtOneSecond = [&](double h, double rho) {
     DynamicOptions options;
@@ -234,8 +238,7 @@ TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
     options.time_step = h;
     options.rho_infinity = rho;
     Eigen::VectorXd q;
-    const DynamicSummary summary = Integrate(
-        model, options, model.ReferenceDofs(), InitialVelocities(model), [&](const DynamicState& s) { q = s.q; });
+    const DynamicSummary summary = Integrate(model, options, scene.initial, [&](const DynamicState& s) { q = s.q; });
     EXPECT_TRUE(summary.usable()) << summary.message;
     return model.Expand(q, 1.0)(tip);
   };
@@ -251,7 +254,7 @@ TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
 // 1.4e3 against EA = 1e6): the energy balance T + U - W, W the moment's work summed step by
 // step so the winding does not wrap, holds to the bound of the pendulum test (measured 9.1e-5).
 TEST(GeneralizedAlpha, MomentSpinUpBalancesEnergyOverTurns) {
-  Scene scene = Pendulum(8);
+  TestScene scene = Pendulum(8);
   scene.beams[0].section.EA = 1e6;
   scene.beams[0].section.EI = 100;
   scene.loads.clear();
@@ -262,23 +265,22 @@ TEST(GeneralizedAlpha, MomentSpinUpBalancesEnergyOverTurns) {
   scene.loads.push_back(moment);
   scene.dynamic.end_time = 2.0;
   scene.dynamic.time_step = 5e-4;
-  const Model model = Model::Build(scene);
-  const DynamicSystem dynamics(model);
-  DynamicRecorder recorder(dynamics);
+  const Model model = BuildModel(scene);
+  DynamicRecorder recorder(model, scene.output);
   double turned = 0;
   Eigen::Vector2d s_previous(1, 0);
   const int tip = model.RawIndex(0, 8, kSlopeX);
   const DynamicSummary summary = Integrate(
-      dynamics, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [&](const DynamicState& s) {
+      model, scene.dynamic, scene.initial, [&](const DynamicState& s) {
         recorder.Observe(s);
         const Eigen::Vector2d slope = model.Expand(s.q, 1.0).segment<2>(tip);
         turned += TurnAngle(s_previous, slope);
         s_previous = slope;
       });
   ASSERT_TRUE(summary.usable()) << summary.message;
-  std::printf("spin-up: %.2f turns, energy drift %.2e\n", turned / (2 * M_PI), recorder.EnergyDrift());
+  std::printf("spin-up: %.2f turns, energy drift %.2e\n", turned / (2 * M_PI), summary.energy_drift);
   EXPECT_GT(turned, 2 * 2 * M_PI);  // more than two turns
-  EXPECT_LT(recorder.EnergyDrift(), 1e-3);
+  EXPECT_LT(summary.energy_drift, 1e-3);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // The midpoint rule and the explicit schemes against the generalized-alpha baseline and
-// conservation laws (D1, D3 of ../shared/reference/benchmarks.md), their refusals on stiff
+// conservation laws (D1, D3 of docs/reference-problems.md), their refusals on stiff
 // or constrained scenes, and strain-rate damping against its closed-form decay rate.
 
 #include <cmath>
@@ -7,22 +7,26 @@
 
 #include <gtest/gtest.h>
 
-#include "common/input_error.h"
+#include <ancf/input_error.h>
 #include "dynamics/dynamic_system.h"
-#include "model/model.h"
-#include "output/dynamic_output.h"
-#include "scene/scene_reader.h"
+#include <ancf/model/model.h>
+#include <ancf/io/dynamic_output.h>
+#include <ancf/io/scene_reader.h>
 #include "scene_files.h"
-#include "solvers/time_integration.h"
+#include <ancf/solvers/time_integration.h>
+#include "solvers/integrators.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 using testing::SceneFile;
 
 // D3: a free beam spinning at 6 rad/s about its midpoint and drifting.
-Scene FreeSpinner() {
-  Scene scene;
+TestScene FreeSpinner() {
+  TestScene scene;
   BeamSpec beam;
   beam.name = "spinner";
   beam.start = Eigen::Vector2d(-0.5, 0);
@@ -31,10 +35,8 @@ Scene FreeSpinner() {
   beam.section.EA = 1e4;
   beam.section.EI = 10;
   beam.section.rhoA = 1;
-  beam.section.length = beam.length / beam.elements;
   beam.section.formulation = "gerstmayr_irschik";
   scene.beams.push_back(beam);
-  scene.analysis.type = StaticOptions::Type::kDynamic;
   scene.initial.angular_velocity = 6.0;
   scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
   scene.dynamic.end_time = 2.0;
@@ -46,18 +48,18 @@ struct Drifts {
   double linear = 0, angular = 0, energy = 0, angular_scale = 0;
 };
 
-Drifts Conservation(const Scene& scene) {
-  const Model model = Model::Build(scene);
-  const DynamicSystem system(model);
-  DynamicRecorder recorder(system);
-  const DynamicSummary summary = Integrate(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+Drifts Conservation(const TestScene& scene) {
+  const Model model = BuildModel(scene);
+  const DynamicSystem system(model, scene.dynamic.damping);
+  DynamicRecorder recorder(model, scene.output);
+  const DynamicSummary summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
                                            [&](const DynamicState& s) { recorder.Observe(s); });
   EXPECT_TRUE(summary.usable()) << summary.message;
   Drifts d;
-  const Eigen::Vector2d momentum = recorder.MomentumDrift();
+  const Eigen::Vector2d momentum(summary.linear_momentum_drift, summary.angular_momentum_drift);
   d.linear = momentum(0);
   d.angular = momentum(1);
-  d.energy = recorder.EnergyDrift();
+  d.energy = summary.energy_drift;
   d.angular_scale = std::abs(recorder.rows()[0][recorder.Column("angular_momentum")]);
   return d;
 }
@@ -71,7 +73,7 @@ TEST(Integrators, MidpointConservesAngularMomentumExactly) {
                           DynamicOptions::Integrator::kRk4}) {
     for (bool modified_newton : {false, true}) {
       if (integrator == DynamicOptions::Integrator::kRk4 && modified_newton) continue;
-      Scene scene = FreeSpinner();
+      TestScene scene = FreeSpinner();
       scene.dynamic.integrator = integrator;
       scene.dynamic.modified_newton = modified_newton;
       if (integrator == DynamicOptions::Integrator::kRk4) scene.dynamic.time_step = 2e-4;  // its stability limit ~7e-4
@@ -102,16 +104,15 @@ TEST(Integrators, MidpointConservesAngularMomentumExactly) {
 // at a fine step: every scheme converges to the same motion.
 TEST(Integrators, AllSchemesAgreeOnTheFlexiblePendulum) {
   auto tip = [](DynamicOptions::Integrator integrator, double h) {
-    Scene scene = SceneFile("d1_flexible_pendulum.json");
+    TestScene scene = SceneFile("d1_flexible_pendulum.json");
     scene.beams[0].elements = 4;
-    scene.beams[0].section.length = scene.beams[0].length / 4;
     scene.dynamic.integrator = integrator;
     scene.dynamic.time_step = h;
     scene.dynamic.relative_tolerance = 1e-9;
     scene.dynamic.absolute_tolerance = 1e-11;
-    const Model model = Model::Build(scene);
+    const Model model = BuildModel(scene);
     Eigen::VectorXd q;
-    DynamicSummary summary = Integrate(model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+    DynamicSummary summary = Integrate(model, scene.dynamic, scene.initial,
                                        [&](const DynamicState& s) { q = s.q; });
     EXPECT_TRUE(summary.usable()) << summary.message;
     std::printf("integrator %d, h %.1e: %d steps, %d rejected, %ld force evaluations, %.1f ms\n",
@@ -134,13 +135,13 @@ TEST(Integrators, AllSchemesAgreeOnTheFlexiblePendulum) {
 // stability limit on a slender beam, a run that would need more than max_steps, and a
 // scene with multiplier constraints.
 TEST(Integrators, ExplicitSchemesRefuseStiffOrConstrainedScenes) {
-  Scene scene = SceneFile("d1_flexible_pendulum.json");
+  TestScene scene = SceneFile("d1_flexible_pendulum.json");
   scene.beams[0].section.EA = 1e9 * scene.beams[0].section.EI / (1.2 * 1.2);  // EA L^2 / EI = 1e9
   scene.dynamic.integrator = DynamicOptions::Integrator::kRk4;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   auto refusal = [&](const Model& m, const DynamicOptions& options) -> std::string {
     try {
-      Integrate(m, options, m.ReferenceDofs(), InitialVelocities(m), [](const DynamicState&) {});
+      Integrate(m, options, InitialMotion{}, [](const DynamicState&) {});
     } catch (const InputError& error) {
       return error.what();
     }
@@ -154,8 +155,8 @@ TEST(Integrators, ExplicitSchemesRefuseStiffOrConstrainedScenes) {
   const std::string adaptive = refusal(model, dopri);
   EXPECT_NE(adaptive.find("analysis.max_steps: dopri5 would need"), std::string::npos) << adaptive;
 
-  const Scene crank = SceneFile("slider_crank_flexible_rod.json");
-  const Model crank_model = Model::Build(crank);
+  const TestScene crank = SceneFile("slider_crank_flexible_rod.json");
+  const Model crank_model = BuildModel(crank);
   DynamicOptions explicit_options = crank.dynamic;
   explicit_options.integrator = DynamicOptions::Integrator::kRk4;
   const std::string constrained = refusal(crank_model, explicit_options);
@@ -166,7 +167,7 @@ TEST(Integrators, ExplicitSchemesRefuseStiffOrConstrainedScenes) {
 // zeta omega_1 with zeta = eta omega_1 / 2, and the energy balance including the dissipated
 // energy closes. The tip is set swinging by gravity switched on at t = 0.
 TEST(Damping, StrainRateDampingDecaysTheFirstModeAtItsClosedFormRate) {
-  Scene scene = SceneFile("d1_flexible_pendulum.json");
+  TestScene scene = SceneFile("d1_flexible_pendulum.json");
   BeamSpec& beam = scene.beams[0];
   beam.section.EA = 1e7;
   beam.section.EI = 100;
@@ -179,13 +180,13 @@ TEST(Damping, StrainRateDampingDecaysTheFirstModeAtItsClosedFormRate) {
   scene.dynamic.rho_infinity = 1.0;
   scene.dynamic.time_step = 2e-4;
   scene.dynamic.end_time = 6 * 2 * M_PI / omega;
-  const Model model = Model::Build(scene);
-  const DynamicSystem system(model);
-  DynamicRecorder recorder(system);
+  const Model model = BuildModel(scene);
+  const DynamicSystem system(model, scene.dynamic.damping);
+  DynamicRecorder recorder(model, scene.output);
   const int tip = model.RawIndex(0, 8, kY);
   std::vector<std::pair<double, double>> peaks;  // (t, deflection) at the downward extremes
   double previous = 0, before = 0, previous_t = 0;
-  const DynamicSummary summary = Integrate(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+  const DynamicSummary summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
                                            [&](const DynamicState& s) {
                                              recorder.Observe(s);
                                              const double y = model.Expand(s.q, 1.0)(tip);
@@ -200,9 +201,9 @@ TEST(Damping, StrainRateDampingDecaysTheFirstModeAtItsClosedFormRate) {
   const double rest = -1.2 * 1.2 * 1.2 * 1.2 / (8 * 100);
   const double decay = std::log((peaks[1].second - rest) / (peaks[4].second - rest)) / (peaks[4].first - peaks[1].first);
   std::printf("damping: decay rate %.4f 1/s, closed form zeta omega_1 = %.4f 1/s; energy balance %.1e\n", decay,
-              0.02 * omega, recorder.EnergyDrift());
+              0.02 * omega, summary.energy_drift);
   EXPECT_NEAR(decay / (0.02 * omega), 1.0, 0.03);  // higher modes and the discrete mesh: a few %
-  EXPECT_LT(recorder.EnergyDrift(), 1e-3);
+  EXPECT_LT(summary.energy_drift, 1e-3);
   const int dissipated = recorder.Column("dissipated");
   EXPECT_GT(recorder.rows().back()[dissipated], 0.0);
 }

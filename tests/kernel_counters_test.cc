@@ -6,18 +6,23 @@
 #include <gtest/gtest.h>
 
 #include "common/kernel_counters.h"
-#include "model/model.h"
-#include "output/dynamic_output.h"
-#include "solvers/static_solver.h"
-#include "solvers/time_integration.h"
+#include <ancf/model/model.h>
+#include <ancf/io/dynamic_output.h>
+#include <ancf/solvers/static_solver.h>
+#include <ancf/solvers/time_integration.h>
 #include "static_test_scenes.h"
+#include "dynamics/dynamic_system.h"
+#include "solvers/integrators.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 // A pinned pendulum released from the horizontal under gravity (D1's beam, 4 elements).
-Scene Pendulum() {
-  Scene scene = testing::Cantilever("gerstmayr_irschik", 4, 0.7e6 * 0.0018, 0.7e6 * 1.215e-8, 1.2);
+TestScene Pendulum() {
+  TestScene scene = testing::Cantilever("gerstmayr_irschik", 4, 0.7e6 * 0.0018, 0.7e6 * 1.215e-8, 1.2);
   scene.beams[0].section.rhoA = 5540 * 0.0018;
   scene.supports[0].type = SupportSpec::Type::kPin;
   LoadSpec gravity;
@@ -31,9 +36,9 @@ Scene Pendulum() {
 }
 
 TEST(KernelCounters, StaticNewtonSolveNeverAssemblesTheMassMatrix) {
-  const Scene scene = testing::S1("gerstmayr_irschik", 16, 3.0, 3);
+  const TestScene scene = testing::S1("gerstmayr_irschik", 16, 3.0, 3);
   kernel_counters::Reset();
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.message;
   const kernel_counters::Snapshot counts = kernel_counters::Read();
@@ -46,25 +51,25 @@ TEST(KernelCounters, StaticNewtonSolveNeverAssemblesTheMassMatrix) {
 }
 
 TEST(KernelCounters, SceneWithoutGravityNeverCallsTheDistributedLoadKernel) {
-  const Scene scene = testing::S1("gerstmayr_irschik", 16, 3.0, 3);
+  const TestScene scene = testing::S1("gerstmayr_irschik", 16, 3.0, 3);
   kernel_counters::Reset();
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   ASSERT_TRUE(SolveStatic(model, scene.analysis).usable());
   EXPECT_EQ(kernel_counters::Read().distributed_load, 0);
 
   // The check can fail: with gravity, Build calls the kernel once per element.
   kernel_counters::Reset();
-  const Model pendulum = Model::Build(Pendulum());
+  const Model pendulum = BuildModel(Pendulum());
   EXPECT_EQ(kernel_counters::Read().distributed_load, 4);
 }
 
 TEST(KernelCounters, GeneralizedAlphaRunAssemblesTheMassMatrixOnce) {
-  const Scene scene = Pendulum();
+  const TestScene scene = Pendulum();
   kernel_counters::Reset();
-  const Model model = Model::Build(scene);
-  const DynamicSystem system(model);
-  DynamicRecorder recorder(system);  // as ancf dynamic runs it: the recorder shares M
-  const DynamicSummary summary = Integrate(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+  const Model model = BuildModel(scene);
+  const DynamicSystem system(model, scene.dynamic.damping);
+  DynamicRecorder recorder(model, scene.output);  // as ancf dynamic runs it: the recorder shares M
+  const DynamicSummary summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
                                            [&](const DynamicState& s) { recorder.Observe(s); });
   ASSERT_TRUE(summary.usable()) << summary.message;
   ASSERT_EQ(summary.steps, 10);
@@ -78,13 +83,13 @@ TEST(KernelCounters, GeneralizedAlphaRunAssemblesTheMassMatrixOnce) {
 // estimate applies K as a difference of forces), and no damping kernel without damping.
 TEST(KernelCounters, ExplicitRunsNeverEvaluateAStiffnessKernel) {
   for (auto integrator : {DynamicOptions::Integrator::kRk4, DynamicOptions::Integrator::kDopri5}) {
-    Scene scene = Pendulum();
+    TestScene scene = Pendulum();
     scene.dynamic.integrator = integrator;
     scene.dynamic.time_step = 1e-4;
     kernel_counters::Reset();
-    const Model model = Model::Build(scene);
+    const Model model = BuildModel(scene);
     const DynamicSummary summary =
-        Integrate(model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [](const DynamicState&) {});
+        Integrate(model, scene.dynamic, scene.initial, [](const DynamicState&) {});
     ASSERT_TRUE(summary.usable()) << summary.message;
     const kernel_counters::Snapshot counts = kernel_counters::Read();
     EXPECT_EQ(counts.hessian, 0);
@@ -97,12 +102,12 @@ TEST(KernelCounters, ExplicitRunsNeverEvaluateAStiffnessKernel) {
 
 // Damping kernels run only when the scene sets damping, and then at every force evaluation.
 TEST(KernelCounters, DampingKernelsRunOnlyWithDamping) {
-  Scene scene = Pendulum();
+  TestScene scene = Pendulum();
   scene.dynamic.damping.strain_rate = 1e-3;
   kernel_counters::Reset();
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const DynamicSummary summary =
-      Integrate(model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [](const DynamicState&) {});
+      Integrate(model, scene.dynamic, scene.initial, [](const DynamicState&) {});
   ASSERT_TRUE(summary.usable()) << summary.message;
   const kernel_counters::Snapshot counts = kernel_counters::Read();
   EXPECT_GT(counts.damping, 0);

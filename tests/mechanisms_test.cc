@@ -9,16 +9,20 @@
 
 #include <gtest/gtest.h>
 
-#include "common/input_error.h"
+#include <ancf/input_error.h>
 #include "dynamics/constraints.h"
 #include "dynamics/dynamic_system.h"
-#include "model/model.h"
-#include "output/dynamic_output.h"
-#include "scene/scene_reader.h"
+#include <ancf/model/model.h>
+#include <ancf/io/dynamic_output.h>
+#include <ancf/io/scene_reader.h>
 #include "scene_files.h"
-#include "solvers/time_integration.h"
+#include <ancf/solvers/time_integration.h>
+#include "solvers/integrators.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 using testing::SceneFile;
@@ -37,16 +41,16 @@ struct Simulation {
   }
 };
 
-Simulation Simulate(const Scene& scene) {
-  const Model model = Model::Build(scene);
-  const DynamicSystem system(model);
-  DynamicRecorder recorder(system);
+Simulation Simulate(const TestScene& scene) {
+  const Model model = BuildModel(scene);
+  const DynamicSystem system(model, scene.dynamic.damping);
+  DynamicRecorder recorder(model, scene.output);
   Simulation run;
-  run.summary = Integrate(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model),
+  run.summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
                           [&](const DynamicState& s) { recorder.Observe(s); });
   run.columns = recorder.columns();
   run.rows = recorder.rows();
-  run.energy_drift = recorder.EnergyDrift();
+  run.energy_drift = run.summary.energy_drift;
   return run;
 }
 
@@ -89,9 +93,8 @@ TEST(Mechanisms, SpinUpBladeIsBoundedAndCarriesTheCentrifugalForce) {
 // halving h and doubling the elements change it by less than 1 mm of its ~0.57 m.
 TEST(Mechanisms, SpinUpTipDeflectionConverges) {
   auto extreme = [](int elements, double h) {
-    Scene scene = SceneFile("d2_spin_up_w6.json");
+    TestScene scene = SceneFile("d2_spin_up_w6.json");
     scene.beams[0].elements = elements;
-    scene.beams[0].section.length = scene.beams[0].length / elements;
     scene.dynamic.time_step = h;
     scene.output.relative[0].node.node = elements;
     scene.dynamic.end_time = 10;  // the extreme is at t ~ 6.7
@@ -119,7 +122,7 @@ double RigidSliderPosition(double crank, double r, double L) {
 // to 2e-4 of the largest kinetic energy (measured 4.8e-5).
 TEST(Mechanisms, SliderCrankFollowsTheRigidKinematicsAndBalancesEnergy) {
   for (double stiffening : {1.0, 1000.0}) {
-    Scene scene = SceneFile("slider_crank_flexible_rod.json");
+    TestScene scene = SceneFile("slider_crank_flexible_rod.json");
     scene.beams[0].section.EA *= stiffening;
     scene.beams[0].section.EI *= stiffening;
     scene.output.vtk = false;
@@ -141,7 +144,7 @@ TEST(Mechanisms, SliderCrankFollowsTheRigidKinematicsAndBalancesEnergy) {
 // line, the multiplier is the line's vertical reaction (half the weight when the beam is at
 // rest, within the run's vibration), and energy is conserved (an ideal slider does no work).
 TEST(Mechanisms, BeamNodeOnASliderStaysOnItsLine) {
-  Scene scene = SceneFile("d1_flexible_pendulum.json");
+  TestScene scene = SceneFile("d1_flexible_pendulum.json");
   PointJointSpec slider;
   slider.type = PointJointSpec::Type::kPrismatic;
   slider.a.kind = PointRef::Kind::kNode;
@@ -178,8 +181,8 @@ TEST(Mechanisms, BeamNodeOnASliderStaysOnItsLine) {
 // G, the multipliers' tangent and the acceleration-level term are exact: they match central
 // differences of g, of G^T mu and of G(q + eps v) v at a perturbed slider-crank state.
 TEST(Constraints, DerivativesMatchFiniteDifferences) {
-  Scene scene = SceneFile("slider_crank_flexible_rod.json");
-  const Model model = Model::Build(scene);
+  TestScene scene = SceneFile("slider_crank_flexible_rod.json");
+  const Model model = BuildModel(scene);
   const ConstraintSet constraints(model);
   const int n = model.num_dofs(), m = constraints.num_rows();
   Eigen::VectorXd q = model.ReferenceDofs(), v(n), mu(m);
@@ -248,16 +251,20 @@ TEST(TimeFunctions, DerivativesMatchFiniteDifferences) {
 }
 
 // A start that violates a constraint is refused, naming it.
+// A joint whose points do not coincide in the reference is refused when it is added, naming
+// it and both positions (the integrator's own start check stays behind it).
 TEST(Constraints, InconsistentStartIsRefused) {
-  Scene scene = SceneFile("slider_crank_flexible_rod.json");
+  TestScene scene = SceneFile("slider_crank_flexible_rod.json");
   scene.point_joints[1].b.point = Eigen::Vector2d(0.07, 0);  // the crank pin 5 mm off the rod's end
-  const Model model = Model::Build(scene);
   try {
-    Integrate(model, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model), [](const DynamicState&) {});
+    BuildModel(scene);
     FAIL() << "expected an InputError";
   } catch (const InputError& error) {
-    EXPECT_EQ(error.path(), "joints[1]");
-    EXPECT_NE(std::string(error.what()).find("violates this constraint by"), std::string::npos) << error.what();
+    EXPECT_EQ(error.path(), "joints[1].points");
+    EXPECT_NE(std::string(error.what()).find("is at (0.15, 0) but body \"crank\" point (0.07, 0) is at"),
+              std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find("joined points must coincide"), std::string::npos) << error.what();
   }
 }
 

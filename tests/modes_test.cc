@@ -1,5 +1,5 @@
 // Small vibrations about the straight reference against Euler-Bernoulli theory (S3 of
-// ../shared/reference/benchmarks.md): omega_n = (beta_n L)^2 sqrt(EI / (rhoA L^4)).
+// docs/reference-problems.md): omega_n = (beta_n L)^2 sqrt(EI / (rhoA L^4)).
 
 #include <cmath>
 #include <cstdio>
@@ -7,13 +7,16 @@
 
 #include <gtest/gtest.h>
 
-#include "common/input_error.h"
-#include "model/model.h"
-#include "solvers/modes.h"
-#include "solvers/static_solver.h"
+#include <ancf/input_error.h>
+#include <ancf/model/model.h>
+#include <ancf/solvers/modes.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 enum class Supports { kClampedFree, kFreeFree, kPinnedPinned };
@@ -31,10 +34,10 @@ const Case kCases[] = {
     {"pinned_pinned", Supports::kPinnedPinned, {M_PI, 2 * M_PI, 3 * M_PI, 4 * M_PI}, 0},
 };
 
-Scene Beam(const std::string& formulation, int elements, Supports supports) {
+TestScene Beam(const std::string& formulation, int elements, Supports supports) {
   // L = 1, EI = 1, rhoA = 1: omega_n = (beta_n L)^2. EA = 1e6 puts the first axial mode
   // (pi/2 sqrt(EA/rhoA) = 1571) above the fourth bending mode (clamped-free: 121).
-  Scene scene = testing::Cantilever(formulation, elements, 1e6, 1.0);
+  TestScene scene = testing::Cantilever(formulation, elements, 1e6, 1.0);
   scene.beams[0].section.rhoA = 1.0;
   scene.supports.clear();
   if (supports == Supports::kClampedFree) {
@@ -55,7 +58,7 @@ class Frequencies : public ::testing::TestWithParam<Case> {};
 TEST_P(Frequencies, MatchEulerBernoulli) {
   const Case& c = GetParam();
   for (const char* formulation : {"chord_frame", "gerstmayr_irschik", "berzeri_shabana"}) {
-    const Model model = Model::Build(Beam(formulation, 16, c.supports));
+    const Model model = BuildModel(Beam(formulation, 16, c.supports));
     const Modes modes = ComputeModes(model, model.ReferenceDofs(), 0.0);
     for (int k = 0; k < c.rigid_modes; ++k) EXPECT_LT(modes.omega(k), 1e-2) << "rigid mode " << k;
     for (int n = 0; n < 4; ++n) {
@@ -75,7 +78,7 @@ INSTANTIATE_TEST_SUITE_P(S3, Frequencies, ::testing::ValuesIn(kCases),
 TEST(Modes, ConvergeAtFourthOrder) {
   double errors[2];
   for (int k = 0; k < 2; ++k) {
-    const Model model = Model::Build(Beam("gerstmayr_irschik", 8 << k, Supports::kClampedFree));
+    const Model model = BuildModel(Beam("gerstmayr_irschik", 8 << k, Supports::kClampedFree));
     const double exact = std::pow(10.9955407349, 2);
     errors[k] = std::abs(ComputeModes(model, model.ReferenceDofs(), 0.0).omega(3) - exact) / exact;
   }
@@ -88,14 +91,14 @@ TEST(Modes, ConvergeAtFourthOrder) {
 // Tension stiffens the bending modes: a pinned-pinned string-beam under axial tension N has
 // omega_1^2 = (pi/L)^4 EI/rhoA + (pi/L)^2 N/rhoA (exact for a sinusoidal mode).
 TEST(Modes, AxialTensionStiffensBending) {
-  Scene scene = Beam("gerstmayr_irschik", 16, Supports::kPinnedPinned);
+  TestScene scene = Beam("gerstmayr_irschik", 16, Supports::kPinnedPinned);
   scene.supports[1].type = SupportSpec::Type::kFixed;  // right end: y fixed, x free
   scene.supports[1].coordinates = {kY};
   LoadSpec pull;
   pull.node = {0, 16, "loads[0]"};
   pull.value = Eigen::Vector2d(20.0, 0);  // N = 20 EI/L^2
   scene.loads.push_back(pull);
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary stretched = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(stretched.usable()) << stretched.BriefReport();
   const Modes modes = ComputeModes(model, stretched.q(), 1.0);
@@ -105,9 +108,9 @@ TEST(Modes, AxialTensionStiffensBending) {
 }
 
 TEST(Modes, NeedMass) {
-  Scene scene = Beam("chord_frame", 4, Supports::kClampedFree);
+  TestScene scene = Beam("chord_frame", 4, Supports::kClampedFree);
   scene.beams[0].section.rhoA = 0;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   try {
     ComputeModes(model, model.ReferenceDofs(), 0.0);
     FAIL() << "no error";

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/input_error.h"
-#include "scene/scene_reader.h"
+#include <ancf/input_error.h>
+#include <ancf/io/scene_reader.h>
 
 namespace ancf {
 namespace {
@@ -83,8 +83,8 @@ TEST(SceneReader, ReadsEveryField) {
                "shape": false, "load_path": false}
   })");
 
-  ASSERT_EQ(scene.beams.size(), 2u);
-  const BeamSpec& a = scene.beams[0];
+  ASSERT_EQ(scene.model.spec().beams.size(), 2u);
+  const BeamSpec& a = scene.model.spec().beams[0];
   EXPECT_EQ(a.name, "a");
   EXPECT_EQ(a.path, "beams[0]");
   EXPECT_EQ(a.start, Eigen::Vector2d(0, 0));
@@ -92,7 +92,7 @@ TEST(SceneReader, ReadsEveryField) {
   EXPECT_NEAR(a.direction.y(), 0.8, 1e-16);
   EXPECT_EQ(a.length, 5);
   EXPECT_EQ(a.elements, 10);
-  EXPECT_EQ(a.section.length, 0.5);
+  EXPECT_EQ(scene.model.element_length(0), 0.5);
   EXPECT_EQ(a.section.EA, 1e7);
   EXPECT_EQ(a.section.EI, 2);
   EXPECT_EQ(a.section.rhoA, 0.5);
@@ -100,14 +100,14 @@ TEST(SceneReader, ReadsEveryField) {
   EXPECT_EQ(a.section.quadrature, "gauss_4_2");
   EXPECT_EQ(a.section.reference_strain, 0.01);
   EXPECT_EQ(a.section.reference_curvature, 0.2);
-  const BeamSpec& b = scene.beams[1];
+  const BeamSpec& b = scene.model.spec().beams[1];
   EXPECT_EQ(b.name, "b");
   EXPECT_EQ(b.path, "beams[1]");
   EXPECT_EQ(b.start, Eigen::Vector2d(3, 4));
   EXPECT_EQ(b.direction, Eigen::Vector2d(1, 0));
   EXPECT_EQ(b.length, 2);
   EXPECT_EQ(b.elements, 4);
-  EXPECT_EQ(b.section.length, 0.5);
+  EXPECT_EQ(scene.model.element_length(1), 0.5);
   EXPECT_EQ(b.section.EA, 1e6);
   EXPECT_EQ(b.section.EI, 1);
   EXPECT_EQ(b.section.rhoA, 0);
@@ -116,8 +116,8 @@ TEST(SceneReader, ReadsEveryField) {
   EXPECT_EQ(b.section.reference_strain, 0);
   EXPECT_EQ(b.section.reference_curvature, 0);
 
-  ASSERT_EQ(scene.joints.size(), 1u);
-  const JointSpec& joint = scene.joints[0];
+  ASSERT_EQ(scene.model.spec().joints.size(), 1u);
+  const JointSpec& joint = scene.model.spec().joints[0];
   EXPECT_EQ(joint.type, JointSpec::Type::kRigid);
   EXPECT_EQ(joint.path, "joints[0]");
   EXPECT_EQ(joint.a.beam, 0);
@@ -127,64 +127,65 @@ TEST(SceneReader, ReadsEveryField) {
   EXPECT_EQ(joint.b.node, 0);
   EXPECT_EQ(joint.b.path, "joints[0].nodes[1]");
 
-  ASSERT_EQ(scene.supports.size(), 3u);
-  EXPECT_EQ(scene.supports[0].type, SupportSpec::Type::kClamp);
-  EXPECT_EQ(scene.supports[0].node.beam, 0);
-  EXPECT_EQ(scene.supports[0].node.node, 0);
-  EXPECT_EQ(scene.supports[0].node.path, "supports[0]");
-  EXPECT_TRUE(scene.supports[0].coordinates.empty());
-  EXPECT_EQ(scene.supports[0].path, "supports[0]");
-  EXPECT_EQ(scene.supports[1].type, SupportSpec::Type::kPin);
-  EXPECT_EQ(scene.supports[1].node.beam, 1);
-  EXPECT_EQ(scene.supports[1].node.node, 4);
-  EXPECT_EQ(scene.supports[2].type, SupportSpec::Type::kFixed);
-  EXPECT_EQ(scene.supports[2].node.node, 2);
-  EXPECT_EQ(scene.supports[2].coordinates, (std::vector<int>{kSlopeY, kX}));
-  EXPECT_EQ(scene.supports[2].path, "supports[2]");
+  ASSERT_EQ(scene.model.spec().supports.size(), 3u);
+  EXPECT_EQ(scene.model.spec().supports[0].type, SupportSpec::Type::kClamp);
+  EXPECT_EQ(scene.model.spec().supports[0].node.beam, 0);
+  EXPECT_EQ(scene.model.spec().supports[0].node.node, 0);
+  EXPECT_EQ(scene.model.spec().supports[0].node.path, "supports[0]");
+  EXPECT_TRUE(scene.model.spec().supports[0].coordinates.empty());
+  EXPECT_EQ(scene.model.spec().supports[0].path, "supports[0]");
+  EXPECT_EQ(scene.model.spec().supports[1].type, SupportSpec::Type::kPin);
+  EXPECT_EQ(scene.model.spec().supports[1].node.beam, 1);
+  EXPECT_EQ(scene.model.spec().supports[1].node.node, 4);
+  EXPECT_EQ(scene.model.spec().supports[2].type, SupportSpec::Type::kFixed);
+  EXPECT_EQ(scene.model.spec().supports[2].node.node, 2);
+  EXPECT_EQ(scene.model.spec().supports[2].coordinates, (std::vector<int>{kSlopeY, kX}));
+  EXPECT_EQ(scene.model.spec().supports[2].path, "supports[2]");
 
-  ASSERT_EQ(scene.loads.size(), 5u);
-  const LoadSpec& force = scene.loads[0];
+  ASSERT_EQ(scene.model.spec().loads.size(), 5u);
+  const LoadSpec& force = scene.model.spec().loads[0];
   EXPECT_EQ(force.type, LoadSpec::Type::kForce);
   EXPECT_EQ(force.node.beam, 0);
   EXPECT_EQ(force.node.node, 5);
   EXPECT_EQ(force.node.path, "loads[0]");
   EXPECT_EQ(force.value, Eigen::Vector2d(1, -2));
   EXPECT_EQ(force.path, "loads[0]");
-  const LoadSpec& moment = scene.loads[1];
+  const LoadSpec& moment = scene.model.spec().loads[1];
   EXPECT_EQ(moment.type, LoadSpec::Type::kMoment);
   EXPECT_EQ(moment.node.beam, 1);
   EXPECT_EQ(moment.node.node, 4);
   EXPECT_EQ(moment.moment, 6.28);
-  const LoadSpec& follower = scene.loads[2];
+  const LoadSpec& follower = scene.model.spec().loads[2];
   EXPECT_EQ(follower.type, LoadSpec::Type::kFollower);
   EXPECT_EQ(follower.node.node, 3);
   EXPECT_EQ(follower.value, Eigen::Vector2d(0, -1));
-  const LoadSpec& distributed = scene.loads[3];
+  const LoadSpec& distributed = scene.model.spec().loads[3];
   EXPECT_EQ(distributed.type, LoadSpec::Type::kDistributed);
   EXPECT_EQ(distributed.beam, 0);
   EXPECT_EQ(distributed.value, Eigen::Vector2d(0, -3));
-  const LoadSpec& gravity = scene.loads[4];
+  const LoadSpec& gravity = scene.model.spec().loads[4];
   EXPECT_EQ(gravity.type, LoadSpec::Type::kGravity);
   EXPECT_EQ(gravity.beam, -1);
   EXPECT_EQ(gravity.value, Eigen::Vector2d(0, -9.81));
   EXPECT_EQ(gravity.path, "loads[4]");
 
-  const StaticOptions& analysis = scene.analysis;
-  EXPECT_EQ(analysis.path, "analysis");
+  EXPECT_EQ(scene.analysis.type, Analysis::Type::kStatic);
+  const StaticOptions& analysis = scene.analysis.statics;
   EXPECT_EQ(analysis.solver, StaticOptions::Solver::kCeres);
-  EXPECT_EQ(analysis.control, StaticOptions::Control::kDisplacement);
   EXPECT_EQ(analysis.load_factors, (std::vector<double>{0.25, 0.5, 1}));
   EXPECT_EQ(analysis.min_step, 1e-3);
   EXPECT_EQ(analysis.max_iterations, 20);
   EXPECT_EQ(analysis.tolerance, 1e-8);
-  EXPECT_EQ(analysis.controlled_node.beam, 1);
-  EXPECT_EQ(analysis.controlled_node.node, 4);
-  EXPECT_EQ(analysis.controlled_node.path, "analysis.controlled");
-  EXPECT_EQ(analysis.controlled_coordinate, kSlopeY);
-  EXPECT_EQ(analysis.target, -0.5);
+  ASSERT_TRUE(scene.model.driven());
+  const DrivenCoordinate& driven = *scene.model.driven();
+  EXPECT_EQ(driven.node.beam, 1);
+  EXPECT_EQ(driven.node.node, 4);
+  EXPECT_EQ(driven.node.path, "analysis.controlled");
+  EXPECT_EQ(driven.coordinate, kSlopeY);
+  EXPECT_EQ(driven.target, -0.5);
+  EXPECT_EQ(driven.path, "analysis.controlled");
 
   const OutputSpec& output = scene.output;
-  EXPECT_EQ(output.path, "output");
   ASSERT_EQ(output.nodes.size(), 2u);
   EXPECT_EQ(output.nodes[0].beam, 0);
   EXPECT_EQ(output.nodes[0].node, 10);
@@ -199,19 +200,17 @@ TEST(SceneReader, ReadsEveryField) {
 // Optional sections and fields take the defaults documented in docs/scene-format.md.
 TEST(SceneReader, AppliesDefaults) {
   const Scene scene = ParseScene(Text(kBeamA, "", R"({"type": "static"})"));
-  EXPECT_TRUE(scene.joints.empty());
-  EXPECT_TRUE(scene.supports.empty());
-  EXPECT_TRUE(scene.loads.empty());
-  const StaticOptions& analysis = scene.analysis;
-  EXPECT_EQ(analysis.path, "analysis");
+  EXPECT_TRUE(scene.model.spec().joints.empty());
+  EXPECT_TRUE(scene.model.spec().supports.empty());
+  EXPECT_TRUE(scene.model.spec().loads.empty());
+  const StaticOptions& analysis = scene.analysis.statics;
   EXPECT_EQ(analysis.solver, StaticOptions::Solver::kNewton);
-  EXPECT_EQ(analysis.control, StaticOptions::Control::kLoad);
+  EXPECT_FALSE(scene.model.driven());
   EXPECT_TRUE(analysis.load_factors.empty());
   EXPECT_EQ(analysis.load_steps, 1);
   EXPECT_EQ(analysis.min_step, 1e-4);
   EXPECT_EQ(analysis.max_iterations, 50);
   EXPECT_EQ(analysis.tolerance, 1e-10);
-  EXPECT_EQ(scene.output.path, "output");
   EXPECT_TRUE(scene.output.nodes.empty());
   EXPECT_TRUE(scene.output.shape);
   EXPECT_TRUE(scene.output.load_path);
@@ -222,8 +221,8 @@ TEST(SceneReader, EndPointGivesLengthAndDirection) {
   const std::string beam = With(kBeamA, R"("direction": [1, 0], "length": 1)",
                                 R"("end": [-3, 4], "length": 5.000000000001)");
   const Scene scene = ParseScene(Text(beam));
-  EXPECT_EQ(scene.beams[0].length, 5);
-  EXPECT_EQ(scene.beams[0].direction, Eigen::Vector2d(-0.6, 0.8));
+  EXPECT_EQ(scene.model.spec().beams[0].length, 5);
+  EXPECT_EQ(scene.model.spec().beams[0].direction, Eigen::Vector2d(-0.6, 0.8));
 }
 
 struct BadScene {
@@ -469,7 +468,7 @@ std::string TempPath(const std::string& name) {
 TEST(SceneReader, ReadsFiles) {
   const std::string good = TempPath("good.json");
   std::ofstream(good) << Text(kBeamA);
-  EXPECT_EQ(ReadSceneFile(good).beams.at(0).name, "a");
+  EXPECT_EQ(ReadSceneFile(good).model.beams().at(0).name, "a");
 
   const std::string bad = TempPath("bad.json");
   std::ofstream(bad) << "{";

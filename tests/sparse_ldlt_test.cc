@@ -3,12 +3,15 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "assembly/sparse_ldlt.h"
-#include "assembly/static_system.h"
-#include "model/model.h"
+#include "linalg/sparse_ldlt.h"
+#include "assembly/force_assembler.h"
+#include <ancf/model/model.h>
 #include "static_test_scenes.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 // Solves A x = b with the wrapper and checks x against a dense LDL^T to round-off.
@@ -33,9 +36,9 @@ void ExpectSolvesLikeDense(const SparseMatrix& A, bool natural) {
 // A cantilever's tangent is banded when its nodes are numbered along the beam: the natural
 // order is kept.
 TEST(SparseLDLT, BeamTangentKeepsTheNaturalOrder) {
-  const Scene scene = testing::S1("gerstmayr_irschik", 16, 0.0, 1);
-  const Model model = Model::Build(scene);
-  const StaticSystem system(model);
+  const TestScene scene = testing::S1("gerstmayr_irschik", 16, 0.0, 1);
+  const Model model = BuildModel(scene);
+  const ForceAssembler system(model);
   Eigen::VectorXd R;
   SparseMatrix K;
   system.Evaluate(model.ReferenceDofs(), 0.0, &R, &K);

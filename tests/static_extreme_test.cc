@@ -7,20 +7,23 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/static_system.h"
-#include "common/input_error.h"
-#include "model/model.h"
-#include "solvers/static_solver.h"
+#include "assembly/force_assembler.h"
+#include <ancf/input_error.h>
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 constexpr double kW3 = 0.6032534411;  // S1 w/L at alpha = 3
 constexpr double kU3 = 0.2544201846;
 
 Eigen::Vector2d TipDisplacement(const Model& model, const StaticSummary& summary) {
-  const int v = model.RawIndex(testing::Tip(model.scene()), 0);
+  const int v = model.RawIndex(NodeRef{0, model.beams()[0].elements, "tip"}, 0);
   return model.Expand(summary.q(), summary.load_factor).segment<2>(v) - model.reference().segment<2>(v);
 }
 
@@ -43,8 +46,8 @@ TEST(StaticExtreme, SlendernessFrom1e2To1e9) {
     for (double ratio : {1e2, 1e3, 1e5, 1e7, 1e9}) {
       if (chord && ratio < 1e3) continue;
       const double bound = mesh_error + (chord ? 4 : 2) * 3.0 / ratio + 8 * kEps * ratio * 64;
-      Scene scene = testing::S1(formulation, 64, 3.0, 1, ratio);
-      const Model model = Model::Build(scene);
+      TestScene scene = testing::S1(formulation, 64, 3.0, 1, ratio);
+      const Model model = BuildModel(scene);
       const StaticSummary newton = SolveStatic(model, scene.analysis);
       ASSERT_TRUE(newton.usable()) << formulation << " " << ratio << ": " << newton.BriefReport();
       const Eigen::Vector2d tip = TipDisplacement(model, newton);
@@ -64,8 +67,8 @@ TEST(StaticExtreme, SlendernessFrom1e2To1e9) {
 // it sees a zero pivot or just fails to converge there depends on the factorization's
 // ordering: singular with AMD, not converged with the natural order.)
 TEST(StaticExtreme, ChordFrameOnStubbyBeamStopsAtItsLimitPoint) {
-  Scene scene = testing::S1("chord_frame", 64, 3.0, 1, 1e2);
-  const Model model = Model::Build(scene);
+  TestScene scene = testing::S1("chord_frame", 64, 3.0, 1, 1e2);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   EXPECT_FALSE(summary.usable()) << summary.message;
   EXPECT_NE(summary.message.find("limit point"), std::string::npos) << summary.message;
@@ -80,8 +83,8 @@ TEST(StaticExtreme, TipLoadAlpha100WithAdaptiveSteps) {
   Eigen::Vector2d tips[2];
   double rotation = 0;
   for (int k = 0; k < 2; ++k) {
-    Scene scene = testing::S1("gerstmayr_irschik", 64 << k, 100.0, 10);
-    const Model model = Model::Build(scene);
+    TestScene scene = testing::S1("gerstmayr_irschik", 64 << k, 100.0, 10);
+    const Model model = BuildModel(scene);
     const StaticSummary summary = SolveStatic(model, scene.analysis);
     ASSERT_TRUE(summary.usable()) << summary.BriefReport();
     tips[k] = TipDisplacement(model, summary);
@@ -96,9 +99,9 @@ TEST(StaticExtreme, TipLoadAlpha100WithAdaptiveSteps) {
 
 // Two full turns with Ceres too (the Newton path is in static_solver_test).
 TEST(StaticExtreme, CeresRollsUpTwoTurns) {
-  Scene scene = testing::S2("gerstmayr_irschik", 32, 2.0, 16);
+  TestScene scene = testing::S2("gerstmayr_irschik", 32, 2.0, 16);
   scene.analysis.solver = StaticOptions::Solver::kCeres;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   // k = 2: the tip is back at the root; 32 gerstmayr_irschik elements are within 2e-4 L.
@@ -109,8 +112,8 @@ TEST(StaticExtreme, CeresRollsUpTwoTurns) {
 // 10 000 elements (40 000 dofs): converges, and the answer is as accurate as the reference
 // digits allow (mesh error ~1e-14, axial effect 3e-7 L at EA L^2/EI = 1e7).
 TEST(StaticExtreme, TenThousandElements) {
-  Scene scene = testing::S1("gerstmayr_irschik", 10000, 3.0, 1);
-  const Model model = Model::Build(scene);
+  TestScene scene = testing::S1("gerstmayr_irschik", 10000, 3.0, 1);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const Eigen::Vector2d tip = TipDisplacement(model, summary);
@@ -121,16 +124,13 @@ TEST(StaticExtreme, TenThousandElements) {
 // Driving the tip to the alpha = 3 deflection reproduces the alpha = 3 load as the reaction
 // (64 gerstmayr_irschik elements: the deflection error 3e-8 maps to ~1e-7 in alpha).
 TEST(StaticExtreme, DisplacementControlReportsTheReaction) {
-  Scene scene = testing::Cantilever("gerstmayr_irschik", 64, 1e7, 1.0);
-  scene.analysis.control = StaticOptions::Control::kDisplacement;
-  scene.analysis.controlled_node = testing::Tip(scene);
-  scene.analysis.controlled_coordinate = kY;
-  scene.analysis.target = -kW3;
+  TestScene scene = testing::Cantilever("gerstmayr_irschik", 64, 1e7, 1.0);
+  scene.driven = testing::Driven(testing::Tip(scene), kY, -kW3);
   scene.analysis.load_steps = 4;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
-  const StaticSystem system(model);
+  const ForceAssembler system(model);
   // The force the constraint applies on the tip: the tip load that gives this deflection.
   EXPECT_NEAR(system.DrivenReaction(summary.q(), 1.0), -3.0, 1e-5);
   EXPECT_NEAR(-TipDisplacement(model, summary).x(), kU3, 1e-6);
@@ -139,11 +139,11 @@ TEST(StaticExtreme, DisplacementControlReportsTheReaction) {
 // A beam held by a pin only can rotate freely: the tangent is singular, and the solver says
 // so, naming a coordinate, instead of returning a number.
 TEST(StaticFailure, MechanismIsNamedSingular) {
-  Scene scene = testing::S1("chord_frame", 8, 1.0, 1);
+  TestScene scene = testing::S1("chord_frame", 8, 1.0, 1);
   scene.supports[0].type = SupportSpec::Type::kPin;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
-  EXPECT_EQ(summary.status, StaticSummary::Status::kSingular);
+  EXPECT_EQ(summary.status, SolveStatus::kSingular);
   EXPECT_NE(summary.message.find("the tangent is singular at beam \"cantilever\" node"), std::string::npos)
       << summary.message;
   EXPECT_NE(summary.message.find("mechanism or lacks supports"), std::string::npos);
@@ -154,12 +154,12 @@ TEST(StaticFailure, MechanismIsNamedSingular) {
 // A step that cannot converge within its iterations at the smallest step stops the path
 // with the load factor reached and the residual; every converged step is kept.
 TEST(StaticFailure, NonConvergenceKeepsWhatWasComputed) {
-  Scene scene = testing::S1("chord_frame", 16, 100.0, 4);
+  TestScene scene = testing::S1("chord_frame", 16, 100.0, 4);
   scene.analysis.max_iterations = 3;
   scene.analysis.min_step = 0.05;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
-  EXPECT_EQ(summary.status, StaticSummary::Status::kNotConverged);
+  EXPECT_EQ(summary.status, SolveStatus::kNotConverged);
   EXPECT_LT(summary.load_factor, 1.0);
   EXPECT_EQ(summary.path.back().load_factor, summary.load_factor);
   EXPECT_EQ(static_cast<int>(summary.path.size()), summary.steps + 1);
@@ -170,10 +170,10 @@ TEST(StaticFailure, NonConvergenceKeepsWhatWasComputed) {
 
 // Ceres minimizes a potential, and a follower force has none: refused, naming the load.
 TEST(StaticFailure, CeresRefusesFollowerLoads) {
-  Scene scene = testing::S1("chord_frame", 8, 1.0, 1);
+  TestScene scene = testing::S1("chord_frame", 8, 1.0, 1);
   scene.loads[0].type = LoadSpec::Type::kFollower;
   scene.analysis.solver = StaticOptions::Solver::kCeres;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   try {
     SolveStatic(model, scene.analysis);
     FAIL() << "no error";
@@ -188,10 +188,10 @@ TEST(StaticFailure, CeresRefusesFollowerLoads) {
 // the dead load of the same size: the follower bends the beam further, since it stays
 // normal to the tip instead of turning toward the beam's axis.
 TEST(StaticFollower, NormalFollowerBendsMoreThanDeadLoad) {
-  Scene dead = testing::S1("gerstmayr_irschik", 32, 3.0, 4);
-  Scene follower = dead;
+  TestScene dead = testing::S1("gerstmayr_irschik", 32, 3.0, 4);
+  TestScene follower = dead;
   follower.loads[0].type = LoadSpec::Type::kFollower;  // value (0, -3): normal component
-  const Model dead_model = Model::Build(dead), follower_model = Model::Build(follower);
+  const Model dead_model = BuildModel(dead), follower_model = BuildModel(follower);
   const StaticSummary a = SolveStatic(dead_model, dead.analysis);
   const StaticSummary b = SolveStatic(follower_model, follower.analysis);
   ASSERT_TRUE(a.usable() && b.usable()) << a.BriefReport() << b.BriefReport();

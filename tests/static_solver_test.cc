@@ -1,4 +1,4 @@
-// Static equilibrium against the closed-form references of ../shared/reference/benchmarks.md
+// Static equilibrium against the closed-form references of docs/reference-problems.md
 // (S1: elastica under a tip load; S2: tip moment rolling the beam into circles).
 //
 // Tolerances come from the mesh-convergence study (docs/static-study.md): the largest error
@@ -11,12 +11,15 @@
 
 #include <gtest/gtest.h>
 
-#include "model/model.h"
-#include "output/static_output.h"
-#include "solvers/static_solver.h"
+#include <ancf/model/model.h>
+#include <ancf/io/static_output.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 // S1 reference, alpha = 1..10: u/L, w/L, tip rotation.
@@ -33,9 +36,10 @@ struct Tip {
 };
 
 // Tip displacement and continuous tip rotation at every path point, as the outputs report
-// them (output/static_output.h; the tip is the test scenes' output node).
+// them (ancf/io/static_output.h).
 std::vector<Tip> TipPath(const Model& model, const StaticSummary& summary) {
-  const NodeHistory history = ComputeResults(model, summary).tracked.at(0);
+  const NodeRef tip{0, model.beams()[0].elements, "tip"};
+  const NodeHistory history = ComputeResults(model, {tip}, summary).tracked.at(0);
   std::vector<Tip> out;
   for (size_t k = 0; k < history.rotation.size(); ++k) {
     out.push_back({history.displacement[k], history.rotation[k]});
@@ -43,7 +47,7 @@ std::vector<Tip> TipPath(const Model& model, const StaticSummary& summary) {
   return out;
 }
 
-StaticSummary Solve(const Scene& scene, const Model& model) { return SolveStatic(model, scene.analysis); }
+StaticSummary Solve(const TestScene& scene, const Model& model) { return SolveStatic(model, scene.analysis); }
 
 struct Case {
   const char* formulation;
@@ -68,8 +72,8 @@ class Reference : public ::testing::TestWithParam<Case> {};
 // S1 at alpha = 1, 2, ..., 10 as ten load steps of one path, 64 elements.
 TEST_P(Reference, TipLoadMatchesElastica) {
   const Case& c = GetParam();
-  Scene scene = testing::S1(c.formulation, 64, 10.0, 10);
-  const Model model = Model::Build(scene);
+  TestScene scene = testing::S1(c.formulation, 64, 10.0, 10);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = Solve(scene, model);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const std::vector<Tip> path = TipPath(model, summary);
@@ -85,8 +89,8 @@ TEST_P(Reference, TipLoadMatchesElastica) {
 // S2 up to two full turns (k = 2) in 16 steps, checked at k = 0.25, 0.5, 1 and 2.
 TEST_P(Reference, TipMomentRollsIntoCircles) {
   const Case& c = GetParam();
-  Scene scene = testing::S2(c.formulation, 64, 2.0, 16);
-  const Model model = Model::Build(scene);
+  TestScene scene = testing::S2(c.formulation, 64, 2.0, 16);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = Solve(scene, model);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const std::vector<Tip> path = TipPath(model, summary);
@@ -108,8 +112,8 @@ TEST_P(Reference, ConvergesUnderMeshRefinement) {
   double errors[3];
   int k = 0;
   for (int n : {16, 32, 64}) {
-    Scene scene = testing::S1(c.formulation, n, 3.0, 1);
-    const Model model = Model::Build(scene);
+    TestScene scene = testing::S1(c.formulation, n, 3.0, 1);
+    const Model model = BuildModel(scene);
     const StaticSummary summary = Solve(scene, model);
     ASSERT_TRUE(summary.usable()) << summary.BriefReport();
     errors[k++] = std::abs(-TipPath(model, summary).back().displacement.y() - kS1[2][1]);
@@ -128,8 +132,8 @@ TEST_P(Reference, ConvergesUnderMeshRefinement) {
 TEST_P(Reference, CeresAgreesWithNewton) {
   const Case& c = GetParam();
   for (bool moment : {false, true}) {
-    Scene scene = moment ? testing::S2(c.formulation, 32, 1.0, 8) : testing::S1(c.formulation, 32, 3.0, 1);
-    const Model model = Model::Build(scene);
+    TestScene scene = moment ? testing::S2(c.formulation, 32, 1.0, 8) : testing::S1(c.formulation, 32, 3.0, 1);
+    const Model model = BuildModel(scene);
     const StaticSummary newton = Solve(scene, model);
     scene.analysis.solver = StaticOptions::Solver::kCeres;
     const StaticSummary ceres = SolveStatic(model, scene.analysis);

@@ -7,11 +7,15 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/static_system.h"
-#include "model/model.h"
-#include "solvers/static_solver.h"
+#include "assembly/force_assembler.h"
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
+#include "test_scene.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 BeamSpec Beam(const std::string& name, Eigen::Vector2d start, Eigen::Vector2d direction,
@@ -47,7 +51,7 @@ Eigen::Vector2d Displacement(const Model& model, const StaticSummary& summary, i
 // elements reproduce the quartic deflection to round-off. Gravity on rhoA is the same load.
 TEST(StaticStructures, UniformLoadAndGravityOnCantilever) {
   for (bool gravity : {false, true}) {
-    Scene scene;
+    TestScene scene;
     scene.beams.push_back(Beam("b", {0, 0}, {1, 0}, 1.0, 16, 0));
     scene.supports.push_back(Clamp(0, 0));
     LoadSpec load;
@@ -55,7 +59,7 @@ TEST(StaticStructures, UniformLoadAndGravityOnCantilever) {
     load.beam = 0;
     load.value = Eigen::Vector2d(0, gravity ? -1e-4 / 2.0 : -1e-4);  // rhoA = 2
     scene.loads.push_back(load);
-    const Model model = Model::Build(scene);
+    const Model model = BuildModel(scene);
     const StaticSummary summary = SolveStatic(model, scene.analysis);
     ASSERT_TRUE(summary.usable()) << summary.BriefReport();
     EXPECT_NEAR(Displacement(model, summary, 0, 16).y(), -1e-4 / 8, 1e-4 / 8 * 1e-6);
@@ -69,7 +73,7 @@ TEST(StaticStructures, UniformLoadAndGravityOnCantilever) {
 // the answer by ~sway/H = 1e-5 relative: the bound is 3e-5.
 TEST(StaticStructures, RigidJointAtAnAngleCarriesMoment) {
   const double H = 1.5, a = 1.0, P = 1e-5;
-  Scene scene;
+  TestScene scene;
   scene.beams.push_back(Beam("column", {0, 0}, {0, 1}, H, 12, 0));
   scene.beams.push_back(Beam("beam", {0, H}, {1, 0}, a, 8, 1));
   scene.supports.push_back(Clamp(0, 0));
@@ -83,7 +87,7 @@ TEST(StaticStructures, RigidJointAtAnAngleCarriesMoment) {
   load.node = {1, 8, "loads[0]"};
   load.value = Eigen::Vector2d(0, -P);
   scene.loads.push_back(load);
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const double tip = P * a * a * a / 3 + P * a * H * a;
@@ -94,7 +98,7 @@ TEST(StaticStructures, RigidJointAtAnAngleCarriesMoment) {
 // The same corner as a revolute joint carries no moment: the frame is a mechanism, and the
 // solver says so.
 TEST(StaticStructures, RevoluteCornerIsAMechanism) {
-  Scene scene;
+  TestScene scene;
   scene.beams.push_back(Beam("column", {0, 0}, {0, 1}, 1.0, 4, 0));
   scene.beams.push_back(Beam("beam", {0, 1}, {1, 0}, 1.0, 4, 1));
   scene.supports.push_back(Clamp(0, 0));
@@ -106,8 +110,8 @@ TEST(StaticStructures, RevoluteCornerIsAMechanism) {
   load.node = {1, 4, "loads[0]"};
   load.value = Eigen::Vector2d(0, -1e-5);
   scene.loads.push_back(load);
-  const Model model = Model::Build(scene);
-  EXPECT_EQ(SolveStatic(model, scene.analysis).status, StaticSummary::Status::kSingular);
+  const Model model = BuildModel(scene);
+  EXPECT_EQ(SolveStatic(model, scene.analysis).status, SolveStatus::kSingular);
 }
 
 // Two cantilevers clamped at x = 0 and x = 2a, joined by a revolute joint at x = a with a
@@ -117,7 +121,7 @@ TEST(StaticStructures, RevoluteCornerIsAMechanism) {
 // theory, bound 5e-5.
 TEST(StaticStructures, RevoluteJointSharesPositionsOnly) {
   const double a = 0.8, P = 1e-5;
-  Scene scene;
+  TestScene scene;
   scene.beams.push_back(Beam("left", {0, 0}, {1, 0}, a, 8, 0));
   scene.beams.push_back(Beam("right", {2 * a, 0}, {-1, 0}, a, 8, 1));
   scene.supports.push_back(Clamp(0, 0));
@@ -130,7 +134,7 @@ TEST(StaticStructures, RevoluteJointSharesPositionsOnly) {
   load.node = {0, 8, "loads[0]"};
   load.value = Eigen::Vector2d(0, -P);
   scene.loads.push_back(load);
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const double w = P / 2 * a * a * a / 3;
@@ -147,14 +151,14 @@ TEST(StaticStructures, RevoluteJointSharesPositionsOnly) {
 TEST(StaticStructures, ClampOnARotatedBeam) {
   const double angle = M_PI / 6;
   const Eigen::Vector2d t(std::cos(angle), std::sin(angle)), n(-t.y(), t.x());
-  Scene scene;
+  TestScene scene;
   scene.beams.push_back(Beam("b", {0.3, -0.2}, t, 1.0, 16, 0));
   scene.supports.push_back(Clamp(0, 0));
   LoadSpec load;
   load.node = {0, 16, "loads[0]"};
   load.value = -3.0 * n;  // alpha = 3, normal to the beam
   scene.loads.push_back(load);
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
   const Eigen::Vector2d d = Displacement(model, summary, 0, 16);
@@ -170,9 +174,9 @@ TEST(StaticStructures, ClampOnARotatedBeam) {
 //     P(v) = -2 EA (L/L0 - 1) (h - v) / L,   L = sqrt(a^2 + (h - v)^2),
 // through its limit point and the snap to the mirrored state. Displacement control on the
 // apex height follows the whole curve; load control beyond the limit load stops there.
-Scene VonMisesTruss() {
+TestScene VonMisesTruss() {
   const double a = 1.0, h = 0.2;
-  Scene scene;
+  TestScene scene;
   scene.beams.push_back(Beam("left", {-a, 0}, {a, h}, std::hypot(a, h), 4, 0));
   scene.beams.push_back(Beam("right", {a, 0}, {-a, h}, std::hypot(a, h), 4, 1));
   for (BeamSpec& beam : scene.beams) {
@@ -198,16 +202,13 @@ double TrussLoad(double v) {
 }
 
 TEST(StaticStructures, DisplacementControlPassesTheSnapThroughLimitPoint) {
-  Scene scene = VonMisesTruss();
-  scene.analysis.control = StaticOptions::Control::kDisplacement;
-  scene.analysis.controlled_node = {0, 4, "analysis.controlled"};
-  scene.analysis.controlled_coordinate = kY;
-  scene.analysis.target = -0.2;  // the mirror image: through the flat state and back
+  TestScene scene = VonMisesTruss();
+  scene.driven = testing::Driven({0, 4, "analysis.controlled"}, kY, -0.2);  // the mirror image: through the flat state and back
   scene.analysis.load_steps = 40;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   ASSERT_TRUE(summary.usable()) << summary.BriefReport();
-  const StaticSystem system(model);
+  const ForceAssembler system(model);
   const int apex_y = model.RawIndex(0, 4, kY);
   double largest = 0, deepest = 0;
   for (const PathPoint& point : summary.path) {
@@ -231,13 +232,13 @@ TEST(StaticStructures, DisplacementControlPassesTheSnapThroughLimitPoint) {
 // satisfies the truss equation on the far branch; a stop happens at the limit load
 // P_max = 2.9605 (load factor P_max / 4) and says so.
 TEST(StaticStructures, LoadControlAboveTheLimitLoadSnapsOrStopsThere) {
-  Scene scene = VonMisesTruss();
+  TestScene scene = VonMisesTruss();
   LoadSpec load;
   load.node = {0, 4, "loads[0]"};
   load.value = Eigen::Vector2d(0, -4.0);
   scene.loads.push_back(load);
   scene.analysis.load_steps = 10;
-  const Model model = Model::Build(scene);
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   std::printf("%s\n", summary.BriefReport().c_str());
   if (summary.usable()) {

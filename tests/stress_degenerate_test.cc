@@ -14,16 +14,19 @@
 #include <gtest/gtest.h>
 
 #include "assembly/mass_matrix.h"
-#include "assembly/static_system.h"
-#include "element/beam_element.h"
-#include "model/model.h"
-#include "output/static_output.h"
-#include "solvers/static_solver.h"
+#include "assembly/force_assembler.h"
+#include <ancf/element/beam_element.h>
+#include <ancf/model/model.h>
+#include <ancf/io/static_output.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 #include "stress_support.h"
 #include "test_support.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 using testing::Name;
@@ -86,13 +89,13 @@ Outcome CheckHonest(const Model& model, const StaticSummary& summary, const std:
     EXPECT_TRUE(std::isfinite(p.residual_norm)) << what;
   }
   EXPECT_TRUE(std::isfinite(summary.residual_norm)) << what;
-  const StaticResults results = ComputeResults(model, summary);
+  const StaticResults results = ComputeResults(model, {NodeRef{0, model.beams()[0].elements, "tip"}}, summary);
   for (const NodeHistory& h : results.tracked) {
     for (size_t k = 0; k < h.displacement.size(); ++k) {
       EXPECT_TRUE(h.displacement[k].allFinite() && std::isfinite(h.rotation[k])) << what;
     }
   }
-  for (double r : results.reactions) EXPECT_TRUE(std::isfinite(r)) << what;
+  for (const PathPoint& p : summary.path) EXPECT_TRUE(std::isfinite(p.reaction)) << what;
   if (!summary.usable()) {
     EXPECT_FALSE(summary.message.empty()) << what << ": stopped without saying why";
     EXPECT_LT(summary.load_factor, 1.0) << what;
@@ -106,9 +109,9 @@ Outcome CheckHonest(const Model& model, const StaticSummary& summary, const std:
 
 // A clamped cantilever of `elements` elements, EA L^2/EI = 1e4, no loads; the tip holds
 // `fixed_coordinate` at its reference and drives `driven` to `target`, in 10 load steps.
-Scene Driven(const std::pair<std::string, std::string>& formulation, int elements, int fixed_coordinate,
+TestScene Driven(const std::pair<std::string, std::string>& formulation, int elements, int fixed_coordinate,
              int driven, double target) {
-  Scene scene = testing::Cantilever(formulation.first, elements, 1e4, 1.0);
+  TestScene scene = testing::Cantilever(formulation.first, elements, 1e4, 1.0);
   scene.beams[0].section.quadrature = formulation.second;
   SupportSpec fixed;
   fixed.type = SupportSpec::Type::kFixed;
@@ -116,10 +119,7 @@ Scene Driven(const std::pair<std::string, std::string>& formulation, int element
   fixed.coordinates = {fixed_coordinate};
   fixed.path = "supports[1]";
   scene.supports.push_back(fixed);
-  scene.analysis.control = StaticOptions::Control::kDisplacement;
-  scene.analysis.controlled_node = testing::Tip(scene);
-  scene.analysis.controlled_coordinate = driven;
-  scene.analysis.target = target;
+  scene.driven = testing::Driven(testing::Tip(scene), driven, target);
   scene.analysis.load_steps = 10;
   return scene;
 }
@@ -131,8 +131,8 @@ TEST(StressDegenerate, TipSlopeDrivenToZeroLength) {
   for (const auto& formulation : AvailableFormulations()) {
     for (int elements : {1, 8}) {
       for (double target : {0.1, 1e-3, 0.0, -0.5}) {
-        const Scene scene = Driven(formulation, elements, kSlopeY, kSlopeX, target);
-        const Model model = Model::Build(scene);
+        const TestScene scene = Driven(formulation, elements, kSlopeY, kSlopeX, target);
+        const Model model = BuildModel(scene);
         const StaticSummary summary = SolveStatic(model, scene.analysis);
         const std::string what = Name(formulation) + " " + std::to_string(elements) +
                                  " elements, slope_x -> " + std::to_string(target);
@@ -156,8 +156,8 @@ TEST(StressDegenerate, ElementFoldedBackOnItself) {
   for (const auto& formulation : AvailableFormulations()) {
     for (int elements : {1, 8}) {
       for (double target : {0.5, 1e-3, 0.0, -0.5}) {
-        const Scene scene = Driven(formulation, elements, kY, kX, target);
-        const Model model = Model::Build(scene);
+        const TestScene scene = Driven(formulation, elements, kY, kX, target);
+        const Model model = BuildModel(scene);
         const StaticSummary summary = SolveStatic(model, scene.analysis);
         const std::string what = Name(formulation) + " " + std::to_string(elements) +
                                  " elements, tip x -> " + std::to_string(target);
@@ -179,12 +179,12 @@ TEST(StressDegenerate, StringWithoutBendingStiffness) {
   for (const auto& formulation : AvailableFormulations()) {
     for (double EI : {0.0, 1e-6}) {
       for (bool transverse : {true, false}) {
-        Scene scene = testing::S1(formulation.first, 8, 1.0, 1, 1e4);
+        TestScene scene = testing::S1(formulation.first, 8, 1.0, 1, 1e4);
         scene.beams[0].section.quadrature = formulation.second;
         scene.beams[0].section.EI = EI;
         const double P = 100, EA = 1e4;  // 1 % strain
         scene.loads[0].value = transverse ? Eigen::Vector2d(0, -P) : Eigen::Vector2d(P, 0);
-        const Model model = Model::Build(scene);
+        const Model model = BuildModel(scene);
         const StaticSummary summary = SolveStatic(model, scene.analysis);
         const std::string what = Name(formulation) + " EI = " + std::to_string(EI) + (transverse ? " transverse" : " axial");
         const Outcome o = CheckHonest(model, summary, what);
@@ -209,7 +209,7 @@ TEST(StressDegenerate, StringWithoutBendingStiffness) {
 // finite, and a run that stops must say where.
 TEST(StressDegenerate, ColumnCrushedByItsWeightInDynamics) {
   for (const auto& formulation : AvailableFormulations()) {
-    Scene scene = testing::Cantilever(formulation.first, 8, 1e2, 1.0);
+    TestScene scene = testing::Cantilever(formulation.first, 8, 1e2, 1.0);
     scene.beams[0].section.quadrature = formulation.second;
     scene.beams[0].direction = Eigen::Vector2d(0, 1);
     scene.beams[0].section.rhoA = 1;
@@ -220,8 +220,8 @@ TEST(StressDegenerate, ColumnCrushedByItsWeightInDynamics) {
     scene.dynamic.end_time = 0.1;
     scene.dynamic.time_step = 1e-3;
     scene.dynamic.min_time_step = 1e-7;
-    const Model model = Model::Build(scene);
-    const StaticSystem system(model);
+    const Model model = BuildModel(scene);
+    const ForceAssembler system(model);
     const SparseMatrix M = AssembleMassMatrix(model);
     double E0 = NAN, drift = 0, largest_kinetic = 0;
     bool finite = true;

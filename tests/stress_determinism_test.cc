@@ -11,12 +11,15 @@
 
 #include <gtest/gtest.h>
 
-#include "model/model.h"
-#include "solvers/static_solver.h"
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 #include "stress_support.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 // Bitwise equality: == on doubles would also accept -0 for +0.
@@ -24,8 +27,8 @@ bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
-StaticSummary Solve(const Scene& scene) {
-  const Model model = Model::Build(scene);
+StaticSummary Solve(const TestScene& scene) {
+  const Model model = BuildModel(scene);
   return SolveStatic(model, scene.analysis);
 }
 
@@ -56,7 +59,7 @@ void ExpectIdentical(const StaticSummary& a, const StaticSummary& b, const std::
 TEST(StressDeterminism, StaticPathIsBitIdentical) {
   for (const auto& formulation : AvailableFormulations()) {
     for (bool ceres : {false, true}) {
-      Scene scene = ceres ? testing::S1(formulation.first, 32, 3.0, 3) : testing::S1(formulation.first, 64, 10.0, 10);
+      TestScene scene = ceres ? testing::S1(formulation.first, 32, 3.0, 3) : testing::S1(formulation.first, 64, 10.0, 10);
       scene.beams[0].section.quadrature = formulation.second;
       if (ceres) scene.analysis.solver = StaticOptions::Solver::kCeres;
       const StaticSummary first = Solve(scene);
@@ -70,7 +73,7 @@ TEST(StressDeterminism, StaticPathIsBitIdentical) {
 // A short dynamic run (the D1 pendulum, 8 elements, 0.2 s, 200 steps): every accepted state,
 // positions, velocities, accelerations and time, bit-identical.
 TEST(StressDeterminism, DynamicRunIsBitIdentical) {
-  Scene scene;
+  TestScene scene;
   BeamSpec beam;
   beam.name = "pendulum";
   beam.length = 1.2;
@@ -93,7 +96,7 @@ TEST(StressDeterminism, DynamicRunIsBitIdentical) {
   scene.dynamic.rho_infinity = 0.8;
 
   auto Run = [&](std::vector<DynamicState>* states) {
-    const Model model = Model::Build(scene);
+    const Model model = BuildModel(scene);
     return testing::RunGeneralizedAlpha(model, scene.dynamic,
                                         [&](const DynamicState& s) { states->push_back(s); });
   };

@@ -12,12 +12,16 @@
 #include <gtest/gtest.h>
 
 #include "assembly/mass_matrix.h"
-#include "assembly/static_system.h"
-#include "element/beam_element.h"
-#include "model/model.h"
+#include "assembly/force_assembler.h"
+#include <ancf/element/beam_element.h>
+#include <ancf/model/model.h>
 #include "stress_support.h"
+#include "test_scene.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 using testing::Name;
@@ -25,8 +29,8 @@ using testing::Name;
 // A clamped cantilever, L = 1, 16 elements, EA = 1e9, EI = 1, rhoA = 1 (EA L^2/EI = 1e9:
 // highest frequency ~1e6 rad/s, explicit limit ~2e-6 s; lowest period 2 pi / 3.516 = 1.787 s),
 // released at rest under gravity g.
-Scene SlenderCantilever(const std::pair<std::string, std::string>& formulation, double g) {
-  Scene scene;
+TestScene SlenderCantilever(const std::pair<std::string, std::string>& formulation, double g) {
+  TestScene scene;
   BeamSpec beam;
   beam.name = "slender";
   beam.length = 1;
@@ -56,9 +60,9 @@ struct RunResult {
   bool finite = true;
 };
 
-RunResult Release(const Scene& scene, double end_time, double h, double rho) {
-  const Model model = Model::Build(scene);
-  const StaticSystem system(model);
+RunResult Release(const TestScene& scene, double end_time, double h, double rho) {
+  const Model model = BuildModel(scene);
+  const ForceAssembler system(model);
   const SparseMatrix M = AssembleMassMatrix(model);
   const int tip = model.RawIndex(0, scene.beams[0].elements, kY);
   DynamicOptions options;
@@ -118,7 +122,7 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodSettleToStatics) {
 // the run takes 433 .. 954 steps (docs/stress-matrix.md).
 TEST(StressDynamic, StepsLongerThanTheLowestPeriodKeepTheEnergy) {
   for (const auto& formulation : AvailableFormulations()) {
-    const Scene scene = SlenderCantilever(formulation, kG);
+    const TestScene scene = SlenderCantilever(formulation, kG);
     const RunResult run = Release(scene, 40.0, 10.0, 1.0);
     // W = q times the area under the static shape w(x) = q x^2 (6L^2 - 4Lx + x^2)/(24 EI),
     // whose integral is q L^5/(20 EI) = (2/5) L w_tip.
@@ -142,7 +146,7 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodKeepTheEnergy) {
 TEST(StressDynamic, LargeDeflectionCoarseStepsAgreeWithFine) {
   for (const auto& formulation : AvailableFormulations()) {
     for (double rho : {0.0, 1.0}) {
-      const Scene scene = SlenderCantilever(formulation, -1.0);
+      const TestScene scene = SlenderCantilever(formulation, -1.0);
       const RunResult fine = Release(scene, 1.0, 2e-3, rho);
       const RunResult coarse = Release(scene, 1.0, 1e-2, rho);
       std::printf("%-28s rho_inf %.1f: tip at 1 s: h = 1e-2 %.6f, h = 2e-3 %.6f (rel %.1e)\n",

@@ -9,13 +9,16 @@
 
 #include <gtest/gtest.h>
 
-#include "element/beam_element.h"
-#include "model/model.h"
-#include "solvers/static_solver.h"
+#include <ancf/element/beam_element.h>
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 #include "stress_support.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 using testing::Name;
@@ -89,9 +92,9 @@ TEST(StressExtremes, TipLoadsUpToAlpha100EveryFormulation) {
   for (double alpha : {30.0, 100.0}) {
     const Elastica reference = Shoot(alpha);
     for (const auto& formulation : AvailableFormulations()) {
-      Scene scene = testing::S1(formulation.first, 128, alpha, 10);
+      TestScene scene = testing::S1(formulation.first, 128, alpha, 10);
       scene.beams[0].section.quadrature = formulation.second;
-      const Model model = Model::Build(scene);
+      const Model model = BuildModel(scene);
       const StaticSummary summary = SolveStatic(model, scene.analysis);
       ASSERT_TRUE(summary.usable()) << Name(formulation) << ": " << summary.BriefReport();
       const int v = model.RawIndex(testing::Tip(scene), 0);
@@ -116,10 +119,10 @@ TEST(StressExtremes, CeresRollsUpTwoTurnsEveryFormulation) {
   for (const auto& formulation : AvailableFormulations()) {
     Eigen::Vector2d tips[2];
     for (int ceres = 0; ceres < 2; ++ceres) {
-      Scene scene = testing::S2(formulation.first, 32, 2.0, 16);
+      TestScene scene = testing::S2(formulation.first, 32, 2.0, 16);
       scene.beams[0].section.quadrature = formulation.second;
       if (ceres) scene.analysis.solver = StaticOptions::Solver::kCeres;
-      const Model model = Model::Build(scene);
+      const Model model = BuildModel(scene);
       const StaticSummary summary = SolveStatic(model, scene.analysis);
       ASSERT_TRUE(summary.usable()) << Name(formulation) << ": " << summary.BriefReport();
       const int v = model.RawIndex(testing::Tip(scene), 0);

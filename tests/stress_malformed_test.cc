@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "common/input_error.h"
-#include "scene/scene_reader.h"
+#include <ancf/input_error.h>
+#include <ancf/io/scene_reader.h>
 
 namespace ancf {
 namespace {

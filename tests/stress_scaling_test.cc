@@ -15,14 +15,17 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/static_system.h"
-#include "element/beam_element.h"
-#include "model/model.h"
-#include "solvers/static_solver.h"
+#include "assembly/force_assembler.h"
+#include <ancf/element/beam_element.h>
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
 #include "static_test_scenes.h"
 #include "stress_support.h"
 
 namespace ancf {
+
+using testing::BuildModel;
+using testing::TestScene;
 namespace {
 
 // S1 at alpha = 3 (benchmarks.md): w/L, u/L, tip rotation.
@@ -34,7 +37,7 @@ constexpr double kW3 = 0.6032534411, kU3 = 0.2544201846, kTheta3 = 0.9860169467;
 constexpr double kSlenderness = 1e5;
 
 // The scene with lengths (beam lengths, start points) times s and forces times a.
-Scene Scaled(Scene scene, double s, double a) {
+TestScene Scaled(TestScene scene, double s, double a) {
   for (BeamSpec& beam : scene.beams) {
     beam.start *= s;
     beam.length *= s;
@@ -50,9 +53,8 @@ Scene Scaled(Scene scene, double s, double a) {
       case LoadSpec::Type::kGravity: load.value *= a / s; break;  // rhoA unchanged here
     }
   }
-  if (scene.analysis.control == StaticOptions::Control::kDisplacement &&
-      scene.analysis.controlled_coordinate < 2) {
-    scene.analysis.target *= s;  // a position; slopes are dimensionless
+  if (scene.driven && scene.driven->coordinate < 2) {
+    scene.driven->target *= s;  // a position; slopes are dimensionless
   }
   return scene;
 }
@@ -63,8 +65,8 @@ struct TipState {
   int steps, iterations;
 };
 
-TipState SolveTip(const Scene& scene) {
-  const Model model = Model::Build(scene);
+TipState SolveTip(const TestScene& scene) {
+  const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   EXPECT_TRUE(summary.usable()) << summary.BriefReport();
   const int v = model.RawIndex(testing::Tip(scene), 0);
@@ -90,7 +92,7 @@ TEST(StressScaling, ElementLengths1em4To1e2AndForceScales) {
       {1e-4, 1}, {1e-3, 1}, {1e-2, 1e6}, {1e-1, 1e-6}, {1, 1}, {10, 1e6}, {100, 1}, {100, 1e-6}, {1e-4, 1e6}};
   double worst = 0;
   for (const auto& formulation : AvailableFormulations()) {
-    Scene unit = testing::S1(formulation.first, 64, 3.0, 1, kSlenderness);
+    TestScene unit = testing::S1(formulation.first, 64, 3.0, 1, kSlenderness);
     unit.beams[0].section.quadrature = formulation.second;
     const TipState reference = SolveTip(unit);
     const bool chord = formulation.first == "chord_frame";
@@ -120,7 +122,7 @@ TEST(StressScaling, ElementLengths1em4To1e2AndForceScales) {
 // not its accuracy), so 2e-6 is twice the Newton-Ceres agreement of static_solver_test.
 TEST(StressScaling, TipMomentCircleAtExtremeElementLengthsBothSolvers) {
   for (const auto& formulation : AvailableFormulations()) {
-    Scene unit = testing::S2(formulation.first, 32, 1.0, 8, kSlenderness);
+    TestScene unit = testing::S2(formulation.first, 32, 1.0, 8, kSlenderness);
     unit.beams[0].section.quadrature = formulation.second;
     const TipState reference = SolveTip(unit);
     for (bool ceres : {false, true}) {
@@ -145,7 +147,7 @@ TEST(StressScaling, TipMomentCircleAtExtremeElementLengthsBothSolvers) {
 // reaction scales by a along the whole path, and the apex's horizontal position stays at 0
 // (symmetry) to round-off of the scaled size.
 TEST(StressScaling, DisplacementControlledTrussReactionScales) {
-  Scene truss;
+  TestScene truss;
   for (int side = 0; side < 2; ++side) {
     BeamSpec bar;
     bar.name = side == 0 ? "left" : "right";
@@ -168,17 +170,14 @@ TEST(StressScaling, DisplacementControlledTrussReactionScales) {
   hinge.a = {0, 4, "joints[0].nodes[0]"};
   hinge.b = {1, 4, "joints[0].nodes[1]"};
   truss.joints.push_back(hinge);
-  truss.analysis.control = StaticOptions::Control::kDisplacement;
-  truss.analysis.controlled_node = {0, 4, "analysis.controlled"};
-  truss.analysis.controlled_coordinate = kY;
-  truss.analysis.target = -0.2;  // through the snap: from +0.2 to -0.2
+  truss.driven = testing::Driven({0, 4, "analysis.controlled"}, kY, -0.2);  // through the snap: from +0.2 to -0.2
   truss.analysis.load_steps = 20;
 
-  auto Reactions = [](const Scene& scene, std::vector<double>* reactions, std::vector<double>* apex_x) {
-    const Model model = Model::Build(scene);
+  auto Reactions = [](const TestScene& scene, std::vector<double>* reactions, std::vector<double>* apex_x) {
+    const Model model = BuildModel(scene);
     const StaticSummary summary = SolveStatic(model, scene.analysis);
     ASSERT_TRUE(summary.usable()) << summary.BriefReport();
-    const StaticSystem system(model);
+    const ForceAssembler system(model);
     const int v = model.RawIndex(0, 4, kX);
     for (const PathPoint& p : summary.path) {
       reactions->push_back(system.DrivenReaction(p.q, p.load_factor));
@@ -214,7 +213,7 @@ TEST(StressScaling, DisplacementControlledTrussReactionScales) {
 // the unit run's to 1e-9 of the pendulum's length (round-off at EA L^2/EI = 2e5).
 TEST(StressScaling, PendulumDynamicsScaleInTime) {
   for (const auto& formulation : AvailableFormulations()) {
-    Scene unit;
+    TestScene unit;
     BeamSpec beam;
     beam.name = "pendulum";
     beam.length = 1.2;
@@ -237,8 +236,8 @@ TEST(StressScaling, PendulumDynamicsScaleInTime) {
     unit.dynamic.time_step = 1e-3;
     unit.dynamic.min_time_step = 1e-9;
 
-    auto Run = [](const Scene& scene, int* steps, int* iterations) {
-      const Model model = Model::Build(scene);
+    auto Run = [](const TestScene& scene, int* steps, int* iterations) {
+      const Model model = BuildModel(scene);
       Eigen::VectorXd q;
       const DynamicSummary summary = testing::RunGeneralizedAlpha(model, scene.dynamic, [&](const DynamicState& state) { q = state.q; });
       EXPECT_TRUE(summary.usable()) << summary.message;
@@ -250,7 +249,7 @@ TEST(StressScaling, PendulumDynamicsScaleInTime) {
     const Eigen::Vector2d unit_tip = Run(unit, &unit_steps, &unit_iterations);
     EXPECT_LT(unit_tip.y(), -0.3);  // it has swung well down by 0.3 s (free fall: 0.44 m)
     for (const auto& [s, a, m] : {std::tuple{1e-3, 1e2, 1e-4}, std::tuple{1e3, 1e6, 1e3}}) {
-      Scene scene = Scaled(unit, s, a);
+      TestScene scene = Scaled(unit, s, a);
       scene.beams[0].section.rhoA *= m;
       scene.loads[0].value /= m;  // rhoA g is the force per length: a / s in total
       const double tau = s * std::sqrt(m / a);

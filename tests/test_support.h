@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "element/beam_element.h"
+#include <ancf/element/beam_element.h>
 
 namespace ancf::testing {
 

@@ -2,13 +2,14 @@
 
 #include <vector>
 
-#include "common/input_error.h"
+#include <ancf/input_error.h>
+
 #include "common/kernel_counters.h"
 
 namespace ancf {
 
 SparseMatrix AssembleMassMatrix(const Model& model) {
-  for (const BeamSpec& beam : model.scene().beams) {
+  for (const BeamSpec& beam : model.beams()) {
     if (!(beam.section.rhoA > 0)) {
       throw InputError(beam.path + ".rhoA", "modes and dynamics need mass: must be > 0, got 0");
     }
@@ -24,8 +25,8 @@ SparseMatrix AssembleMassMatrix(const Model& model) {
   }
   // A body's coordinates are those of its centre of mass: M = diag(m, m, J), mapped like
   // any raw coordinate (a body coordinate is a dof unless a linear constraint removes it).
-  for (size_t b = 0; b < model.scene().bodies.size(); ++b) {
-    const BodySpec& body = model.scene().bodies[b];
+  for (size_t b = 0; b < model.bodies().size(); ++b) {
+    const BodySpec& body = model.bodies()[b];
     for (int c = 0; c < 3; ++c) {
       const double m = c < 2 ? body.mass : body.inertia;
       const auto& terms = model.raw(model.BodyRawIndex(static_cast<int>(b), c)).terms;

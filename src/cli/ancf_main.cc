@@ -1,61 +1,61 @@
-// ancf: command-line front end of the planar ANCF toolkit.
+// ancf: command-line front end of the planar ANCF toolkit, a client of the library like
+// any other program: read the scene, build the model, hand each part of the scene to the
+// solver or writer that takes it.
 //
-//   ancf static SCENE.json [-o DIR]   static equilibrium along the scene's load path; writes
-//                                     DIR/summary.json, shape.csv, load_path.csv
-//   ancf modes SCENE.json [-o DIR]    vibration modes about the reference, or about the
-//                                     equilibrium under the scene's loads; DIR/modes.csv,
-//                                     mode_shapes.csv, modes.json
-//   ancf dynamic SCENE.json [-o DIR]  time integration (the scene's integrator); DIR/time_series.csv,
-//                                     summary.json, vtk/ and series.pvd when asked
+//   ancf run SCENE.json [-o DIR]      the scene's analysis (static, modes or dynamic)
+//   ancf static|modes|dynamic SCENE.json [-o DIR]
+//                                     the same, insisting on that analysis type
 //   ancf demo                         mass matrix and element energy / force / stiffness of
 //                                     a deformed element for every formulation
-//   ancf --help                       this text
+//   ancf --version, ancf --help, ancf <command> --help
 //
 // Exit status: 0 converged, 1 the solve stopped early (its results are still written),
 // 2 bad input: "error: <path>: <problem>".
 
 #include <algorithm>
 #include <cmath>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
-#include "common/input_error.h"
-#include "element/beam_element.h"
-#include "dynamics/dynamic_system.h"
-#include "model/model.h"
-#include "output/dynamic_output.h"
-#include "output/static_output.h"
-#include "scene/scene_reader.h"
-#include "solvers/modes.h"
-#include "solvers/static_solver.h"
-#include "solvers/time_integration.h"
+#include <ancf/ancf.h>
 
 namespace {
 
+using ancf::Analysis;
+
 constexpr const char* kUsage =
-    "usage: ancf <command>\n"
+    "usage: ancf <command> [options]\n"
     "\n"
     "commands:\n"
-    "  static SCENE.json [-o DIR]  static equilibrium of the scene (docs/scene-format.md);\n"
-    "                              results in DIR (default: SCENE.out next to the scene):\n"
-    "                              summary.json, shape.csv, load_path.csv\n"
-    "  modes SCENE.json [-o DIR]   vibration frequencies and shapes (analysis type \"modes\"),\n"
-    "                              about the equilibrium under the scene's loads if it has\n"
-    "                              any: modes.csv, mode_shapes.csv, modes.json\n"
-    "  dynamic SCENE.json [-o DIR] time integration from rest or the scene's initial motion\n"
-    "                              (analysis type \"dynamic\"): time_series.csv, summary.json\n"
-    "  demo                        mass matrix and energy / force / stiffness of a deformed\n"
-    "                              element, for every formulation\n"
-    "  --help                      this text\n"
+    "  run SCENE.json [-o DIR]      the scene's analysis, by its \"analysis\".\"type\":\n"
+    "                               static (summary.json, shape.csv, load_path.csv), modes\n"
+    "                               (modes.csv, mode_shapes.csv, modes.json) or dynamic\n"
+    "                               (time_series.csv, summary.json, vtk/); results in DIR\n"
+    "                               (default: SCENE.out next to the scene)\n"
+    "  static SCENE.json [-o DIR]   the same, for a scene whose analysis is \"static\"\n"
+    "  modes SCENE.json [-o DIR]    ... \"modes\"\n"
+    "  dynamic SCENE.json [-o DIR]  ... \"dynamic\"\n"
+    "  demo                         mass matrix and energy / force / stiffness of a deformed\n"
+    "                               element, for every formulation\n"
+    "  --version                    the version\n"
+    "  --help                       this text (ancf <command> --help: that command's)\n"
     "\n"
-    "exit status: 0 converged, 1 stopped early (results written), 2 bad input\n";
+    "exit status: 0 converged, 1 stopped early (results written), 2 bad input\n"
+    "scene format: docs/scene-format.md\n";
+
+constexpr const char* kSceneCommandUsage =
+    "usage: ancf %s SCENE.json [-o DIR | --output DIR]\n"
+    "\n"
+    "%s\n"
+    "Options may come in any order. Results go to DIR (default: SCENE.out next to the scene);\n"
+    "exit status: 0 converged, 1 stopped early (results written), 2 bad input.\n";
 
 // A fixed, strongly deformed element: rigid placement at 0.3 rad, stretched ~3 %,
 // end slopes turned by about +-0.25 rad.
@@ -94,154 +94,179 @@ int Demo() {
   return 0;
 }
 
-// The scene file and output folder of "ancf <command> SCENE.json [-o DIR]".
+// "ancf <command> SCENE.json [-o DIR]", options in any order.
 struct Arguments {
   std::string scene_file;
   std::string directory;  // default: SCENE.out next to the scene
+  bool help = false;
 };
 
-Arguments ParseArguments(int argc, char** argv) {
-  if (argc < 3) throw ancf::InputError("command line", std::string(argv[1]) + " needs a scene file");
-  Arguments args{argv[2], ""};
-  for (int k = 3; k < argc; ++k) {
-    const std::string arg = argv[k];
-    if ((arg == "-o" || arg == "--output") && k + 1 < argc) {
-      args.directory = argv[++k];
+Arguments ParseArguments(const std::vector<std::string>& args) {
+  Arguments parsed;
+  for (size_t k = 0; k < args.size(); ++k) {
+    const std::string& arg = args[k];
+    if (arg == "-h" || arg == "--help") {
+      parsed.help = true;
+    } else if (arg == "-o" || arg == "--output") {
+      if (k + 1 == args.size()) throw ancf::InputError("command line", arg + " needs a directory");
+      parsed.directory = args[++k];
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw ancf::InputError("command line", "unknown option \"" + arg + "\"");
+    } else if (parsed.scene_file.empty()) {
+      parsed.scene_file = arg;
     } else {
-      throw ancf::InputError("command line", "unknown argument \"" + arg + "\"");
+      throw ancf::InputError("command line", "unexpected argument \"" + arg + "\" (one scene file per run)");
     }
   }
-  if (args.directory.empty()) {
-    const size_t dot = args.scene_file.rfind(".json");
-    args.directory = (dot == std::string::npos ? args.scene_file : args.scene_file.substr(0, dot)) + ".out";
+  if (parsed.help) return parsed;
+  if (parsed.scene_file.empty()) throw ancf::InputError("command line", "a scene file is required");
+  if (parsed.directory.empty()) {
+    const size_t dot = parsed.scene_file.rfind(".json");
+    parsed.directory = (dot == std::string::npos ? parsed.scene_file : parsed.scene_file.substr(0, dot)) + ".out";
   }
-  return args;
+  return parsed;
 }
 
-// Each command runs one analysis type; a scene of another type is an input error.
-void RequireAnalysis(const ancf::Scene& scene, ancf::StaticOptions::Type type, const char* command) {
-  constexpr const char* kNames[] = {"static", "modes", "dynamic"};
-  if (scene.analysis.type == type) return;
-  throw ancf::InputError("analysis.type", std::string("ancf ") + command + " needs \"" +
-                                              kNames[static_cast<int>(type)] + "\", got \"" +
-                                              kNames[static_cast<int>(scene.analysis.type)] + "\"");
-}
-
-// Steps: read the scene, build the model, check the output folder, solve, write, report.
-int Static(int argc, char** argv) {
-  const auto [scene_file, directory] = ParseArguments(argc, argv);
-  const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
-  RequireAnalysis(scene, ancf::StaticOptions::Type::kStatic, "static");
-  const ancf::Model model = ancf::Model::Build(scene);
-  ancf::PrepareOutputDirectory(directory);
-  const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis);
-  const ancf::StaticResults results = ancf::ComputeResults(model, summary);
-  ancf::WriteStaticResults(model, summary, results, directory);
-
-  std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.num_dofs()
-            << " dofs\n" << summary.BriefReport() << "\n";
-  std::cout.precision(10);
+void PrintTracked(const ancf::Model& model, const ancf::StaticResults& results) {
   for (const ancf::NodeHistory& h : results.tracked) {
-    std::cout << "  " << scene.beams[h.node.beam].name << " node " << h.node.node
-              << ": displacement (" << h.displacement.back().x() << ", " << h.displacement.back().y()
-              << "), rotation " << h.rotation.back() << " rad\n";
+    std::cout << "  " << model.beams()[h.node.beam].name << " node " << h.node.node << ": displacement ("
+              << h.displacement.back().x() << ", " << h.displacement.back().y() << "), rotation "
+              << h.rotation.back() << " rad\n";
   }
-  if (!results.reactions.empty()) {
-    std::cout << "  reaction at the driven coordinate: " << results.reactions.back() << "\n";
-  }
+}
+
+// Steps: solve the load path, write, report.
+int RunStatic(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory) {
+  const ancf::Model& model = scene.model;
+  const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis.statics);
+  const ancf::StaticResults results = ancf::ComputeResults(model, scene.output.nodes, summary);
+  ancf::WriteStaticResults(model, scene.output, summary, results, directory);
+  std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.num_dofs() << " dofs\n"
+            << summary.BriefReport() << "\n";
+  std::cout.precision(10);
+  PrintTracked(model, results);
+  if (model.driven()) std::cout << "  reaction at the driven coordinate: " << summary.path.back().reaction << "\n";
   std::cout << "  results in " << directory << "/\n";
   return summary.usable() ? 0 : 1;
 }
 
-// Steps: read the scene, build the model, check the output folder, reach the state (the
-// load path if the scene has loads), compute the modes, write, report.
-int Modes(int argc, char** argv) {
-  const auto [scene_file, directory] = ParseArguments(argc, argv);
-  const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
-  RequireAnalysis(scene, ancf::StaticOptions::Type::kModes, "modes");
-  const ancf::Model model = ancf::Model::Build(scene);
-  ancf::PrepareOutputDirectory(directory);
+// Steps: reach the state (the load path if the model has loads), compute the modes, write,
+// report.
+int RunModes(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory) {
+  const ancf::Model& model = scene.model;
   ancf::StaticSummary summary;
-  if (scene.loads.empty()) {
-    summary.status = ancf::StaticSummary::Status::kConverged;
+  if (model.loads().empty()) {
+    summary.status = ancf::SolveStatus::kConverged;
     summary.solver = "none (unloaded reference)";
     summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
   } else {
-    summary = ancf::SolveStatic(model, scene.analysis);
-    ancf::WriteStaticResults(model, summary, ancf::ComputeResults(model, summary), directory);
+    summary = ancf::SolveStatic(model, scene.analysis.statics);
+    ancf::WriteStaticResults(model, scene.output, summary, ancf::ComputeResults(model, scene.output.nodes, summary),
+                             directory);
     std::cout << summary.BriefReport() << "\n";
     if (!summary.usable()) return 1;
   }
   const ancf::Modes modes = ancf::ComputeModes(model, summary.q(), summary.load_factor);
-  ancf::WriteModes(model, summary, modes.omega, modes.shapes, scene.analysis.modes, directory);
-  std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor "
-            << summary.load_factor << "\n";
+  const int count = std::min<int>(scene.analysis.modes, modes.omega.size());
+  ancf::WriteModes(model, summary, modes.omega, modes.shapes, count, directory);
+  std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor " << summary.load_factor
+            << "\n";
   std::cout.precision(10);
-  for (int k = 0; k < std::min<int>(scene.analysis.modes, modes.omega.size()); ++k) {
-    std::cout << "  mode " << k + 1 << ": omega " << modes.omega(k) << " rad/time, "
-              << modes.omega(k) / (2 * M_PI) << " cycles/time\n";
+  for (int k = 0; k < count; ++k) {
+    std::cout << "  mode " << k + 1 << ": omega " << modes.omega(k) << " rad/time, " << modes.omega(k) / (2 * M_PI)
+              << " cycles/time\n";
   }
   std::cout << "  results in " << directory << "/\n";
   return 0;
 }
 
-// Steps: read the scene, build the model, check the output folder, integrate (reporting
-// progress every tenth of the run), write, report.
-int Dynamic(int argc, char** argv) {
-  const auto [scene_file, directory] = ParseArguments(argc, argv);
-  const ancf::Scene scene = ancf::ReadSceneFile(scene_file);
-  RequireAnalysis(scene, ancf::StaticOptions::Type::kDynamic, "dynamic");
-  const ancf::Model model = ancf::Model::Build(scene);
-  ancf::PrepareOutputDirectory(directory);
-  const auto setup_start = std::chrono::steady_clock::now();
-  const ancf::DynamicSystem system(model);
-  // The system's pattern and mass matrix are part of the solve, as for statics.
-  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
-  ancf::DynamicRecorder recorder(system, directory);
-  const double end = scene.dynamic.end_time;
+// Steps: integrate (recording each sample, reporting progress every tenth of the run), write,
+// report.
+int RunDynamic(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory) {
+  const ancf::Model& model = scene.model;
+  const ancf::DynamicOptions& options = scene.analysis.dynamic;
+  ancf::DynamicRecorder recorder(model, scene.output, directory);
   int reported = 0;
   ancf::DynamicSummary summary;
   try {
-    summary = ancf::Integrate(system, scene.dynamic, model.ReferenceDofs(), ancf::InitialVelocities(model),
-                              [&](const ancf::DynamicState& state) {
-                                recorder.Observe(state);
-                                while (reported < 10 && state.t >= end * (reported + 1) / 10 * (1 - 1e-12)) {
-                                  std::fprintf(stderr, "\r  t = %g of %g (%d %%)", state.t, end, 10 * ++reported);
-                                }
-                              });
+    summary = ancf::Integrate(model, options, scene.analysis.initial, [&](const ancf::DynamicState& state) {
+      recorder.Observe(state);
+      while (reported < 10 && state.t >= options.end_time * (reported + 1) / 10 * (1 - 1e-12)) {
+        std::fprintf(stderr, "\r  t = %g of %g (%d %%)", state.t, options.end_time, 10 * ++reported);
+      }
+    });
   } catch (const std::bad_alloc&) {
     summary.message = "out of memory during the run";
   }
-  summary.wall_time_seconds += setup;
   std::fputs("\n", stderr);
-  recorder.Write(summary);
-  constexpr const char* kIntegrators[] = {"generalized-alpha", "midpoint", "rk4", "dopri5"};
-  std::cout << scene_file << ": " << model.elements().size() << " elements, " << scene.bodies.size() << " bodies, "
-            << model.num_dofs() << " dofs, " << system.constraints().num_rows() << " multipliers\n  "
-            << kIntegrators[static_cast<int>(scene.dynamic.integrator)] << ": " << ancf::StatusName(summary.status)
+  recorder.Write(summary, options);
+  std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.bodies().size() << " bodies, "
+            << model.num_dofs() << " dofs, " << ancf::MultiplierNames(model).size() << " multipliers\n  "
+            << ancf::IntegratorName(options.integrator) << ": " << ancf::StatusName(summary.status)
             << (summary.message.empty() ? "" : " (" + summary.message + ")") << "\n  t = " << summary.time_reached
             << ", " << summary.steps << " steps (" << summary.rejected_steps << " rejected), " << summary.iterations
-            << " Newton iterations (" << summary.factorizations << " factorizations), " << summary.wall_time_seconds * 1e3 << " ms\n  energy balance drift "
-            << recorder.EnergyDrift() << " of the largest kinetic energy\n";
+            << " Newton iterations (" << summary.factorizations << " factorizations), "
+            << summary.wall_time_seconds * 1e3 << " ms\n  energy balance drift " << summary.energy_drift
+            << " of the largest kinetic energy\n";
   if (!summary.warning.empty()) std::cout << "  warning: " << summary.warning << "\n";
   std::cout << "  results in " << directory << "/\n";
   return summary.usable() ? 0 : 1;
 }
 
+// "run" takes any analysis; "static", "modes" and "dynamic" insist on theirs.
+int RunScene(const std::string& command, const std::vector<std::string>& args) {
+  const auto names = std::begin(ancf::kAnalysisNames);
+  const auto found = std::find(names, std::end(ancf::kAnalysisNames), command);
+  const Arguments parsed = ParseArguments(args);
+  if (parsed.help) {
+    const std::string what = command == "run" ? "Runs the scene's analysis, whatever its type."
+                                              : "Runs a scene whose analysis type is \"" + command + "\".";
+    std::printf(kSceneCommandUsage, command.c_str(), what.c_str());
+    return 0;
+  }
+  const ancf::Scene scene = ancf::ReadSceneFile(parsed.scene_file);
+  const Analysis::Type type = scene.analysis.type;
+  if (found != std::end(ancf::kAnalysisNames) && static_cast<int>(type) != found - names) {
+    throw ancf::InputError("analysis.type", "ancf " + command + " needs \"" + command + "\", got \"" +
+                                                ancf::kAnalysisNames[static_cast<int>(type)] +
+                                                "\" (ancf run takes any)");
+  }
+  ancf::PrepareOutputDirectory(parsed.directory);
+  switch (type) {
+    case Analysis::Type::kStatic:
+      return RunStatic(scene, parsed.scene_file, parsed.directory);
+    case Analysis::Type::kModes:
+      return RunModes(scene, parsed.scene_file, parsed.directory);
+    case Analysis::Type::kDynamic:
+      break;
+  }
+  return RunDynamic(scene, parsed.scene_file, parsed.directory);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
+  const std::vector<std::string> args(argv + std::min(argc, 1), argv + argc);
+  if (args.empty()) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const std::string& command = args[0];
+  if (command == "--help" || command == "-h") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (command == "--version") {
+    std::printf("ancf %s\n", ANCF_VERSION_STRING);
+    return 0;
   }
   try {
-    const std::string command = argv[1];
     if (command == "demo") return Demo();
-    if (command == "static") return Static(argc, argv);
-    if (command == "modes") return Modes(argc, argv);
-    if (command == "dynamic") return Dynamic(argc, argv);
-    std::fprintf(stderr, "error: unknown command \"%s\"\n\n%s", argv[1], kUsage);
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (command == "run" || command == "static" || command == "modes" || command == "dynamic") {
+      return RunScene(command, rest);
+    }
+    std::fprintf(stderr, "error: unknown command \"%s\"\n\n%s", command.c_str(), kUsage);
     return 2;
   } catch (const ancf::InputError& error) {
     std::fprintf(stderr, "error: %s\n", error.what());

@@ -1,8 +1,9 @@
+#include "common/check.h"
 #include "dynamics/constraints.h"
 
 #include <ceres/jet.h>
 
-#include "common/input_error.h"
+#include <ancf/input_error.h>
 #include "common/planar.h"
 
 namespace ancf {
@@ -77,7 +78,6 @@ void ConstraintSet::Local(const Item& item, const T* y, T* g) {
 }
 
 ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
-  const Scene& scene = model.scene();
   auto raw_of = [&](const PointRef& p, bool with_slope, std::vector<int>* raw) {
     switch (p.kind) {
       case PointRef::Kind::kNode:
@@ -91,8 +91,8 @@ ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
     }
     return 0;
   };
-  auto angle_of = [&](const PointRef& p) { return p.kind == PointRef::Kind::kBody ? scene.bodies[p.body].angle : 0.0; };
-  for (const PointJointSpec& joint : scene.point_joints) {
+  auto angle_of = [&](const PointRef& p) { return p.kind == PointRef::Kind::kBody ? model.bodies()[p.body].angle : 0.0; };
+  for (const PointJointSpec& joint : model.point_joints()) {
     Item item;
     item.path = joint.path;
     std::vector<int> raw;
@@ -109,7 +109,7 @@ ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
       case PointJointSpec::Type::kRigid:
         item.type = Item::Type::kRigid;
         item.rows = 3;
-        item.direction = Rotate(-angle_of(joint.b), scene.beams[joint.a.node.beam].direction);
+        item.direction = Rotate(-angle_of(joint.b), model.beams()[joint.a.node.beam].direction);
         break;
       case PointJointSpec::Type::kPrismatic:
         item.type = Item::Type::kPrismatic;
@@ -121,7 +121,7 @@ ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
     item.gather = model.MakeGather(raw);
     items_.push_back(std::move(item));
   }
-  for (const DriveSpec& drive : scene.drives) {
+  for (const DriveSpec& drive : model.drives()) {
     Item item;
     item.type = Item::Type::kDrive;
     item.path = drive.path;

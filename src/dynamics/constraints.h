@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "model/model.h"
+#include <ancf/model/model.h>
 
 namespace ancf {
 

@@ -4,41 +4,45 @@
 #include <sstream>
 
 #include "assembly/mass_matrix.h"
-#include "common/input_error.h"
+#include <ancf/input_error.h>
+
+#include "common/check.h"
 #include "common/kernel_counters.h"
 
 namespace ancf {
 
-DynamicSystem::DynamicSystem(const Model& model)
-    : model_(model), statics_(model), constraints_(model), damping_(model.scene().dynamic.damping) {
+DynamicSystem::DynamicSystem(const Model& model, const DampingOptions& damping)
+    : model_(model), forces_(model), constraints_(model), damping_(damping) {
   if (const std::string follower = model.FirstFollowerLoad(); !follower.empty()) {
     throw InputError(follower, "follower loads are not supported in dynamics yet");
   }
   // M in K's pattern (M's entries are a subset), so iteration matrices are value-wise sums.
-  M_ = SparseMatrix(statics_.pattern() * 0.0 + AssembleMassMatrix(model));
-  ANCF_CHECK(M_.nonZeros() == statics_.pattern().nonZeros());
-  for (const LoadSpec& load : model.scene().loads) {
-    if (load.function.type != TimeFunction::Type::kConstant || load.function.value != 1) constant_loads_ = false;
+  M_ = SparseMatrix(forces_.pattern() * 0.0 + AssembleMassMatrix(model));
+  ANCF_CHECK(M_.nonZeros() == forces_.pattern().nonZeros());
+  for (const LoadSpec& load : model.loads()) {
+    if (load.function && (load.function->type != TimeFunction::Type::kConstant || load.function->value != 1)) {
+      constant_loads_ = false;
+    }
   }
 }
 
 std::vector<double> DynamicSystem::LoadFactors(double t) const {
   if (constant_loads_) return {};
   std::vector<double> factors;
-  for (const LoadSpec& load : model_.scene().loads) factors.push_back(load.function(t)(0));
+  for (const LoadSpec& load : model_.loads()) factors.push_back(load.function ? (*load.function)(t)(0) : 1.0);
   return factors;
 }
 
 void DynamicSystem::Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, Eigen::VectorXd* F,
                            SparseMatrix* K, SparseMatrix* C) const {
   const std::vector<double> factors = LoadFactors(t);
-  statics_.Evaluate(q, 1.0, F, K, factors.empty() ? nullptr : &factors);
+  forces_.Evaluate(q, 1.0, F, K, factors.empty() ? nullptr : &factors);
   if (!damping_.active()) return;
   if (C != nullptr) {
     if (C->nonZeros() != M_.nonZeros()) *C = M_;
     Eigen::Map<Eigen::VectorXd>(C->valuePtr(), C->nonZeros()).setZero();
   }
-  if (damping_.strain_rate > 0) statics_.AddStrainRateDamping(q, v, damping_.strain_rate, F, C);
+  if (damping_.strain_rate > 0) forces_.AddStrainRateDamping(q, v, damping_.strain_rate, F, C);
   if (damping_.mass_proportional > 0) {
     kernel_counters::Add(kernel_counters::kDamping, 1);
     *F += damping_.mass_proportional * (M_ * v);
@@ -67,8 +71,8 @@ Eigen::Vector3d DynamicSystem::Momentum(const Eigen::VectorXd& x, const Eigen::V
       }
     }
   }
-  for (size_t b = 0; b < model_.scene().bodies.size(); ++b) {
-    const BodySpec& body = model_.scene().bodies[b];
+  for (size_t b = 0; b < model_.bodies().size(); ++b) {
+    const BodySpec& body = model_.bodies()[b];
     const int v = model_.BodyRawIndex(static_cast<int>(b), 0);
     p.head<2>() += body.mass * x_dot.segment<2>(v);
     p(2) += body.mass * cross(x(v), x(v + 1), x_dot(v), x_dot(v + 1)) + body.inertia * x_dot(v + 2);
@@ -79,7 +83,7 @@ Eigen::Vector3d DynamicSystem::Momentum(const Eigen::VectorXd& x, const Eigen::V
 double DynamicSystem::DampingPower(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
   if (!damping_.active()) return 0;
   Eigen::VectorXd D = damping_.mass_proportional * (M_ * v);
-  if (damping_.strain_rate > 0) statics_.AddStrainRateDamping(q, v, damping_.strain_rate, &D, nullptr);
+  if (damping_.strain_rate > 0) forces_.AddStrainRateDamping(q, v, damping_.strain_rate, &D, nullptr);
   return v.dot(D);
 }
 

@@ -6,7 +6,7 @@
 //
 // with M the constant mass matrix (beams, Eq. 8, and rigid bodies), F = R(q, t) + D(q, q')
 // the internal forces minus the loads (each load times its time function) plus damping, and
-// g the multiplier constraints (constraints.h). Only what the scene needs is evaluated: no
+// g the multiplier constraints (constraints.h). Only what the model needs is evaluated: no
 // damping kernels without damping, no load factors when every load is constant, no
 // multiplier algebra without multiplier constraints, and the stiffness kernels only when an
 // implicit integrator asks for K.
@@ -17,28 +17,29 @@
 #include <Eigen/Core>
 #include <Eigen/SparseLU>
 
-#include "assembly/sparse_ldlt.h"
-#include "assembly/static_system.h"
+#include <ancf/model/model.h>
+#include <ancf/solvers/time_integration.h>
+
+#include "assembly/force_assembler.h"
 #include "dynamics/constraints.h"
-#include "model/model.h"
+#include "linalg/sparse_ldlt.h"
+#include "linalg/sparse_matrix.h"
 
 namespace ancf {
-
-using RowSparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
 class DynamicSystem {
  public:
   // @throws InputError when a beam has no mass or a follower load is present.
-  explicit DynamicSystem(const Model& model);
+  DynamicSystem(const Model& model, const DampingOptions& damping);
 
   const Model& model() const { return model_; }
-  const StaticSystem& statics() const { return statics_; }
+  const ForceAssembler& forces() const { return forces_; }
   const ConstraintSet& constraints() const { return constraints_; }
-  // M in K's sparsity pattern (StaticSystem::pattern()).
+  // M in K's sparsity pattern (ForceAssembler::pattern()).
   const SparseMatrix& mass() const { return M_; }
   bool damped() const { return damping_.active(); }
 
-  // Each scene load's time function at t (Scene::loads order); empty when every load is
+  // Each load's time function at t (Model::loads() order); empty when every load is
   // constant at 1, so the static assembly runs unchanged.
   std::vector<double> LoadFactors(double t) const;
 
@@ -58,7 +59,7 @@ class DynamicSystem {
 
  private:
   const Model& model_;
-  StaticSystem statics_;
+  ForceAssembler forces_;
   ConstraintSet constraints_;
   SparseMatrix M_;
   DampingOptions damping_;

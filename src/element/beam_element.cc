@@ -1,11 +1,12 @@
-#include "element/beam_element.h"
+#include <ancf/element/beam_element.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "common/input_error.h"
+#include <ancf/input_error.h>
+#include "common/check.h"
 #include "common/kernel_counters.h"
-#include "element_loads.h"
+#include <ancf/generated/element_loads.h>
 
 namespace ancf {
 namespace {

@@ -1,7 +1,8 @@
+#include "common/check.h"
 #include "loads/nodal_loads.h"
 
-#include "common/input_error.h"
-#include "element/beam_element.h"
+#include <ancf/input_error.h>
+#include <ancf/element/beam_element.h>
 
 namespace ancf {
 

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "scene/scene.h"
+#include <ancf/model/model_spec.h>
 
 namespace ancf {
 

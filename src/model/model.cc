@@ -1,4 +1,4 @@
-#include "model/model.h"
+#include <ancf/model/model.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "common/input_error.h"
+#include <ancf/input_error.h>
 
 namespace ancf {
 namespace {
@@ -108,58 +108,61 @@ class Eliminator {
   std::vector<bool> free_;
 };
 
-Eigen::Vector2d NodePosition(const BeamSpec& beam, int node) {
+}  // namespace
+
+Eigen::Vector2d ReferencePosition(const BeamSpec& beam, int node) {
   return beam.start + beam.direction * (beam.length * node / beam.elements);
 }
 
-}  // namespace
-
-Model Model::Build(const Scene& scene) {
+Model Model::Build(const ModelSpec& spec) {
   Model model;
-  model.scene_ = scene;
+  model.spec_ = spec;
   int n = 0;
-  for (const BeamSpec& beam : scene.beams) {
+  for (const BeamSpec& beam : spec.beams) {
     model.beam_offset_.push_back(n);
     n += 4 * (beam.elements + 1);
   }
   model.body_offset_ = n;
-  n += 3 * static_cast<int>(scene.bodies.size());
+  n += 3 * static_cast<int>(spec.bodies.size());
   model.length_scale_ = 0;
-  for (const BeamSpec& beam : scene.beams) model.length_scale_ = std::max(model.length_scale_, beam.length);
+  for (const BeamSpec& beam : spec.beams) {
+    model.length_scale_ = std::max(model.length_scale_, beam.length);
+    model.element_length_.push_back(beam.length / beam.elements);
+  }
   model.reference_.resize(n);
-  for (size_t b = 0; b < scene.beams.size(); ++b) {
-    const BeamSpec& beam = scene.beams[b];
+  for (size_t b = 0; b < spec.beams.size(); ++b) {
+    const BeamSpec& beam = spec.beams[b];
     for (int node = 0; node <= beam.elements; ++node) {
       const int v = model.RawIndex(b, node, 0);
-      model.reference_.segment<2>(v) = NodePosition(beam, node);
+      model.reference_.segment<2>(v) = ReferencePosition(beam, node);
       model.reference_.segment<2>(v + 2) = beam.direction;
     }
   }
-  for (size_t b = 0; b < scene.bodies.size(); ++b) {
+  for (size_t b = 0; b < spec.bodies.size(); ++b) {
     const int v = model.BodyRawIndex(static_cast<int>(b), 0);
-    model.reference_.segment<2>(v) = scene.bodies[b].position;
-    model.reference_(v + 2) = scene.bodies[b].angle;
+    model.reference_.segment<2>(v) = spec.bodies[b].position;
+    model.reference_(v + 2) = spec.bodies[b].angle;
   }
 
   std::vector<Constraint> constraints;
   auto fix = [&](int v, const std::string& path, const std::string& what) {
     constraints.push_back({{{v, 1.0}}, model.reference_(v), 0.0, path, what});
   };
-  for (const JointSpec& joint : scene.joints) {
+  for (const JointSpec& joint : spec.joints) {
     const int a = model.RawIndex(joint.a, 0), b = model.RawIndex(joint.b, 0);
     for (int c = 0; c < 2; ++c) {
       constraints.push_back({{{b + c, 1.0}, {a + c, -1.0}}, 0, 0, joint.path, "the joint"});
     }
     if (joint.type == JointSpec::Type::kRigid) {
-      const Eigen::Vector2d ta = scene.beams[joint.a.beam].direction;
-      const Eigen::Vector2d tb = scene.beams[joint.b.beam].direction;
+      const Eigen::Vector2d ta = spec.beams[joint.a.beam].direction;
+      const Eigen::Vector2d tb = spec.beams[joint.b.beam].direction;
       const double phi = TurnAngle(ta, tb);
       const double c = std::cos(phi), s = std::sin(phi);
       constraints.push_back({{{b + 2, 1.0}, {a + 2, -c}, {a + 3, s}}, 0, 0, joint.path, "the joint"});
       constraints.push_back({{{b + 3, 1.0}, {a + 2, -s}, {a + 3, -c}}, 0, 0, joint.path, "the joint"});
     }
   }
-  for (const SupportSpec& support : scene.supports) {
+  for (const SupportSpec& support : spec.supports) {
     const int v = model.RawIndex(support.node, 0);
     switch (support.type) {
       case SupportSpec::Type::kClamp: {
@@ -180,17 +183,17 @@ Model Model::Build(const Scene& scene) {
         break;
     }
   }
-  const StaticOptions& analysis = scene.analysis;
-  if (analysis.control == StaticOptions::Control::kDisplacement) {
-    const int v = model.RawIndex(analysis.controlled_node, analysis.controlled_coordinate);
-    if (analysis.target == model.reference_(v)) {
+  if (spec.driven) {
+    const DrivenCoordinate& driven = *spec.driven;
+    const int v = model.RawIndex(driven.node, driven.coordinate);
+    if (driven.target == model.reference_(v)) {
       std::ostringstream value;
-      value << analysis.target;
-      throw InputError(analysis.path + ".controlled.target",
+      value << driven.target;
+      throw InputError(driven.path + ".target",
                        "equals the coordinate's reference value " + value.str() + ": nothing to drive");
     }
-    constraints.push_back({{{v, 1.0}}, model.reference_(v), analysis.target - model.reference_(v),
-                           analysis.path + ".controlled", "the driven coordinate"});
+    constraints.push_back({{{v, 1.0}}, model.reference_(v), driven.target - model.reference_(v), driven.path,
+                           "the driven coordinate"});
   }
 
   Eliminator eliminator(n);
@@ -211,10 +214,11 @@ Model Model::Build(const Scene& scene) {
     map.offset_rate = e.c1;
   }
 
-  for (size_t b = 0; b < scene.beams.size(); ++b) {
-    const BeamSpec& beam = scene.beams[b];
-    ElementParameters section = beam.section;
-    section.length = beam.length / beam.elements;
+  for (size_t b = 0; b < spec.beams.size(); ++b) {
+    const BeamSpec& beam = spec.beams[b];
+    ElementParameters section;
+    static_cast<BeamSection&>(section) = beam.section;
+    section.length = model.element_length_[b];
     const BeamElement element = BeamElement::Create(section, beam.path);
     for (int k = 0; k < beam.elements; ++k) {
       std::vector<int> raw;
@@ -223,8 +227,8 @@ Model Model::Build(const Scene& scene) {
     }
   }
 
-  for (size_t index = 0; index < scene.loads.size(); ++index) {
-    const LoadSpec& load = scene.loads[index];
+  for (size_t index = 0; index < spec.loads.size(); ++index) {
+    const LoadSpec& load = spec.loads[index];
     switch (load.type) {
       case LoadSpec::Type::kForce:
       case LoadSpec::Type::kMoment:
@@ -246,8 +250,8 @@ Model Model::Build(const Scene& scene) {
           for (int c = 0; c < 8; ++c) Q_load(e.gather.raw[c]) += Q(c);
         }
         if (load.type == LoadSpec::Type::kGravity) {
-          for (size_t b = 0; b < scene.bodies.size(); ++b) {
-            Q_load.segment<2>(model.BodyRawIndex(static_cast<int>(b), 0)) += scene.bodies[b].mass * load.value;
+          for (size_t b = 0; b < spec.bodies.size(); ++b) {
+            Q_load.segment<2>(model.BodyRawIndex(static_cast<int>(b), 0)) += spec.bodies[b].mass * load.value;
           }
         }
         if (model.distributed_load_.size() == 0) model.distributed_load_ = Eigen::VectorXd::Zero(n);
@@ -306,6 +310,24 @@ std::string Model::FirstFollowerLoad() const {
   return "";
 }
 
+double Model::mass() const {
+  double mass = 0;
+  for (const BeamSpec& beam : spec_.beams) mass += beam.section.rhoA * beam.length;
+  for (const BodySpec& body : spec_.bodies) mass += body.mass;
+  return mass;
+}
+
+void Model::RequireStatic() const {
+  if (!spec_.bodies.empty()) throw InputError(spec_.bodies.front().path, "rigid bodies need a dynamic analysis");
+  if (!spec_.point_joints.empty()) {
+    throw InputError(spec_.point_joints.front().path, "joints with points (multipliers) need a dynamic analysis");
+  }
+  if (!spec_.drives.empty()) throw InputError(spec_.drives.front().path, "drives need a dynamic analysis");
+  for (const LoadSpec& load : spec_.loads) {
+    if (load.function) throw InputError(load.path + ".time_function", "only a dynamic analysis takes time functions");
+  }
+}
+
 Eigen::VectorXd Model::ReferenceDofs() const {
   Eigen::VectorXd q(num_dofs_);
   for (int d = 0; d < num_dofs_; ++d) q(d) = reference_(dof_raw_[d]);
@@ -336,12 +358,12 @@ Eigen::VectorXd Model::ExpandVelocity(const Eigen::VectorXd& v) const {
 std::string Model::DescribeRaw(int v) const {
   if (v >= body_offset_) {
     constexpr const char* kNames[3] = {"x", "y", "angle"};
-    return "body \"" + scene_.bodies[(v - body_offset_) / 3].name + "\" " + kNames[(v - body_offset_) % 3];
+    return "body \"" + spec_.bodies[(v - body_offset_) / 3].name + "\" " + kNames[(v - body_offset_) % 3];
   }
   const int b = static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) -
                                  beam_offset_.begin()) - 1;
   std::ostringstream out;
-  out << "beam \"" << scene_.beams[b].name << "\" node " << (v - beam_offset_[b]) / 4 << " "
+  out << "beam \"" << spec_.beams[b].name << "\" node " << (v - beam_offset_[b]) / 4 << " "
       << kCoordinateNames[(v - beam_offset_[b]) % 4];
   return out.str();
 }

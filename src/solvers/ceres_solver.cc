@@ -6,8 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "assembly/static_system.h"
-#include "common/input_error.h"
+#include "assembly/force_assembler.h"
+#include <ancf/input_error.h>
 #include "common/kernel_counters.h"
 
 namespace ancf {
@@ -168,7 +168,7 @@ class NodeLoadCost : public GatherCost {
 // residual block copies its rows of R and K.
 class AssembleAtEvaluationPoint : public ceres::EvaluationCallback {
  public:
-  AssembleAtEvaluationPoint(const StaticSystem& system, const Eigen::VectorXd& q, const StepState& state)
+  AssembleAtEvaluationPoint(const ForceAssembler& system, const Eigen::VectorXd& q, const StepState& state)
       : system_(system), q_(q), state_(state) {}
 
   void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override {
@@ -181,7 +181,7 @@ class AssembleAtEvaluationPoint : public ceres::EvaluationCallback {
   const SparseMatrix& K() const { return K_; }
 
  private:
-  const StaticSystem& system_;
+  const ForceAssembler& system_;
   const Eigen::VectorXd& q_;
   const StepState& state_;
   Eigen::VectorXd R_;
@@ -343,12 +343,12 @@ class CeresStepSolver : public StepSolver {
     result.force_scale = system_.Evaluate(q_, lambda, &R, nullptr);
     result.residual_norm = R.lpNorm<Eigen::Infinity>();
     if (!std::isfinite(result.residual_norm)) {
-      result.status = StaticSummary::Status::kNonFinite;
+      result.status = SolveStatus::kNonFinite;
       result.message = "the residual is not finite";
     } else if (summary.termination_type == ceres::CONVERGENCE) {
-      result.status = StaticSummary::Status::kConverged;
+      result.status = SolveStatus::kConverged;
     } else {
-      result.status = StaticSummary::Status::kNotConverged;
+      result.status = SolveStatus::kNotConverged;
       result.message = "Ceres: " + summary.message;
     }
     return result;
@@ -379,7 +379,7 @@ class CeresStepSolver : public StepSolver {
 
   const Model& model_;
   const StaticOptions options_;
-  StaticSystem system_;
+  ForceAssembler system_;
   BlockLayout layout_;
   Eigen::VectorXd q_;  // parameter block storage
   StepState state_;

@@ -11,17 +11,16 @@
 // Ceres' Gauss-Newton model J^T J is then the material stiffness itself, as well conditioned
 // as K: the equilibrium-residual form (residual R, Jacobian K) would square K's condition
 // number in J^T J and, measured on the stiff cantilever, does not converge
-// (../shared/docs/static-solver-notes.md). The energy form takes conservative loads only: a
+// (docs/static-solver.md). The energy form takes conservative loads only: a
 // scene with follower forces is refused with an InputError naming the load (the equilibrium
 // form, kept for comparison, takes them).
 //
-// Prefer NewtonStepSolver (static_solver.h): same answers, 10-100x fewer iterations. This one
+// Prefer Newton (StaticOptions::Solver::kNewton): same answers, 10-100x fewer iterations. This one
 // is the independent cross-check the project promises.
 
 #include <memory>
 
-#include "model/model.h"
-#include "solvers/static_solver.h"
+#include "solvers/step_solver.h"
 
 namespace ancf {
 

@@ -3,10 +3,10 @@
 #include <random>
 #include <sstream>
 
-#include "assembly/sparse_ldlt.h"
-#include "common/input_error.h"
+#include "linalg/sparse_ldlt.h"
+#include <ancf/input_error.h>
 #include "dynamics/dynamic_system.h"
-#include "solvers/time_integration.h"
+#include "solvers/integrators.h"
 
 namespace ancf {
 namespace {
@@ -56,7 +56,7 @@ double HighestFrequency(const DynamicSystem& system, const Eigen::VectorXd& q, c
 }  // namespace
 
 DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
-                                 const Eigen::VectorXd& v0, const std::function<void(const DynamicState&)>& observe) {
+                                 const Eigen::VectorXd& v0, const StepObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   const bool adaptive = options.integrator == DynamicOptions::Integrator::kDopri5;
   const char* name = adaptive ? "dopri5" : "rk4";
@@ -108,7 +108,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
   state.v = v0;
   state.qdd = accel(0, q0, v0);
   state.a = state.qdd;
-  observe(state);
+  observe(&state);
 
   // Per-component error scale (dopri5): positions against the structure's size, velocities
   // against that size per unit of the run's duration.
@@ -203,7 +203,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
     state = std::move(next);
     ++summary.steps;
     try {
-      observe(state);
+      observe(&state);
     } catch (const StopRun& stop) {
       failure = stop.reason;
       break;
@@ -214,7 +214,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
     message << failure << " at t = " << state.t;
     summary.message = message.str();
   }
-  if (state.t == options.end_time && failure.empty()) summary.status = StaticSummary::Status::kConverged;
+  if (state.t == options.end_time && failure.empty()) summary.status = SolveStatus::kConverged;
   summary.time_reached = state.t;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

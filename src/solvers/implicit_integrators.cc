@@ -3,35 +3,12 @@
 #include <limits>
 #include <sstream>
 
-#include "common/input_error.h"
+#include <ancf/input_error.h>
 #include "dynamics/dynamic_system.h"
-#include "solvers/time_integration.h"
+#include "solvers/integrators.h"
+#include "solvers/step_solver.h"
 
 namespace ancf {
-
-Eigen::VectorXd InitialVelocities(const Model& model) {
-  const InitialMotion& m = model.scene().initial;
-  const Eigen::VectorXd& x = model.reference();
-  auto turn = [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(-m.angular_velocity * p.y(), m.angular_velocity * p.x()); };
-  // The rigid field on every raw coordinate: positions move with it, slopes turn with it.
-  Eigen::VectorXd x_dot(model.num_raw());
-  const Scene& scene = model.scene();
-  for (size_t b = 0; b < scene.beams.size(); ++b) {
-    for (int node = 0; node <= scene.beams[b].elements; ++node) {
-      const int v = model.RawIndex(static_cast<int>(b), node, 0);
-      x_dot.segment<2>(v) = m.velocity + turn(x.segment<2>(v) - m.center);
-      x_dot.segment<2>(v + 2) = turn(x.segment<2>(v + 2));
-    }
-  }
-  for (size_t b = 0; b < scene.bodies.size(); ++b) {
-    const int v = model.BodyRawIndex(static_cast<int>(b), 0);
-    x_dot.segment<2>(v) = m.velocity + turn(x.segment<2>(v) - m.center);
-    x_dot(v + 2) = m.angular_velocity;
-  }
-  Eigen::VectorXd v(model.num_dofs());
-  for (int d = 0; d < model.num_dofs(); ++d) v(d) = x_dot(model.DofRaw(d));
-  return v;
-}
 
 namespace {
 
@@ -178,7 +155,7 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
 }  // namespace
 
 DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
-                                 const Eigen::VectorXd& v0, const std::function<void(const DynamicState&)>& observe) {
+                                 const Eigen::VectorXd& v0, const StepObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   const bool midpoint = options.integrator == DynamicOptions::Integrator::kMidpoint;
   const Model& model = system.model();
@@ -207,7 +184,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   state.qdd = consistent.qdd;
   state.a = state.qdd;
   state.lambda = consistent.lambda;
-  observe(state);
+  observe(&state);
 
   Workspace workspace;
   bool stopped = false;
@@ -289,7 +266,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     ++summary.steps;
     ++workspace.matrix_age;
     try {
-      observe(state);
+      observe(&state);
     } catch (const StopRun& stop) {
       summary.message = stop.reason;
       stopped = true;
@@ -299,30 +276,11 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     // full iteration's check by the next residual is part of it).
     if (outcome.full_iterations < kEasyStep && h < options.time_step) h = std::min(2 * h, options.time_step);
   }
-  if (state.t == options.end_time && !stopped) summary.status = StaticSummary::Status::kConverged;
+  if (state.t == options.end_time && !stopped) summary.status = SolveStatus::kConverged;
   summary.time_reached = state.t;
   summary.factorizations = workspace.factorizations;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
-}
-
-DynamicSummary Integrate(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
-                         const Eigen::VectorXd& v0, const std::function<void(const DynamicState&)>& observe) {
-  switch (options.integrator) {
-    case DynamicOptions::Integrator::kGeneralizedAlpha:
-    case DynamicOptions::Integrator::kMidpoint:
-      return IntegrateImplicit(system, options, q0, v0, observe);
-    case DynamicOptions::Integrator::kRk4:
-    case DynamicOptions::Integrator::kDopri5:
-      break;
-  }
-  return IntegrateExplicit(system, options, q0, v0, observe);
-}
-
-DynamicSummary Integrate(const Model& model, const DynamicOptions& options, const Eigen::VectorXd& q0,
-                         const Eigen::VectorXd& v0, const std::function<void(const DynamicState&)>& observe) {
-  const DynamicSystem system(model);
-  return Integrate(system, options, q0, v0, observe);
 }
 
 }  // namespace ancf

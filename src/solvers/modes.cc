@@ -1,10 +1,10 @@
-#include "solvers/modes.h"
+#include <ancf/solvers/modes.h>
 
 #include <Eigen/Eigenvalues>
 
 #include "assembly/mass_matrix.h"
-#include "assembly/static_system.h"
-#include "common/input_error.h"
+#include "assembly/force_assembler.h"
+#include <ancf/input_error.h>
 
 namespace ancf {
 
@@ -13,7 +13,7 @@ Modes ComputeModes(const Model& model, const Eigen::VectorXd& q, double lambda) 
   if (const std::string follower = model.FirstFollowerLoad(); !follower.empty()) {
     throw InputError(follower, "a follower load makes the tangent unsymmetric: no real modes");
   }
-  const StaticSystem system(model);
+  const ForceAssembler system(model);
   Eigen::VectorXd R;
   SparseMatrix K;
   system.Evaluate(q, lambda, &R, &K);

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "assembly/static_system.h"
-#include "assembly/sparse_ldlt.h"
-#include "solvers/static_solver.h"
+#include "assembly/force_assembler.h"
+#include "linalg/sparse_ldlt.h"
+#include "solvers/step_solver.h"
 
 namespace ancf {
 namespace {
@@ -25,34 +25,34 @@ class NewtonStepSolver : public StepSolver {
     for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
       result.force_scale = system_.Evaluate(*q, lambda, &R, &K_);
       result.residual_norm = R.lpNorm<Eigen::Infinity>();
-      if (!std::isfinite(result.residual_norm)) return Fail(StaticSummary::Status::kNonFinite, "the residual is not finite", &result);
+      if (!std::isfinite(result.residual_norm)) return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
       if (result.residual_norm <= options_.tolerance * result.force_scale) {
-        result.status = StaticSummary::Status::kConverged;
+        result.status = SolveStatus::kConverged;
         return result;
       }
       if (!Factorize(&result)) return result;
       step = system_.symmetric() ? ldlt_.Solve(-R) : Eigen::VectorXd(lu_.solve(-R));
       if (!step.allFinite()) {
-        return Fail(StaticSummary::Status::kSingular, "the Newton step is not finite: singular tangent", &result);
+        return Fail(SolveStatus::kSingular, "the Newton step is not finite: singular tangent", &result);
       }
       *q += step;
       result.iterations = iteration;
       if (step.cwiseQuotient(scale_).lpNorm<Eigen::Infinity>() <= options_.tolerance) {
         result.force_scale = system_.Evaluate(*q, lambda, &R, nullptr);
         result.residual_norm = R.lpNorm<Eigen::Infinity>();
-        if (!std::isfinite(result.residual_norm)) return Fail(StaticSummary::Status::kNonFinite, "the residual is not finite", &result);
-        result.status = StaticSummary::Status::kConverged;
+        if (!std::isfinite(result.residual_norm)) return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
+        result.status = SolveStatus::kConverged;
         return result;
       }
     }
     std::ostringstream message;
     message << "Newton did not converge in " << options_.max_iterations
             << " iterations (residual " << result.residual_norm << ")";
-    return Fail(StaticSummary::Status::kNotConverged, message.str(), &result);
+    return Fail(SolveStatus::kNotConverged, message.str(), &result);
   }
 
  private:
-  static Result Fail(StaticSummary::Status status, const std::string& message, Result* result) {
+  static Result Fail(SolveStatus status, const std::string& message, Result* result) {
     result->status = status;
     result->message = message;
     return *result;
@@ -71,7 +71,7 @@ class NewtonStepSolver : public StepSolver {
     if (!system_.symmetric()) {
       lu_.factorize(K_);
       if (lu_.info() == Eigen::Success) return true;
-      Fail(StaticSummary::Status::kSingular,
+      Fail(SolveStatus::kSingular,
            "the tangent is singular (" + lu_.lastErrorMessage() +
                "): the structure is a mechanism or lacks supports",
            result);
@@ -100,7 +100,7 @@ class NewtonStepSolver : public StepSolver {
     }
     std::string where;
     if (worst >= 0) where = " at " + system_.model().DescribeRaw(system_.model().DofRaw(worst));
-    Fail(StaticSummary::Status::kSingular,
+    Fail(SolveStatus::kSingular,
          "the tangent is singular" + where + ": the structure is a mechanism or lacks supports",
          result);
     return false;
@@ -109,7 +109,7 @@ class NewtonStepSolver : public StepSolver {
   static constexpr double kOwnPivotRatio = 1e-14;
   static constexpr double kGlobalPivotRatio = 1e-15;
 
-  StaticSystem system_;
+  ForceAssembler system_;
   const StaticOptions options_;
   Eigen::VectorXd scale_;
   SparseMatrix K_;

@@ -1,11 +1,16 @@
-#include "solvers/static_solver.h"
+#include <ancf/solvers/static_solver.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
+#include <ancf/input_error.h>
+
+#include "assembly/force_assembler.h"
+#include "common/format.h"
 #include "solvers/ceres_solver.h"
+#include "solvers/step_solver.h"
 
 namespace ancf {
 namespace {
@@ -24,14 +29,40 @@ constexpr double kMaxExtrapolation = 2;  // the predictor's reach, in previous s
 
 }  // namespace
 
-const char* StatusName(StaticSummary::Status status) {
+const char* StatusName(SolveStatus status) {
   switch (status) {
-    case StaticSummary::Status::kConverged: return "converged";
-    case StaticSummary::Status::kNotConverged: return "not_converged";
-    case StaticSummary::Status::kSingular: return "singular";
-    case StaticSummary::Status::kNonFinite: return "non_finite";
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kNotConverged: return "not_converged";
+    case SolveStatus::kSingular: return "singular";
+    case SolveStatus::kNonFinite: return "non_finite";
   }
   return "unknown";
+}
+
+void StaticOptions::Validate(const std::string& path) const {
+  const std::string factors_path = path + ".load_factors";
+  for (size_t k = 0; k < load_factors.size(); ++k) {
+    const std::string item = factors_path + "[" + std::to_string(k) + "]";
+    const double factor = load_factors[k];
+    if (!(factor > 0 && factor <= 1)) throw InputError(item, "must be in (0, 1], got " + Show(factor));
+    if (k > 0 && !(factor > load_factors[k - 1])) {
+      throw InputError(item, "must exceed the previous factor " + Show(load_factors[k - 1]) + ", got " + Show(factor));
+    }
+  }
+  if (!load_factors.empty() && load_factors.back() != 1) {
+    throw InputError(factors_path + "[" + std::to_string(load_factors.size() - 1) + "]",
+                     "the last load factor must be 1, got " + Show(load_factors.back()));
+  }
+  if (load_steps < 1) throw InputError(path + ".load_steps", "must be >= 1, got " + std::to_string(load_steps));
+  if (max_iterations < 1) {
+    throw InputError(path + ".max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
+  }
+  if (!(min_step > 0)) throw InputError(path + ".min_step", "must be > 0, got " + Show(min_step));
+  if (!(tolerance > 0)) throw InputError(path + ".tolerance", "must be > 0, got " + Show(tolerance));
+  if (ceres.trust_region == CeresOptions::TrustRegion::kDogleg &&
+      ceres.linear_solver == CeresOptions::LinearSolver::kCgnr) {
+    throw InputError(path + ".ceres.trust_region", "dogleg needs a factorizing linear solver, not \"cgnr\"");
+  }
 }
 
 std::string StaticSummary::BriefReport() const {
@@ -43,7 +74,7 @@ std::string StaticSummary::BriefReport() const {
   return out.str();
 }
 
-StaticSummary SolveStatic(const Model& model, const StaticOptions& options, StepSolver* solver) {
+StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver) {
   const auto start = std::chrono::steady_clock::now();
   StaticSummary summary;
   summary.solver = solver->name();
@@ -66,7 +97,7 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, Step
     }
     const StepSolver::Result result = solver->Solve(trial, &q);
     summary.iterations += result.iterations;
-    if (result.status == StaticSummary::Status::kConverged) {
+    if (result.status == SolveStatus::kConverged) {
       previous_q = summary.path.back().q;
       previous_step = increment;
       lambda = trial;
@@ -85,10 +116,10 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, Step
       message << result.message << "; a step to load factor " << trial
               << " failed at the smallest step " << options.min_step << ", last converged load factor "
               << lambda;
-      if (result.status == StaticSummary::Status::kSingular && lambda > 0) {
+      if (result.status == SolveStatus::kSingular && lambda > 0) {
         message << " (a tangent that turns singular along the path marks a limit or bifurcation "
                    "point: displacement control can pass a limit point)";
-      } else if (lambda > 0 && options.control == StaticOptions::Control::kLoad) {
+      } else if (lambda > 0 && !model.driven()) {
         // Past a limit point Newton has no nearby equilibrium and wanders; whether it finds
         // the far branch or its tangent shows a zero pivot first depends on round-off.
         message << " (a load step that fails at the smallest step after converged ones usually "
@@ -100,7 +131,7 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, Step
       break;
     }
   }
-  if (next == targets.size()) summary.status = StaticSummary::Status::kConverged;
+  if (next == targets.size()) summary.status = SolveStatus::kConverged;
   summary.load_factor = lambda;
   summary.wall_time_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -108,13 +139,19 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, Step
 }
 
 StaticSummary SolveStatic(const Model& model, const StaticOptions& options) {
+  options.Validate();
+  model.RequireStatic();
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<StepSolver> solver = options.solver == StaticOptions::Solver::kCeres
                                            ? MakeCeresStepSolver(model, options)
                                            : MakeNewtonStepSolver(model, options);
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  StaticSummary summary = SolveStatic(model, options, solver.get());
+  StaticSummary summary = FollowLoadPath(model, options, solver.get());
   summary.wall_time_seconds += setup;  // the solver's pattern and workspace are part of the solve
+  if (model.driven()) {
+    const ForceAssembler assembler(model);
+    for (PathPoint& point : summary.path) point.reaction = assembler.DrivenReaction(point.q, point.load_factor);
+  }
   return summary;
 }
 

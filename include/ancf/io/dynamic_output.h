@@ -1,0 +1,57 @@
+#pragma once
+
+// Result files of a dynamic run (docs/dynamics.md):
+//   time_series.csv  one row per sample (DynamicOptions::output_interval): t; kinetic, strain,
+//                    potential (of the loads), dissipated (damping) and drive work, and their
+//                    balance "total" (constant up to the integrator's error); linear and
+//                    angular momentum; with multiplier constraints, the largest violation |g|
+//                    and every multiplier; the tracked nodes' displacements, bodies'
+//                    coordinates and nodes seen from a body's frame. Rows are written whole
+//                    and flushed as the run goes, so a run that stops or is killed leaves a
+//                    valid file up to its last row.
+//   summary.json     status, message, integrator, steps, rejected steps, Newton iterations,
+//                    force evaluations, time reached, wall time, energy and momentum drift;
+//                    atomic.
+//   vtk/             (output.vtk) one .vtp polyline file per sample, beams sampled along
+//                    their cubic shape functions, and series.pvd listing them.
+// The recorder only writes: the energies come computed in each sampled DynamicState.
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <ancf/io/scene.h>
+#include <ancf/model/model.h>
+#include <ancf/solvers/time_integration.h>
+
+namespace ancf {
+
+class DynamicRecorder {
+ public:
+  // `directory` empty: rows are kept in memory only (tests). @throws std::runtime_error when
+  // the files cannot be created.
+  DynamicRecorder(const Model& model, const OutputSpec& output, const std::string& directory = "");
+  // Call with every state Integrate reports: a sampled state becomes a row.
+  void Observe(const DynamicState& state);
+  const std::vector<std::string>& columns() const { return columns_; }
+  const std::vector<std::vector<double>>& rows() const { return rows_; }
+  // The column named `name`, or -1.
+  int Column(const std::string& name) const;
+  // summary.json (and the VTK series' index).
+  void Write(const DynamicSummary& summary, const DynamicOptions& options) const;
+
+ private:
+  void WriteVtk(const DynamicState& state, const Eigen::VectorXd& x);
+  void WriteSeries() const;
+
+  const Model& model_;
+  OutputSpec output_;
+  std::string directory_;
+  int num_multipliers_ = 0;
+  std::ofstream csv_;
+  std::vector<std::string> columns_;
+  std::vector<std::vector<double>> rows_;
+  std::vector<std::pair<double, std::string>> vtk_files_;
+};
+
+}  // namespace ancf

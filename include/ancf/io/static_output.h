@@ -1,0 +1,47 @@
+#pragma once
+
+// Result files of a static solve (docs/static-solver.md, "Outputs"):
+//   summary.json    status, figures, tracked nodes (position, displacement, rotation),
+//                   and the reaction at a driven coordinate
+//   shape.csv       every node's coordinates in the last converged state
+//   load_path.csv   one row per converged step: load factor, iterations, residual, and the
+//                   tracked nodes' displacements and rotations (and the reaction)
+// Every file is written to a temporary name and renamed into place, so a reader never sees
+// half a file, and a failed solve still leaves complete files for what it computed.
+
+#include <string>
+
+#include <ancf/io/result_files.h>
+#include <ancf/io/scene.h>
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
+
+namespace ancf {
+
+// A tracked node's state along the path.
+struct NodeHistory {
+  NodeRef node;
+  std::vector<Eigen::Vector2d> displacement;  // per path point
+  std::vector<double> rotation;               // tangent-angle change, unwrapped [rad]
+};
+
+// What the result files and the report show, computed once from a summary.
+struct StaticResults {
+  std::vector<NodeHistory> tracked;  // every output node, along the path
+};
+
+// Displacement and continuous rotation of each of `nodes` at each path point.
+StaticResults ComputeResults(const Model& model, const std::vector<NodeRef>& nodes, const StaticSummary& summary);
+
+// The files `output` asks for (summary.json always); the reaction at a driven coordinate
+// comes from the path (PathPoint::reaction).
+void WriteStaticResults(const Model& model, const OutputSpec& output, const StaticSummary& summary,
+                        const StaticResults& results, const std::string& directory);
+
+// modes.csv (mode, omega [rad/time], frequency [1/time]) and mode_shapes.csv (per mode and
+// node, the M-normalized shape in raw coordinates), and modes.json (status of the path to
+// the state, its load factor, the frequencies). `count` lowest modes.
+void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::VectorXd& omega,
+                const Eigen::MatrixXd& shapes, int count, const std::string& directory);
+
+}  // namespace ancf

@@ -1,0 +1,90 @@
+#pragma once
+
+// Static equilibrium of a Model along a load path (docs/static-solver.md).
+//
+// SolveStatic follows the load factor lambda from 0 to 1 through the options' steps, with a
+// secant predictor, cutting a failed step back by halves (down to min_step) and doubling the
+// step after easy ones. At each step it finds equilibrium with Newton-Raphson on the exact
+// sparse tangent (the default and the reference) or with Ceres' Levenberg-Marquardt on the
+// energy written as a sum of squares (the independent cross-check). Load control scales every
+// load by lambda; a model with a driven coordinate (ModelBuilder::DriveCoordinate) moves it
+// with lambda too: displacement control.
+//
+// A solve never throws on numerical trouble: it returns a StaticSummary whose status says what
+// happened and which keeps every converged step. Options that break their rules throw
+// InputError naming the field (StaticOptions::Validate).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <ancf/model/model.h>
+#include <ancf/solvers/solve_status.h>
+
+namespace ancf {
+
+// How Ceres is set up (solver "ceres" only; docs/static-solver.md has the measurements that
+// chose the defaults). Energy form: residuals are the strain residuals and the load
+// potential, so J^T J is the material stiffness. Equilibrium form: the residual is R and
+// its Jacobian the exact tangent K, so J^T J = K^2 (the condition number squared).
+struct CeresOptions {
+  enum class Form { kEnergy, kEquilibrium };
+  enum class LinearSolver { kSparseNormalCholesky, kDenseQr, kDenseNormalCholesky, kCgnr };
+  enum class TrustRegion { kLevenbergMarquardt, kDogleg };
+  Form form = Form::kEnergy;
+  LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
+  TrustRegion trust_region = TrustRegion::kLevenbergMarquardt;
+};
+
+// The load path and the equilibrium iteration. Defaults give converged digits: the step test
+// of 1e-10 (relative to the structure's size) leaves an error far below it, because Newton
+// converges quadratically (docs/static-solver.md).
+struct StaticOptions {
+  enum class Solver { kNewton, kCeres };
+  Solver solver = Solver::kNewton;
+  std::vector<double> load_factors;  // increasing, in (0, 1], ending at 1; empty: uniform load_steps
+  int load_steps = 1;                // more steps: more robust on strongly nonlinear paths, slower
+  double min_step = 1e-4;            // smallest load-factor step before the solve gives up
+  int max_iterations = 50;           // per step, Newton iterations or Ceres iterations / 20
+  double tolerance = 1e-10;          // relative step size at convergence (docs/static-solver.md)
+  CeresOptions ceres;                // solver kCeres only
+
+  // Throws InputError("<path>.<field>", ...) naming the first field that breaks its rule.
+  void Validate(const std::string& path = "static_options") const;
+};
+
+// One converged point of the load path.
+struct PathPoint {
+  double load_factor = 0;
+  int iterations = 0;
+  double residual_norm = 0;  // max-norm of R at the accepted point
+  Eigen::VectorXd q;
+  double reaction = 0;  // a model with a driven coordinate: the force the drive applies there
+};
+
+struct StaticSummary {
+  SolveStatus status = SolveStatus::kNotConverged;
+  std::string message;
+  std::string solver;
+  double load_factor = 0;    // last converged load factor
+  int steps = 0;             // converged steps
+  int rejected_steps = 0;    // attempts that were cut back
+  int iterations = 0;        // Newton (or Ceres) iterations, all attempts
+  double residual_norm = 0;  // at the last converged point
+  double force_scale = 0;    // largest internal or external force entry there
+  double wall_time_seconds = 0;  // the solve, the solver's setup included
+  std::vector<PathPoint> path;   // starts with the reference state at lambda = 0
+
+  bool usable() const { return status == SolveStatus::kConverged; }
+  const Eigen::VectorXd& q() const { return path.back().q; }
+  // Two lines: status and figures.
+  std::string BriefReport() const;
+};
+
+// The load path with the solver the options name. @throws InputError for invalid options,
+// and for a model that statics cannot solve (rigid bodies, joints with points or drives,
+// time functions: those need Integrate), naming the item.
+StaticSummary SolveStatic(const Model& model, const StaticOptions& options = {});
+
+}  // namespace ancf

@@ -1,0 +1,358 @@
+#include "common/check.h"
+#include "assembly/force_assembler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <ancf/input_error.h>
+#include "common/kernel_counters.h"
+#include "loads/nodal_loads.h"
+
+namespace ancf {
+namespace {
+
+// Fewer elements than this are assembled on one thread: the start of the threads and the
+// barriers (about 10 per assembly) would eat the gain (benchmarks/README.md).
+constexpr size_t kParallelElements = 1000;
+
+#ifdef _OPENMP
+// Opt-in: OpenMP's thread count when OMP_NUM_THREADS is set, else one thread. On a machine
+// whose cores other processes keep busy, each barrier waits a time slice for the thread that
+// lost its core: measured up to 80 ms per assembly of 30 to 3000 elements, against at most
+// 1.7 ms on one thread (benchmarks/README.md).
+int AssemblyThreads() { return std::getenv("OMP_NUM_THREADS") != nullptr ? omp_get_max_threads() : 1; }
+#endif
+
+}  // namespace
+
+template <int N>
+Eigen::Matrix<double, N, 1> ForceAssembler::Local(const Gather& g, const Slots& slots,
+                                                const Eigen::VectorXd& q, double lambda) {
+  Eigen::Matrix<double, N, 1> x = g.offset + lambda * g.offset_rate;
+  if (slots.selection) {
+    for (int r = 0; r < N; ++r) {
+      if (slots.local[r] >= 0) x(r) += q(g.dofs[slots.local[r]]);
+    }
+    return x;
+  }
+  for (int j = 0; j < static_cast<int>(g.dofs.size()); ++j) x += g.T.col(j) * q(g.dofs[j]);
+  return x;
+}
+
+ForceAssembler::ForceAssembler(const Model& model) : model_(model) {
+  // The pattern, built column by column: every pair of dofs a gather couples, and the
+  // diagonal. (Triplets and setFromTriplets took 4x the memory and, with the page faults
+  // of that fresh memory, as long as a whole Newton solve of 512 elements.)
+  std::vector<const Gather*> gathers;
+  for (const ModelElement& e : model.elements()) gathers.push_back(&e.gather);
+  for (const NodalLoad& load : model.nodal_loads()) {
+    if (load.type != LoadSpec::Type::kForce) gathers.push_back(&load.gather);
+    if (load.type == LoadSpec::Type::kFollower) symmetric_ = false;
+  }
+  const int n = model.num_dofs();
+  std::vector<int> begin(n + 1, 0);
+  for (const Gather* g : gathers) {
+    for (int j : g->dofs) begin[j + 1] += static_cast<int>(g->dofs.size());
+  }
+  for (int d = 0; d < n; ++d) begin[d + 1] += 1 + begin[d];
+  std::vector<int> rows(begin[n]), fill(begin.begin(), begin.end() - 1);
+  for (const Gather* g : gathers) {
+    for (int j : g->dofs) {
+      for (int i : g->dofs) rows[fill[j]++] = i;
+    }
+  }
+  for (int d = 0; d < n; ++d) rows[fill[d]++] = d;
+  pattern_.resize(n, n);
+  pattern_.resizeNonZeros(static_cast<Eigen::Index>(rows.size()));  // an upper bound, trimmed below
+  int* outer = pattern_.outerIndexPtr();
+  int* inner = pattern_.innerIndexPtr();
+  int nonzeros = 0;
+  outer[0] = 0;
+  for (int j = 0; j < n; ++j) {
+    std::sort(rows.begin() + begin[j], rows.begin() + begin[j + 1]);
+    const auto last = std::unique(rows.begin() + begin[j], rows.begin() + begin[j + 1]);
+    nonzeros = static_cast<int>(std::copy(rows.begin() + begin[j], last, inner + nonzeros) - inner);
+    outer[j + 1] = nonzeros;
+  }
+  pattern_.resizeNonZeros(nonzeros);
+  pattern_.coeffs().setZero();
+  element_slots_.reserve(model.elements().size());
+  load_slots_.reserve(model.nodal_loads().size());
+  for (const ModelElement& e : model.elements()) element_slots_.push_back(MakeSlots(e.gather));
+  for (const NodalLoad& load : model.nodal_loads()) load_slots_.push_back(MakeSlots(load.gather));
+  element_targets_.resize(model.elements().size());
+  for (size_t e = 0; e < model.elements().size(); ++e) {
+    const Slots& slots = element_slots_[e];
+    if (!slots.selection) continue;
+    const std::vector<int>& dofs = model.elements()[e].gather.dofs;
+    const int m = static_cast<int>(dofs.size());
+    ElementTargets& t = element_targets_[e];
+    for (int c = 0; c < 8; ++c) {
+      t.row[c] = slots.local[c] >= 0 ? dofs[slots.local[c]] : -1;
+      for (int r = 0; r < 8; ++r) {
+        const bool free = slots.local[r] >= 0 && slots.local[c] >= 0;
+        t.slot[r + 8 * c] = free ? slots.value_index[slots.local[r] + m * slots.local[c]] : -1;
+      }
+    }
+  }
+  if (model.elements().size() >= kParallelElements) {
+    block_elements_ = (model.elements().size() + kBlocks - 1) / kBlocks;
+    element_buffer_.resize(2 * block_elements_);
+  }
+}
+
+ForceAssembler::Slots ForceAssembler::MakeSlots(const Gather& g) const {
+  Slots s;
+  const int m = static_cast<int>(g.dofs.size());
+  s.value_index.resize(m * m);
+  // dofs and each column's rows are both ascending: one merge per column finds them all.
+  for (int j = 0; j < m; ++j) {
+    const int* found = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[g.dofs[j]];
+    const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[g.dofs[j] + 1];
+    for (int i = 0; i < m; ++i) {
+      while (found != end && *found < g.dofs[i]) ++found;
+      ANCF_CHECK(found != end && *found == g.dofs[i]);
+      s.value_index[i + m * j] = static_cast<int>(found - pattern_.innerIndexPtr());
+    }
+  }
+  s.local.assign(g.T.rows(), -1);
+  for (int r = 0; r < g.T.rows(); ++r) {
+    int nonzeros = 0;
+    for (int c = 0; c < m; ++c) {
+      if (g.T(r, c) == 0) continue;
+      ++nonzeros;
+      if (g.T(r, c) == 1) s.local[r] = c;
+    }
+    if (nonzeros > 1 || (nonzeros == 1 && s.local[r] < 0)) s.selection = false;
+  }
+  return s;
+}
+
+double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
+                              SparseMatrix* tangent, const std::vector<double>* load_factors) const {
+  ANCF_CHECK(residual != nullptr);
+  residual->setZero(num_dofs());
+  double* values = nullptr;
+  if (tangent != nullptr) {
+    if (tangent->nonZeros() != pattern_.nonZeros()) *tangent = pattern_;
+    values = tangent->valuePtr();
+    std::fill(values, values + tangent->nonZeros(), 0.0);
+  }
+  double force_scale = 0;
+  // Adds a local force g (and stiffness k) on gather rows into R (and K).
+  auto scatter = [&](const Gather& gather, const Slots& slots, const auto& g, const auto* k) {
+    const int rows = static_cast<int>(gather.raw.size());
+    const int m = static_cast<int>(gather.dofs.size());
+    if (slots.selection) {
+      for (int r = 0; r < rows; ++r) {
+        if (slots.local[r] >= 0) (*residual)(gather.dofs[slots.local[r]]) += g(r);
+      }
+      if (k == nullptr || values == nullptr) return;
+      for (int c = 0; c < rows; ++c) {
+        const int lc = slots.local[c];
+        if (lc < 0) continue;
+        for (int r = 0; r < rows; ++r) {
+          const int lr = slots.local[r];
+          if (lr >= 0) values[slots.value_index[lr + m * lc]] += (*k)(r, c);
+        }
+      }
+      return;
+    }
+    const Eigen::VectorXd gq = gather.T.transpose() * g;
+    for (int i = 0; i < m; ++i) (*residual)(gather.dofs[i]) += gq(i);
+    if (k == nullptr || values == nullptr) return;
+    const Eigen::MatrixXd kq = gather.T.transpose() * (*k) * gather.T;
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) values[slots.value_index[i + m * j]] += kq(i, j);
+    }
+  };
+
+  const std::vector<ModelElement>& elements = model_.elements();
+  const size_t num_elements = elements.size();
+  auto kernel = [&](size_t n, ElementOutput* out) {
+    const Vector8 x = Local<8>(elements[n].gather, element_slots_[n], q, lambda);
+    if (values != nullptr) {
+      elements[n].element.EnergyForceStiffness(x, &out->force, &out->stiffness);
+    } else {
+      elements[n].element.EnergyForce(x, &out->force);
+    }
+  };
+  auto add = [&](size_t n, const ElementOutput& out) {
+    if (element_slots_[n].selection) {  // the order of the general scatter, one lookup less
+      const ElementTargets& t = element_targets_[n];
+      for (int r = 0; r < 8; ++r) {
+        if (t.row[r] >= 0) (*residual)(t.row[r]) += out.force(r);
+      }
+      if (values != nullptr) {
+        for (int k = 0; k < 64; ++k) {
+          if (t.slot[k] >= 0) values[t.slot[k]] += out.stiffness.data()[k];
+        }
+      }
+    } else {
+      scatter(elements[n].gather, element_slots_[n], out.force, values != nullptr ? &out.stiffness : nullptr);
+    }
+    force_scale = std::max(force_scale, out.force.cwiseAbs().maxCoeff());
+  };
+#ifdef _OPENMP
+  if (!element_buffer_.empty() && AssemblyThreads() > 1) {  // getenv only where threads could run
+    const size_t size = block_elements_;
+    ElementOutput* buffer = element_buffer_.data();
+#pragma omp parallel
+    for (size_t b = 0; b <= kBlocks; ++b) {
+      if (b > 0) {
+        // One thread adds block b - 1 while the others start on block b (the other half of
+        // the buffer); it joins them when done.
+#pragma omp single nowait
+        for (size_t n = (b - 1) * size; n < std::min(b * size, num_elements); ++n) {
+          add(n, buffer[(b - 1) % 2 * size + n % size]);
+        }
+      }
+      if (b < kBlocks) {
+#pragma omp for schedule(dynamic, 16)
+        for (size_t n = b * size; n < std::min((b + 1) * size, num_elements); ++n) {
+          kernel(n, &buffer[b % 2 * size + n % size]);
+        }
+      }
+    }
+  } else
+#endif
+  {
+    ElementOutput out;
+    for (size_t n = 0; n < num_elements; ++n) {
+      kernel(n, &out);
+      add(n, out);
+    }
+  }
+  kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient,
+                       static_cast<long>(num_elements));
+
+  const std::vector<NodalLoad>& loads = model_.nodal_loads();
+  for (size_t n = 0; n < loads.size(); ++n) {
+    const NodalLoad& load = loads[n];
+    const Eigen::Vector4d node = Local<4>(load.gather, load_slots_[n], q, lambda);
+    Eigen::Vector4d Q;
+    Eigen::Matrix4d Q_D_x;
+    NodalLoadForce(load.type, load.value, load.moment, node, &Q, &Q_D_x);
+    const double factor = lambda * (load_factors != nullptr ? (*load_factors)[load.load] : 1.0);
+    const Eigen::Vector4d g = -factor * Q;
+    const Eigen::Matrix4d k = -factor * Q_D_x;
+    scatter(load.gather, load_slots_[n], g, load.type == LoadSpec::Type::kForce ? nullptr : &k);
+    force_scale = std::max(force_scale, g.cwiseAbs().maxCoeff());
+  }
+
+  auto add_distributed = [&](const Eigen::VectorXd& distributed, double factor) {
+    for (int v = 0; v < model_.num_raw(); ++v) {
+      const double f = -factor * distributed(v);
+      if (f == 0) continue;
+      for (const auto& [dof, coef] : model_.raw(v).terms) (*residual)(dof) += coef * f;
+      force_scale = std::max(force_scale, std::abs(f));
+    }
+  };
+  if (load_factors == nullptr) {
+    if (model_.distributed_load().size() > 0) add_distributed(model_.distributed_load(), lambda);
+  } else {
+    for (const DistributedLoadVector& d : model_.distributed_loads()) add_distributed(d.value, lambda * (*load_factors)[d.load]);
+  }
+  return force_scale;
+}
+
+Eigen::VectorXd ForceAssembler::RawResidual(const Eigen::VectorXd& q, double lambda) const {
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(model_.num_raw());
+  const Eigen::VectorXd x = model_.Expand(q, lambda);
+  for (const ModelElement& e : model_.elements()) {
+    Vector8 xe, force;
+    for (int c = 0; c < 8; ++c) xe(c) = x(e.gather.raw[c]);
+    e.element.EnergyForce(xe, &force);
+    for (int c = 0; c < 8; ++c) r(e.gather.raw[c]) += force(c);
+  }
+  kernel_counters::Add(kernel_counters::kGradient, static_cast<long>(model_.elements().size()));
+  for (const NodalLoad& load : model_.nodal_loads()) {
+    Eigen::Vector4d Q;
+    Eigen::Matrix4d unused;
+    NodalLoadForce(load.type, load.value, load.moment, x.segment<4>(load.node_raw), &Q, &unused);
+    r.segment<4>(load.node_raw) -= lambda * Q;
+  }
+  if (model_.distributed_load().size() > 0) r -= lambda * model_.distributed_load();
+  return r;
+}
+
+double ForceAssembler::DrivenReaction(const Eigen::VectorXd& q, double lambda) const {
+  ANCF_CHECK(model_.driven());
+  const int driven = model_.RawIndex(model_.driven()->node, model_.driven()->coordinate);
+  const double travel = model_.raw(driven).offset_rate;  // target - reference, nonzero
+  const Eigen::VectorXd r = RawResidual(q, lambda);
+  double reaction = 0;
+  for (int v = 0; v < model_.num_raw(); ++v) reaction += r(v) * model_.raw(v).offset_rate / travel;
+  return reaction;
+}
+
+double ForceAssembler::StrainEnergy(const Eigen::VectorXd& q, double lambda) const {
+  double U = 0;
+  const std::vector<ModelElement>& elements = model_.elements();
+  for (size_t n = 0; n < elements.size(); ++n) {
+    U += elements[n].element.Energy(Local<8>(elements[n].gather, element_slots_[n], q, lambda));
+  }
+  kernel_counters::Add(kernel_counters::kEnergy, static_cast<long>(elements.size()));
+  return U;
+}
+
+double ForceAssembler::LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to,
+                              const std::vector<double>* load_factors) const {
+  ANCF_CHECK(symmetric_);
+  auto factor = [&](int load) { return load_factors != nullptr ? (*load_factors)[load] : 1.0; };
+  double work = 0;
+  for (const NodalLoad& load : model_.nodal_loads()) {
+    const int v = load.node_raw;
+    if (load.type == LoadSpec::Type::kForce) {
+      work += factor(load.load) * load.value.dot(x_to.segment<2>(v) - x_from.segment<2>(v));
+    } else {
+      work += factor(load.load) * load.moment * TurnAngle(x_from.segment<2>(v + 2), x_to.segment<2>(v + 2));
+    }
+  }
+  if (load_factors == nullptr) {
+    if (model_.distributed_load().size() > 0) work += model_.distributed_load().dot(x_to - x_from);
+  } else {
+    for (const DistributedLoadVector& d : model_.distributed_loads()) work += factor(d.load) * d.value.dot(x_to - x_from);
+  }
+  return work;
+}
+
+double ForceAssembler::TotalPotential(const Eigen::VectorXd& q, double lambda,
+                                    const Eigen::VectorXd& x_start) const {
+  return StrainEnergy(q, lambda) - lambda * LoadWork(x_start, model_.Expand(q, lambda));
+}
+
+void ForceAssembler::AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta,
+                                        Eigen::VectorXd* residual, SparseMatrix* damping) const {
+  const std::vector<ModelElement>& elements = model_.elements();
+  for (size_t n = 0; n < elements.size(); ++n) {
+    const ModelElement& e = elements[n];
+    const Gather& g = e.gather;
+    const int m = static_cast<int>(g.dofs.size());
+    const Vector8 x = Local<8>(g, element_slots_[n], q, 1.0);
+    Eigen::VectorXd v_local(m);
+    for (int j = 0; j < m; ++j) v_local(j) = v(g.dofs[j]);
+    const Vector8 x_dot = g.T * v_local;
+    const int rows = e.element.num_strain_residuals();
+    Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> J(rows, 8);
+    Eigen::VectorXd r(rows);
+    e.element.StrainResidualsJacobian(x, r.data(), J.data());
+    const Eigen::VectorXd force = g.T.transpose() * (eta * (J.transpose() * (J * x_dot)));
+    for (int i = 0; i < m; ++i) (*residual)(g.dofs[i]) += force(i);
+    if (damping == nullptr) continue;
+    const Eigen::MatrixXd C = g.T.transpose() * (eta * J.transpose() * J) * g.T;
+    const Slots& slots = element_slots_[n];
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) damping->valuePtr()[slots.value_index[i + m * j]] += C(i, j);
+    }
+  }
+  kernel_counters::Add(kernel_counters::kStrainResiduals, static_cast<long>(elements.size()));
+  kernel_counters::Add(kernel_counters::kDamping, 1);
+}
+
+}  // namespace ancf

@@ -1,0 +1,115 @@
+#pragma once
+
+// Equilibrium of a Model in its free coordinates q at load factor lambda:
+//
+//     R(q, lambda) = T^T ( f_int(x) - lambda Q(x) ),    K = dR/dq,    x = x(q, lambda),
+//
+// with f_int = dU/dx assembled from the generated element kernels and Q the loads. Each
+// element kernel runs once per evaluation. The sparsity pattern of K is fixed at
+// construction, and every kernel output has a precomputed slot in it, so assembly is a
+// scatter with no search (and no allocation, except for coordinates that a rotated clamp or
+// an angled rigid joint writes as combinations of several dofs).
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <ancf/model/model.h>
+
+#include "linalg/sparse_matrix.h"
+
+namespace ancf {
+
+class ForceAssembler {
+ public:
+  explicit ForceAssembler(const Model& model);
+
+  const Model& model() const { return model_; }
+  int num_dofs() const { return model_.num_dofs(); }
+  // True when no load makes K unsymmetric (follower forces do).
+  bool symmetric() const { return symmetric_; }
+
+  // R and, unless tangent is null, K (with the pattern of pattern()). Returns the force
+  // scale: the largest entry of any element's internal force or of lambda Q, the size
+  // against which R's round-off is judged. `load_factors`, when given, scales each load
+  // (indexed as Model::loads()) on top of lambda: the loads' time functions. @pre residual != nullptr.
+  double Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
+                  SparseMatrix* tangent, const std::vector<double>* load_factors = nullptr) const;
+
+  // f_int - lambda Q in raw coordinates: at a supported or driven coordinate, the reaction
+  // that the constraint exerts on the node it names.
+  Eigen::VectorXd RawResidual(const Eigen::VectorXd& q, double lambda) const;
+
+  // Displacement control: the force the driven constraint applies, conjugate to the driven
+  // coordinate (the load that would hold it there). It sums the raw residual over every raw
+  // coordinate the drive moves, so a node shared through a joint counts all its beams.
+  // @pre the model has a driven coordinate.
+  double DrivenReaction(const Eigen::VectorXd& q, double lambda) const;
+
+  // Elastic strain energy U(x(q, lambda)).
+  double StrainEnergy(const Eigen::VectorXd& q, double lambda) const;
+
+  // Work of the conservative loads at load factor 1 between raw states x_from and x_to:
+  // forces through the displacement, moments through the slopes' turn (each slope must turn
+  // less than pi between the two; sum over small steps for larger turns). @pre symmetric().
+  // `load_factors` as in Evaluate.
+  double LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to,
+                  const std::vector<double>* load_factors = nullptr) const;
+
+  // Total potential U - lambda W of a conservative scene, up to a constant, W measured from
+  // x_start (LoadWork). R is its gradient in q.
+  double TotalPotential(const Eigen::VectorXd& q, double lambda, const Eigen::VectorXd& x_start) const;
+
+  // Kelvin-Voigt strain-rate damping (dynamics): adds eta J^T J e' per element to `residual`
+  // and, unless null, eta J^T J to `damping` (pattern()), J the element's strain-residual
+  // Jacobian at x(q, 1) and e' its nodal velocities. A rigid motion leaves the strain
+  // residuals unchanged (J e' = 0), so it is not damped.
+  void AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta,
+                            Eigen::VectorXd* residual, SparseMatrix* damping) const;
+
+  const SparseMatrix& pattern() const { return pattern_; }
+
+ private:
+  struct Slots {
+    std::vector<int> value_index;  // dofs.size()^2, column-major: slot of (dofs[i], dofs[j])
+    std::vector<int> local;        // per raw row: local dof index if T is a 0/1 selection, else -1
+    bool selection = true;         // every row of T has at most one entry, equal to 1
+  };
+  Slots MakeSlots(const Gather& g) const;
+  template <int N>
+  static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots,
+                                           const Eigen::VectorXd& q, double lambda);
+
+  // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
+  // kParallelElements elements on): the
+  // elements are cut into kBlocks blocks; the kernels of a block run in parallel into
+  // element_buffer_, and the scatter of each block into R and K runs on one thread in element
+  // order, overlapped with the kernels of the next block (two blocks in the buffer). Every
+  // entry of R and K is thus summed in the same order for any thread count: the results are
+  // bit-identical. A fixed number of blocks keeps the barriers few (each one costs a time
+  // slice when another process holds a core). The buffer is sized here, so Evaluate
+  // allocates nothing, and makes Evaluate unsafe to call concurrently on one ForceAssembler.
+  struct ElementOutput {
+    Vector8 force;
+    Matrix8 stiffness;
+  };
+  // Where the kernel outputs of an element whose gather is a selection go: the entry of R
+  // per row and the value slot of K per entry (column-major), -1 for a fixed coordinate. One
+  // indirection per entry: the serial scatter is what limits the threaded assembly.
+  struct ElementTargets {
+    int row[8];
+    int slot[64];
+  };
+  std::vector<ElementTargets> element_targets_;
+  static constexpr size_t kBlocks = 8;
+  size_t block_elements_ = 0;
+  mutable std::vector<ElementOutput> element_buffer_;  // 2 * block_elements_, 576 bytes each
+
+  const Model& model_;
+  SparseMatrix pattern_;
+  std::vector<Slots> element_slots_;
+  std::vector<Slots> load_slots_;
+  bool symmetric_ = true;
+};
+
+}  // namespace ancf

@@ -1,0 +1,47 @@
+#pragma once
+
+// Numbers in messages: the shortest text that reads back as the same double (0.9, not
+// 0.90000000000000002), so a message shows exactly the value that was given.
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace ancf {
+
+inline std::string Show(double value) {
+  char text[32];
+  for (int digits = 15;; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, value);
+    if (digits == 17 || std::strtod(text, nullptr) == value) return text;
+  }
+}
+
+// `text` in double quotes, escaped as JSON escapes it (\", \\, \n, \u001b, ...), so a name
+// in a message reads as the scene file wrote it and cannot drive the terminal.
+inline std::string Quote(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\b': out += "\\b"; break;
+      case '\f': out += "\\f"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (u < 0x20) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof escaped, "\\u%04x", u);
+          out += escaped;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace ancf

@@ -1,0 +1,93 @@
+#include "dynamics/energy_balance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace ancf {
+
+EnergyBalance::EnergyBalance(const DynamicSystem& system, const DynamicOptions& options)
+    : system_(system), interval_(options.output_interval), end_time_(options.end_time) {
+  // Balance errors are judged against at least a thousandth of the energy the whole mass has
+  // moving its size in the run's duration, so round-off in the first, nearly motionless
+  // steps is not taken for divergence.
+  const double speed = system.model().length_scale() / options.end_time;
+  energy_in_play_ = 1e-3 * system.model().mass() * speed * speed;
+}
+
+void EnergyBalance::Step(DynamicState* state) {
+  const DynamicState& s = *state;
+  const Eigen::VectorXd x = system_.model().Expand(s.q, 1.0);
+  const ConstraintSet& constraints = system_.constraints();
+  if (x_previous_.size() > 0) {
+    // Work, dissipation and drive work over the step, by the trapezoidal rule where they are
+    // rates (exact for the loads' work when their factors are constant).
+    const double h = s.t - previous_.t;
+    const std::vector<double> factors = system_.LoadFactors(0.5 * (s.t + previous_.t));
+    work_ += system_.forces().LoadWork(x_previous_, x, factors.empty() ? nullptr : &factors);
+    if (system_.damped()) {
+      dissipated_ += 0.5 * h * (system_.DampingPower(previous_.q, previous_.v) + system_.DampingPower(s.q, s.v));
+    }
+    if (!constraints.empty() && s.lambda.size() > 0) {
+      // The constraint forces -G^T lambda do work only through moving constraints: power
+      // -v^T G^T lambda = lambda^T g_t.
+      drive_work_ += 0.5 * h * (previous_.lambda.dot(constraints.TimeDerivative(previous_.t)) +
+                                s.lambda.dot(constraints.TimeDerivative(s.t)));
+    }
+  }
+  x_previous_ = x;
+  previous_.t = s.t;
+  previous_.q = s.q;
+  previous_.v = s.v;
+  previous_.lambda = s.lambda;
+  state->sampled = last_sample_ < 0 || s.t >= last_sample_ + interval_ * (1 - 1e-9) || s.t >= end_time_;
+  if (!state->sampled) return;
+  last_sample_ = s.t;
+  state->energy = Evaluate(s, x);
+  const EnergySample& e = state->energy;
+  if (!have_first_) {
+    first_ = e;
+    have_first_ = true;
+  }
+  for (const double value : {e.kinetic, e.strain, std::abs(e.potential), e.dissipated, std::abs(e.drive_work)}) {
+    energy_in_play_ = std::max(energy_in_play_, value);
+  }
+  largest_kinetic_ = std::max(largest_kinetic_, e.kinetic);
+  const double drift = std::abs(e.total - first_.total);
+  total_drift_ = std::max(total_drift_, drift);
+  momentum_drift_(0) = std::max(momentum_drift_(0), std::hypot(e.momentum(0) - first_.momentum(0), e.momentum(1) - first_.momentum(1)));
+  momentum_drift_(1) = std::max(momentum_drift_(1), std::abs(e.momentum(2) - first_.momentum(2)));
+  const double balance_error = energy_in_play_ > 0 ? drift / energy_in_play_ : 0;
+  if (balance_error > kDivergence) {
+    std::ostringstream reason;
+    reason << "the energy balance is lost (error " << balance_error << " of the energy in play) at t = " << s.t
+           << ": the run diverged or its step is far too large";
+    throw StopRun{reason.str()};
+  }
+}
+
+EnergySample EnergyBalance::Evaluate(const DynamicState& s, const Eigen::VectorXd& x) const {
+  EnergySample e;
+  e.kinetic = system_.KineticEnergy(s.v);
+  e.strain = system_.forces().StrainEnergy(s.q, 1.0);
+  e.potential = -work_;
+  e.dissipated = dissipated_;
+  e.drive_work = drive_work_;
+  e.total = e.kinetic + e.strain + e.potential + e.dissipated - e.drive_work;
+  e.momentum = system_.Momentum(x, system_.model().ExpandVelocity(s.v));
+  if (!system_.constraints().empty()) {
+    Eigen::VectorXd g;
+    system_.constraints().Evaluate(s.q, s.t, &g, nullptr);
+    e.constraint_violation = g.cwiseAbs().maxCoeff();
+  }
+  return e;
+}
+
+void EnergyBalance::Summarize(DynamicSummary* summary) const {
+  const double scale = std::max(std::abs(first_.total), largest_kinetic_);
+  summary->energy_drift = scale > 0 ? total_drift_ / scale : total_drift_;
+  summary->linear_momentum_drift = momentum_drift_(0);
+  summary->angular_momentum_drift = momentum_drift_(1);
+}
+
+}  // namespace ancf

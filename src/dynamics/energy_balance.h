@@ -1,0 +1,48 @@
+#pragma once
+
+// The energy and momentum bookkeeping of a run, and its divergence guard. The work of the
+// loads, the damping's dissipation and the drives' work are summed step by step (so moments
+// may wind any number of turns, and time functions vary); the energies, momentum and
+// constraint violation are evaluated only at samples (DynamicOptions::output_interval), since
+// the strain energy costs an element pass.
+
+#include <ancf/solvers/time_integration.h>
+
+#include "dynamics/dynamic_system.h"
+
+namespace ancf {
+
+class EnergyBalance {
+ public:
+  EnergyBalance(const DynamicSystem& system, const DynamicOptions& options);
+
+  // At every accepted step, in order (the first call with the initial state): accumulates
+  // the work over the step and, when a sample is due, sets state->sampled and state->energy.
+  // @throws StopRun when the balance error at a sample exceeds kDivergence.
+  void Step(DynamicState* state);
+  // The drifts over the samples seen, into the summary's fields.
+  void Summarize(DynamicSummary* summary) const;
+
+  // The balance error relative to the energy in play (the largest of kinetic, strain,
+  // |potential|, dissipated and |drive work| seen so far, and at least 1e-3 m (L / T)^2 for
+  // the total mass m, size L and duration T) above which the run has lost its balance: it
+  // diverged, or its step is far too large.
+  static constexpr double kDivergence = 0.5;
+
+ private:
+  EnergySample Evaluate(const DynamicState& state, const Eigen::VectorXd& x) const;
+
+  const DynamicSystem& system_;
+  double interval_, end_time_;
+  double last_sample_ = -1;
+  DynamicState previous_;
+  Eigen::VectorXd x_previous_;
+  double work_ = 0, dissipated_ = 0, drive_work_ = 0;
+  double energy_in_play_ = 0;
+  bool have_first_ = false;
+  EnergySample first_;
+  double largest_kinetic_ = 0, total_drift_ = 0;
+  Eigen::Vector2d momentum_drift_ = Eigen::Vector2d::Zero();
+};
+
+}  // namespace ancf

@@ -1,0 +1,155 @@
+#include <ancf/io/static_output.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include <ancf/input_error.h>
+
+namespace ancf {
+namespace {
+
+std::string NodeLabel(const Model& model, const NodeRef& ref) {
+  return model.beams()[ref.beam].name + "_" + std::to_string(ref.node);
+}
+
+}  // namespace
+
+StaticResults ComputeResults(const Model& model, const std::vector<NodeRef>& nodes, const StaticSummary& summary) {
+  StaticResults results;
+  std::vector<Eigen::Vector2d> slope;  // each tracked node's slope at the previous point
+  for (const NodeRef& ref : nodes) {
+    results.tracked.push_back({ref, {}, {}});
+    slope.push_back(model.reference().segment<2>(model.RawIndex(ref, kSlopeX)));
+  }
+  for (const PathPoint& point : summary.path) {
+    const Eigen::VectorXd x = model.Expand(point.q, point.load_factor);
+    for (size_t k = 0; k < results.tracked.size(); ++k) {
+      NodeHistory& history = results.tracked[k];
+      const int v = model.RawIndex(history.node, 0);
+      // Each step turns a slope by less than pi, so summing the turns unwraps the angle.
+      const double turn = TurnAngle(slope[k], x.segment<2>(v + 2));
+      slope[k] = x.segment<2>(v + 2);
+      history.displacement.push_back(x.segment<2>(v) - model.reference().segment<2>(v));
+      history.rotation.push_back((history.rotation.empty() ? 0.0 : history.rotation.back()) + turn);
+    }
+  }
+  return results;
+}
+
+void WriteStaticResults(const Model& model, const OutputSpec& output, const StaticSummary& summary,
+                        const StaticResults& results, const std::string& directory) {
+  const std::vector<BeamSpec>& beams = model.beams();
+  const std::vector<NodeHistory>& tracked = results.tracked;
+  const bool driven = model.driven().has_value();
+  const Eigen::VectorXd x = model.Expand(summary.q(), summary.load_factor);
+
+  nlohmann::ordered_json json;
+  json["status"] = StatusName(summary.status);
+  json["usable"] = summary.usable();
+  json["message"] = summary.message;
+  json["solver"] = summary.solver;
+  json["load_factor"] = summary.load_factor;
+  json["steps"] = summary.steps;
+  json["rejected_steps"] = summary.rejected_steps;
+  json["iterations"] = summary.iterations;
+  json["residual_norm"] = summary.residual_norm;
+  json["force_scale"] = summary.force_scale;
+  json["wall_time_s"] = summary.wall_time_seconds;
+  json["dofs"] = model.num_dofs();
+  json["elements"] = model.elements().size();
+  json["nodes"] = nlohmann::json::array();
+  for (const NodeHistory& h : tracked) {
+    const int v = model.RawIndex(h.node, 0);
+    json["nodes"].push_back({{"beam", beams[h.node.beam].name},
+                             {"node", h.node.node},
+                             {"position", {x(v), x(v + 1)}},
+                             {"displacement", {h.displacement.back().x(), h.displacement.back().y()}},
+                             {"rotation", h.rotation.back()}});
+  }
+  if (driven) json["reaction"] = summary.path.back().reaction;
+  WriteFileAtomically(directory + "/summary.json", json.dump(2) + "\n");
+
+  std::ostringstream out;
+  out << std::setprecision(17);
+  if (output.shape) {
+    out << "beam,node,x,y,slope_x,slope_y\n";
+    for (size_t b = 0; b < beams.size(); ++b) {
+      for (int node = 0; node <= beams[b].elements; ++node) {
+        const int v = model.RawIndex(static_cast<int>(b), node, 0);
+        out << beams[b].name << "," << node;
+        for (int c = 0; c < 4; ++c) out << "," << x(v + c);
+        out << "\n";
+      }
+    }
+    WriteFileAtomically(directory + "/shape.csv", out.str());
+  }
+  if (output.load_path) {
+    out.str("");
+    out << "step,load_factor,iterations,residual_norm";
+    for (const NodeHistory& h : tracked) {
+      const std::string label = NodeLabel(model, h.node);
+      out << "," << label << "_ux," << label << "_uy," << label << "_rotation";
+    }
+    if (driven) {
+      out << ",reaction_" << NodeLabel(model, model.driven()->node) << "_"
+          << kCoordinateNames[model.driven()->coordinate];
+    }
+    out << "\n";
+    for (size_t k = 0; k < summary.path.size(); ++k) {
+      const PathPoint& point = summary.path[k];
+      out << k << "," << point.load_factor << "," << point.iterations << "," << point.residual_norm;
+      for (const NodeHistory& h : tracked) {
+        out << "," << h.displacement[k].x() << "," << h.displacement[k].y() << "," << h.rotation[k];
+      }
+      if (driven) out << "," << point.reaction;
+      out << "\n";
+    }
+    WriteFileAtomically(directory + "/load_path.csv", out.str());
+  }
+}
+
+void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::VectorXd& omega,
+                const Eigen::MatrixXd& shapes, int count, const std::string& directory) {
+  const std::vector<BeamSpec>& beams = model.beams();
+  count = std::min<int>(count, static_cast<int>(omega.size()));
+  std::ostringstream out;
+  out << std::setprecision(17) << "mode,omega,frequency\n";
+  nlohmann::ordered_json json;
+  json["status"] = StatusName(summary.status);
+  json["about_load_factor"] = summary.load_factor;
+  json["omega"] = nlohmann::json::array();
+  for (int k = 0; k < count; ++k) {
+    out << k + 1 << "," << omega(k) << "," << omega(k) / (2 * M_PI) << "\n";
+    json["omega"].push_back(omega(k));
+  }
+  WriteFileAtomically(directory + "/modes.csv", out.str());
+  out.str("");
+  out << "mode,beam,node,x,y,slope_x,slope_y\n";
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.num_raw());
+    for (int v = 0; v < model.num_raw(); ++v) {
+      for (const auto& [dof, coef] : model.raw(v).terms) x(v) += coef * shapes(dof, k);
+    }
+    for (size_t b = 0; b < beams.size(); ++b) {
+      for (int node = 0; node <= beams[b].elements; ++node) {
+        const int v = model.RawIndex(static_cast<int>(b), node, 0);
+        out << k + 1 << "," << beams[b].name << "," << node;
+        for (int c = 0; c < 4; ++c) out << "," << x(v + c);
+        out << "\n";
+      }
+    }
+  }
+  WriteFileAtomically(directory + "/mode_shapes.csv", out.str());
+  WriteFileAtomically(directory + "/modes.json", json.dump(2) + "\n");
+}
+
+}  // namespace ancf

@@ -1,0 +1,366 @@
+#include <ancf/model/model_builder.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <ancf/input_error.h>
+
+#include "common/format.h"
+#include "common/planar.h"
+
+namespace ancf {
+namespace {
+
+// A bound far above any real mesh (10 000 elements solve in 0.3 s) that keeps a typo from
+// asking for gigabytes.
+constexpr int kMaxElements = 10000000;
+
+std::string ShowPoint(const Eigen::Vector2d& p) { return "(" + Show(p.x()) + ", " + Show(p.y()) + ")"; }
+
+std::string IndexedPath(const char* list, size_t index) { return std::string(list) + "[" + std::to_string(index) + "]"; }
+
+void NameOnce(std::string* path, const char* list, size_t index) {
+  if (path->empty()) *path = IndexedPath(list, index);
+}
+
+void RequireFinite(const Eigen::Vector2d& v, const std::string& path) {
+  if (!v.allFinite()) throw InputError(path, "must be finite, got " + ShowPoint(v));
+}
+
+void RequirePositive(double value, const std::string& path) {
+  if (!(value > 0)) throw InputError(path, "must be > 0, got " + Show(value));
+  if (!std::isfinite(value)) throw InputError(path, "must be finite, got " + Show(value));
+}
+
+template <typename Item>
+std::string Names(const std::vector<Item>& items) {
+  std::string out;
+  for (const Item& item : items) out += (out.empty() ? "" : ", ") + item.name;
+  return out;
+}
+
+template <typename Item>
+void RequireUniqueName(const Item& item, const std::vector<Item>& earlier) {
+  if (item.name.empty()) throw InputError(item.path + ".name", "must not be empty");
+  for (const Item& other : earlier) {
+    if (other.name == item.name) {
+      throw InputError(item.path + ".name", Quote(item.name) + " is already the name of " + other.path);
+    }
+  }
+}
+
+// The rules of each time function type: a spin-up needs a positive duration, a table at
+// least two points with t ascending.
+void CheckFunction(const TimeFunction& fn, const std::string& path) {
+  switch (fn.type) {
+    case TimeFunction::Type::kSpinUp:
+      if (!(fn.time > 0)) throw InputError(path + ".time", "must be > 0, got " + Show(fn.time));
+      break;
+    case TimeFunction::Type::kTable:
+      if (fn.points.size() < 2) throw InputError(path + ".points", "must list at least 2 [t, f] points");
+      for (size_t k = 1; k < fn.points.size(); ++k) {
+        if (!(fn.points[k].x() > fn.points[k - 1].x())) {
+          throw InputError(path + ".points[" + std::to_string(k) + "]", "t must exceed the previous point's " +
+                                                                           Show(fn.points[k - 1].x()) + ", got " +
+                                                                           Show(fn.points[k].x()));
+        }
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace
+
+int ModelBuilder::AddBeam(BeamSpec beam) {
+  NameOnce(&beam.path, "beams", spec_.beams.size());
+  RequireUniqueName(beam, spec_.beams);
+  RequireFinite(beam.start, beam.path + ".start");
+  const double norm = beam.direction.stableNorm();
+  if (!(norm > 0) || !std::isfinite(norm)) {
+    throw InputError(beam.path + ".direction", "must be a nonzero finite direction, got " + ShowPoint(beam.direction));
+  }
+  if (norm != 1) beam.direction /= norm;
+  RequirePositive(beam.length, beam.path + ".length");
+  if (beam.elements < 1) {
+    throw InputError(beam.path + ".elements", "must be >= 1, got " + std::to_string(beam.elements));
+  }
+  if (beam.elements > kMaxElements) {
+    throw InputError(beam.path + ".elements", "at most " + std::to_string(kMaxElements) + ", got " +
+                                                  std::to_string(beam.elements));
+  }
+  ElementParameters element;
+  static_cast<BeamSection&>(element) = beam.section;
+  element.length = beam.length / beam.elements;
+  if (!(element.length >= std::numeric_limits<double>::min())) {
+    char length[32];  // a denormal has few digits: 3 show what was given
+    std::snprintf(length, sizeof length, "%.3g", beam.length);
+    throw InputError(beam.path + ".length", std::string("the element length ") + length + " / " +
+                                                std::to_string(beam.elements) + " is below the smallest normal double");
+  }
+  // The element's own rules and messages; the element is built again by Model::Build.
+  BeamElement::Create(element, beam.path);
+  spec_.beams.push_back(std::move(beam));
+  return static_cast<int>(spec_.beams.size()) - 1;
+}
+
+int ModelBuilder::AddBody(BodySpec body) {
+  NameOnce(&body.path, "bodies", spec_.bodies.size());
+  RequireUniqueName(body, spec_.bodies);
+  RequireFinite(body.position, body.path + ".position");
+  if (!std::isfinite(body.angle)) throw InputError(body.path + ".angle", "must be finite, got " + Show(body.angle));
+  RequirePositive(body.mass, body.path + ".mass");
+  RequirePositive(body.inertia, body.path + ".inertia");
+  spec_.bodies.push_back(std::move(body));
+  return static_cast<int>(spec_.bodies.size()) - 1;
+}
+
+NodeRef ModelBuilder::End(int beam, const std::string& path) const {
+  Node(beam, 0, path);  // checks the beam index
+  return Node(beam, spec_.beams[beam].elements, path);
+}
+
+NodeRef ModelBuilder::Node(int beam, int node, const std::string& path) const {
+  NodeRef ref{beam, node, path.empty() ? "node" : path};
+  CheckNode(&ref, ref.path);
+  ref.path = path;
+  return ref;
+}
+
+void ModelBuilder::CheckNode(NodeRef* node, const std::string& default_path) const {
+  if (node->path.empty()) node->path = default_path;
+  if (node->beam < 0 || node->beam >= static_cast<int>(spec_.beams.size())) {
+    throw InputError(node->path + ".beam", "no beam " + std::to_string(node->beam) + "; the model has " +
+                                               std::to_string(spec_.beams.size()) + " beams");
+  }
+  const BeamSpec& beam = spec_.beams[node->beam];
+  if (node->node < 0 || node->node > beam.elements) {
+    throw InputError(node->path + ".node", "beam " + Quote(beam.name) + " has nodes 0.." +
+                                               std::to_string(beam.elements) + ", got " + std::to_string(node->node));
+  }
+}
+
+int ModelBuilder::FindBeam(const std::string& name, const std::string& path) const {
+  for (size_t b = 0; b < spec_.beams.size(); ++b) {
+    if (spec_.beams[b].name == name) return static_cast<int>(b);
+  }
+  throw InputError(path, "no beam named " + Quote(name) + "; beams: " + Names(spec_.beams));
+}
+
+int ModelBuilder::FindBody(const std::string& name, const std::string& path) const {
+  for (size_t b = 0; b < spec_.bodies.size(); ++b) {
+    if (spec_.bodies[b].name == name) return static_cast<int>(b);
+  }
+  throw InputError(path, "no body named " + Quote(name) +
+                             (spec_.bodies.empty() ? std::string("; the model has no bodies")
+                                                   : "; bodies: " + Names(spec_.bodies)));
+}
+
+void ModelBuilder::CheckPoint(PointRef* point, const std::string& default_path) const {
+  if (point->path.empty()) point->path = default_path;
+  switch (point->kind) {
+    case PointRef::Kind::kNode:
+      CheckNode(&point->node, point->path);
+      break;
+    case PointRef::Kind::kBody:
+      if (point->body < 0 || point->body >= static_cast<int>(spec_.bodies.size())) {
+        throw InputError(point->path + ".body", "no body " + std::to_string(point->body) + "; the model has " +
+                                                    std::to_string(spec_.bodies.size()) + " bodies");
+      }
+      RequireFinite(point->point, point->path + ".point");
+      break;
+    case PointRef::Kind::kGround:
+      RequireFinite(point->point, point->path + ".ground");
+      break;
+  }
+}
+
+std::string ModelBuilder::Describe(const NodeRef& node) const {
+  return "beam " + Quote(spec_.beams[node.beam].name) + " node " + std::to_string(node.node);
+}
+
+std::string ModelBuilder::Describe(const PointRef& point) const {
+  switch (point.kind) {
+    case PointRef::Kind::kNode:
+      return Describe(point.node);
+    case PointRef::Kind::kBody:
+      return "body " + Quote(spec_.bodies[point.body].name) + " point " + ShowPoint(point.point);
+    case PointRef::Kind::kGround:
+      break;
+  }
+  return "ground point " + ShowPoint(point.point);
+}
+
+Eigen::Vector2d ModelBuilder::ReferencePoint(const PointRef& point) const {
+  switch (point.kind) {
+    case PointRef::Kind::kNode:
+      return ReferencePosition(spec_.beams[point.node.beam], point.node.node);
+    case PointRef::Kind::kBody: {
+      const BodySpec& body = spec_.bodies[point.body];
+      return body.position + Rotate(body.angle, point.point);
+    }
+    case PointRef::Kind::kGround:
+      break;
+  }
+  return point.point;
+}
+
+// Joined points must coincide in the reference to within 1e-9 of the structure's size: the
+// positions are given to ~9 digits at best.
+double ModelBuilder::CoincidenceTolerance() const {
+  double length = 0;
+  for (const BeamSpec& beam : spec_.beams) length = std::max(length, beam.length);
+  return 1e-9 * length;
+}
+
+void ModelBuilder::AddJoint(JointSpec joint) {
+  if (joint.path.empty()) joint.path = NextJointPath();
+  const std::string nodes = joint.path + ".nodes";
+  CheckNode(&joint.a, nodes + "[0]");
+  CheckNode(&joint.b, nodes + "[1]");
+  if (joint.a.beam == joint.b.beam && joint.a.node == joint.b.node) {
+    throw InputError(nodes, "joins " + Describe(joint.a) + " to itself");
+  }
+  const Eigen::Vector2d pa = ReferencePosition(spec_.beams[joint.a.beam], joint.a.node);
+  const Eigen::Vector2d pb = ReferencePosition(spec_.beams[joint.b.beam], joint.b.node);
+  if ((pa - pb).norm() > CoincidenceTolerance()) {
+    throw InputError(nodes, Describe(joint.a) + " is at " + ShowPoint(pa) + " but " + Describe(joint.b) + " is at " +
+                                ShowPoint(pb) + "; joined nodes must coincide");
+  }
+  spec_.joints.push_back(std::move(joint));
+}
+
+void ModelBuilder::AddJoint(PointJointSpec joint) {
+  if (joint.path.empty()) joint.path = NextJointPath();
+  const std::string points = joint.path + ".points";
+  CheckPoint(&joint.a, points + "[0]");
+  CheckPoint(&joint.b, points + "[1]");
+  using Kind = PointRef::Kind;
+  const Kind a = joint.a.kind, b = joint.b.kind;
+  if (a == Kind::kNode && b == Kind::kNode) {
+    throw InputError(points, "joins two beam nodes: list them as \"nodes\" (eliminated exactly, no multipliers)");
+  }
+  if (a == Kind::kGround && b == Kind::kGround) throw InputError(points, "joins the ground to itself");
+  if (a == Kind::kBody && b == Kind::kBody && joint.a.body == joint.b.body) {
+    throw InputError(points, "joins body " + Quote(spec_.bodies[joint.a.body].name) + " to itself");
+  }
+  const bool prismatic = joint.type == PointJointSpec::Type::kPrismatic;
+  if (joint.type == PointJointSpec::Type::kRigid && (a != Kind::kNode || b == Kind::kNode)) {
+    throw InputError(points, "a rigid joint with points welds a beam node (first) to a body or the ground (second)");
+  }
+  if (prismatic) {
+    if (b == Kind::kNode) {
+      throw InputError(points + "[1]", "the line of a prismatic joint belongs to a body or the ground, not a beam node");
+    }
+    if (a == Kind::kGround) throw InputError(points + "[0]", "the ground cannot slide: list the sliding point first");
+    const double norm = joint.axis.norm();
+    if (!(norm > 0) || !std::isfinite(norm)) {
+      throw InputError(joint.path + ".axis", "must be a nonzero direction, got " + ShowPoint(joint.axis));
+    }
+    joint.axis /= norm;
+  }
+  const Eigen::Vector2d pa = ReferencePoint(joint.a), pb = ReferencePoint(joint.b);
+  const Eigen::Vector2d d = pa - pb;
+  const double off = prismatic ? std::abs(joint.axis.x() * d.y() - joint.axis.y() * d.x()) : d.norm();
+  if (off > CoincidenceTolerance()) {
+    throw InputError(points, Describe(joint.a) + " is at " + ShowPoint(pa) + " but " + Describe(joint.b) + " is at " +
+                                 ShowPoint(pb) +
+                                 (prismatic ? "; the sliding point must start on the joint's line"
+                                            : "; joined points must coincide"));
+  }
+  spec_.point_joints.push_back(std::move(joint));
+}
+
+void ModelBuilder::AddSupport(SupportSpec support) {
+  NameOnce(&support.path, "supports", spec_.supports.size());
+  CheckNode(&support.node, support.path);
+  const std::string list = support.path + ".coordinates";
+  if (support.type != SupportSpec::Type::kFixed) {
+    if (!support.coordinates.empty()) throw InputError(list, "only a \"fixed\" support takes coordinates");
+  } else if (support.coordinates.empty()) {
+    throw InputError(list, "must list at least one coordinate");
+  }
+  for (size_t k = 0; k < support.coordinates.size(); ++k) {
+    const int c = support.coordinates[k];
+    const std::string item = list + "[" + std::to_string(k) + "]";
+    if (c < kX || c > kSlopeY) throw InputError(item, "must be 0..3 (x, y, slope_x, slope_y), got " + std::to_string(c));
+    if (std::count(support.coordinates.begin(), support.coordinates.begin() + k, c) > 0) {
+      throw InputError(item, std::string("coordinate \"") + kCoordinateNames[c] + "\" listed twice");
+    }
+  }
+  spec_.supports.push_back(std::move(support));
+}
+
+void ModelBuilder::AddLoad(LoadSpec load) {
+  NameOnce(&load.path, "loads", spec_.loads.size());
+  if (load.function) CheckFunction(*load.function, load.path + ".time_function");
+  RequireFinite(load.value, load.path + ".value");
+  switch (load.type) {
+    case LoadSpec::Type::kForce:
+    case LoadSpec::Type::kFollower:
+      CheckNode(&load.node, load.path);
+      break;
+    case LoadSpec::Type::kMoment:
+      CheckNode(&load.node, load.path);
+      if (!std::isfinite(load.moment)) throw InputError(load.path + ".value", "must be finite, got " + Show(load.moment));
+      break;
+    case LoadSpec::Type::kDistributed:
+      if (load.beam < 0 || load.beam >= static_cast<int>(spec_.beams.size())) {
+        throw InputError(load.path + ".beam", "no beam " + std::to_string(load.beam) + "; the model has " +
+                                                  std::to_string(spec_.beams.size()) + " beams");
+      }
+      break;
+    case LoadSpec::Type::kGravity: {
+      const bool has_mass = !spec_.bodies.empty() ||
+                            std::any_of(spec_.beams.begin(), spec_.beams.end(),
+                                        [](const BeamSpec& b) { return b.section.rhoA > 0; });
+      if (!has_mass) {
+        throw InputError(load.path, "gravity acts on rhoA and bodies, but every beam has rhoA = 0 and there are no bodies");
+      }
+      break;
+    }
+  }
+  spec_.loads.push_back(std::move(load));
+}
+
+void ModelBuilder::AddDrive(DriveSpec drive) {
+  NameOnce(&drive.path, "drives", spec_.drives.size());
+  if (drive.body < 0 || drive.body >= static_cast<int>(spec_.bodies.size())) {
+    throw InputError(drive.path + ".body", "no body " + std::to_string(drive.body) + "; the model has " +
+                                               std::to_string(spec_.bodies.size()) + " bodies");
+  }
+  if (drive.coordinate < 0 || drive.coordinate > 2) {
+    throw InputError(drive.path + ".coordinate", "must be 0..2 (x, y, angle), got " + std::to_string(drive.coordinate));
+  }
+  CheckFunction(drive.function, drive.path + ".function");
+  const double start = drive.function(0)(0);
+  if (start != 0) {
+    throw InputError(drive.path + ".function", "must be 0 at t = 0 (the body starts at its reference), got " + Show(start));
+  }
+  spec_.drives.push_back(std::move(drive));
+}
+
+void ModelBuilder::DriveCoordinate(DrivenCoordinate driven) {
+  if (driven.path.empty()) driven.path = "driven";
+  if (spec_.driven) throw InputError(driven.path, "a model drives one coordinate at most; " + spec_.driven->path + " is driven already");
+  CheckNode(&driven.node, driven.path);
+  if (driven.coordinate < kX || driven.coordinate > kSlopeY) {
+    throw InputError(driven.path + ".coordinate",
+                     "must be 0..3 (x, y, slope_x, slope_y), got " + std::to_string(driven.coordinate));
+  }
+  if (!std::isfinite(driven.target)) throw InputError(driven.path + ".target", "must be finite, got " + Show(driven.target));
+  spec_.driven = std::move(driven);
+}
+
+Model ModelBuilder::Build() const {
+  if (spec_.beams.empty()) throw InputError("beams", "at least one beam required");
+  return Model::Build(spec_);
+}
+
+std::string ModelBuilder::NextJointPath() const {
+  return IndexedPath("joints", spec_.joints.size() + spec_.point_joints.size());
+}
+
+}  // namespace ancf

@@ -1,0 +1,41 @@
+#pragma once
+
+// The equilibrium iteration at one load factor, behind SolveStatic's load path: Newton on the
+// exact tangent (newton_solver.cc) or Ceres (ceres_solver.h).
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include <ancf/model/model.h>
+#include <ancf/solvers/static_solver.h>
+
+namespace ancf {
+
+// Newton iterations at or below which a step counts as easy: the next step may double (the
+// load step of the static path, the time step of the dynamic one).
+constexpr int kEasyStep = 4;
+
+// Finds equilibrium at one load factor, starting from *q (overwritten with the result).
+class StepSolver {
+ public:
+  struct Result {
+    SolveStatus status = SolveStatus::kNotConverged;
+    int iterations = 0;
+    double residual_norm = 0;
+    double force_scale = 0;
+    std::string message;  // why it failed
+  };
+  virtual ~StepSolver() = default;
+  virtual const char* name() const = 0;
+  virtual Result Solve(double lambda, Eigen::VectorXd* q) = 0;
+};
+
+// @pre options.Validate() passed.
+std::unique_ptr<StepSolver> MakeNewtonStepSolver(const Model& model, const StaticOptions& options);
+
+// The load path of SolveStatic with a given step solver (its setup not timed).
+StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver);
+
+}  // namespace ancf

@@ -1,0 +1,42 @@
+#pragma once
+
+// What the tests build in code and then vary one field of: a model's items with the
+// analysis options and outputs beside them. BuildModel hands the items to ModelBuilder, so
+// a test's model passes the same checks as a scene file's.
+
+#include <ancf/io/scene.h>
+#include <ancf/model/model_builder.h>
+
+namespace ancf::testing {
+
+struct TestScene : ModelSpec {
+  StaticOptions analysis;
+  DynamicOptions dynamic;
+  InitialMotion initial;
+  OutputSpec output;
+};
+
+// Displacement control of `coordinate` of `node` to `target`, named as a scene file names it.
+inline DrivenCoordinate Driven(const NodeRef& node, int coordinate, double target) {
+  DrivenCoordinate driven;
+  driven.node = node;
+  driven.coordinate = coordinate;
+  driven.target = target;
+  driven.path = "analysis.controlled";
+  return driven;
+}
+
+inline Model BuildModel(const ModelSpec& spec) {
+  ModelBuilder builder;
+  for (const BeamSpec& beam : spec.beams) builder.AddBeam(beam);
+  for (const BodySpec& body : spec.bodies) builder.AddBody(body);
+  for (const JointSpec& joint : spec.joints) builder.AddJoint(joint);
+  for (const PointJointSpec& joint : spec.point_joints) builder.AddJoint(joint);
+  for (const DriveSpec& drive : spec.drives) builder.AddDrive(drive);
+  for (const SupportSpec& support : spec.supports) builder.AddSupport(support);
+  for (const LoadSpec& load : spec.loads) builder.AddLoad(load);
+  if (spec.driven) builder.DriveCoordinate(*spec.driven);
+  return builder.Build();
+}
+
+}  // namespace ancf::testing
