@@ -12,6 +12,7 @@
 
 #include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
 #include "static_test_scenes.h"
 
 namespace {

@@ -97,11 +97,9 @@ const bool kRegistered = [] {
     const BeamElement element = Element(formulation, rule);
     benchmark::RegisterBenchmark((name + "Energy").c_str(), Energy, element);
     benchmark::RegisterBenchmark((name + "EnergyForce").c_str(), EnergyForce, element);
-    benchmark::RegisterBenchmark((name + "EnergyForceStiffness").c_str(), EnergyForceStiffness,
-                                 element);
+    benchmark::RegisterBenchmark((name + "EnergyForceStiffness").c_str(), EnergyForceStiffness, element);
     benchmark::RegisterBenchmark((name + "StrainResiduals").c_str(), StrainResiduals, element);
-    benchmark::RegisterBenchmark((name + "StrainResidualsJacobian").c_str(), StrainResidualsJacobian,
-                                 element);
+    benchmark::RegisterBenchmark((name + "StrainResidualsJacobian").c_str(), StrainResidualsJacobian, element);
   }
   return true;
 }();

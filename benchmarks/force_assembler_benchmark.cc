@@ -15,9 +15,10 @@
 #include <omp.h>
 #endif
 
-#include "linalg/sparse_ldlt.h"
-#include "assembly/force_assembler.h"
 #include <ancf/model/model.h>
+
+#include "assembly/force_assembler.h"
+#include "linalg/sparse_ldlt.h"
 #include "static_test_scenes.h"
 
 namespace ancf {
@@ -27,7 +28,9 @@ using testing::TestScene;
 namespace {
 
 // The S1 cantilever (gerstmayr_irschik, EA L^2/EI = 1e7, tip load alpha = 3).
-TestScene Cantilever(int elements) { return testing::S1("gerstmayr_irschik", elements, 3.0, 1); }
+TestScene Cantilever(int elements) {
+  return testing::S1("gerstmayr_irschik", elements, 3.0, 1);
+}
 
 // The dofs of the beam bent into a quarter circle (a strongly deformed state).
 Eigen::VectorXd QuarterCircle(const Model& model) {
@@ -63,7 +66,9 @@ class Threads {
 #endif
   }
 #ifdef _OPENMP
-  ~Threads() { omp_set_num_threads(default_); }
+  ~Threads() {
+    omp_set_num_threads(default_);
+  }
 
  private:
   const int default_ = omp_get_max_threads();

@@ -20,6 +20,7 @@
 
 #include <ancf/element/beam_element.h>
 #include <ancf/generated/expanded_reference.h>
+
 #include "test_support.h"
 
 namespace ancf {
@@ -180,8 +181,7 @@ const bool kChecked = [] {
       (f - f_hand).cwiseAbs().maxCoeff() > 1e-10 * f.cwiseAbs().maxCoeff() ||
       (f - f_gi).cwiseAbs().maxCoeff() > 1e-10 * f.cwiseAbs().maxCoeff() ||
       (f_cf - f_cf_expanded).cwiseAbs().maxCoeff() > 1e-10 * f_cf.cwiseAbs().maxCoeff() ||
-      (K - K_jet).cwiseAbs().maxCoeff() > 1e-10 * scale ||
-      (K - K_gi).cwiseAbs().maxCoeff() > 1e-10 * scale ||
+      (K - K_jet).cwiseAbs().maxCoeff() > 1e-10 * scale || (K - K_gi).cwiseAbs().maxCoeff() > 1e-10 * scale ||
       (K_cf - K_cf_expanded).cwiseAbs().maxCoeff() > 1e-10 * K_cf.cwiseAbs().maxCoeff() ||
       (K - K_fd).cwiseAbs().maxCoeff() > 1e-6 * scale) {
     std::fprintf(stderr, "kernel_alternatives_benchmark: an alternative disagrees with the kernel\n");
@@ -220,8 +220,7 @@ void BM_gerstmayr_irschik_gauss_5_3_FiniteDifferenceStiffness(benchmark::State& 
   }
 }
 
-void ExpandedForceStiffness(benchmark::State& state, generated::EnergyGradientHessianKernel kernel,
-                            int flops) {
+void ExpandedForceStiffness(benchmark::State& state, generated::EnergyGradientHessianKernel kernel, int flops) {
   Vector8 e = State(), force;
   Matrix8 stiffness;
   const generated::KernelInput in = Input();

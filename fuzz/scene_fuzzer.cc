@@ -7,20 +7,21 @@
 // a crash, an ASan/UBSan report, a leak or a timeout is a finding. How to build and run:
 // fuzz/README.md.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
-#include <algorithm>
 #include <cstdlib>
 #include <string>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "assembly/force_assembler.h"
 #include <ancf/input_error.h>
-#include <ancf/model/model.h>
 #include <ancf/io/scene_reader.h>
+#include <ancf/model/model.h>
+
+#include "assembly/force_assembler.h"
 
 namespace {
 

@@ -11,8 +11,9 @@
 #include <omp.h>
 #endif
 
-#include "assembly/force_assembler.h"
 #include <ancf/model/model.h>
+
+#include "assembly/force_assembler.h"
 #include "static_test_scenes.h"
 
 namespace ancf {

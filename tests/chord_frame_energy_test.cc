@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <ancf/element/beam_element.h>
+
 #include "test_support.h"
 
 namespace ancf {
@@ -26,8 +27,7 @@ TEST(ChordFrameEnergy, EqualsDirectQuadratureOfEquation12) {
         const double reference = testing::IndependentEnergy(p, e);
         // The reference sums 12 terms of O(U), the kernel a few quadratic forms: a few
         // hundred eps of U, limited by the translation cancelled in r(x) - r(0).
-        EXPECT_NEAR(element.Energy(e), reference, 1e-12 * reference)
-            << "l = " << l << ", EA l^2/EI = " << ratio;
+        EXPECT_NEAR(element.Energy(e), reference, 1e-12 * reference) << "l = " << l << ", EA l^2/EI = " << ratio;
       }
     }
   }

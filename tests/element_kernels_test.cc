@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <ancf/element/beam_element.h>
+
 #include "test_support.h"
 
 namespace ancf {
@@ -82,10 +83,8 @@ TEST_P(ElementKernels, DerivativesMatchCentralDifferences) {
       element.EnergyForce(minus, &f_minus);
       fd_stiffness.col(k) = (f_plus - f_minus) / (2 * h);
     }
-    EXPECT_LE((force - fd_force).cwiseAbs().maxCoeff(), 1e-7 * force.cwiseAbs().maxCoeff())
-        << "sample " << sample;
-    EXPECT_LE((stiffness - fd_stiffness).cwiseAbs().maxCoeff(),
-              1e-7 * stiffness.cwiseAbs().maxCoeff())
+    EXPECT_LE((force - fd_force).cwiseAbs().maxCoeff(), 1e-7 * force.cwiseAbs().maxCoeff()) << "sample " << sample;
+    EXPECT_LE((stiffness - fd_stiffness).cwiseAbs().maxCoeff(), 1e-7 * stiffness.cwiseAbs().maxCoeff())
         << "sample " << sample;
     EXPECT_EQ((stiffness - stiffness.transpose()).cwiseAbs().maxCoeff(), 0.0);
   }
@@ -162,8 +161,8 @@ TEST_P(ElementKernels, SmallDeformationBendingIsHermiteBeam) {
       for (int b = 0; b < 4; ++b) transverse(a, b) = K_local(2 * a + 1, 2 * b + 1);
     }
     Eigen::Matrix4d hermite;
-    hermite << 12, 6 * l, -12, 6 * l, 6 * l, 4 * l * l, -6 * l, 2 * l * l, -12, -6 * l, 12,
-        -6 * l, 6 * l, 2 * l * l, -6 * l, 4 * l * l;
+    hermite << 12, 6 * l, -12, 6 * l, 6 * l, 4 * l * l, -6 * l, 2 * l * l, -12, -6 * l, 12, -6 * l, 6 * l, 2 * l * l,
+        -6 * l, 4 * l * l;
     hermite *= EI / (l * l * l);
     // Round-off: axial entries are EA/l ~ 1.7e9 and the rotation mixes them in with eps.
     const double bound = 64 * kEps * (EA / l + EI / (l * l * l));
@@ -185,8 +184,7 @@ TEST_P(ElementKernels, EnergyEqualsIndependentQuadrature) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFormulations, ElementKernels,
-                         ::testing::ValuesIn(AvailableFormulations()),
+INSTANTIATE_TEST_SUITE_P(AllFormulations, ElementKernels, ::testing::ValuesIn(AvailableFormulations()),
                          [](const ::testing::TestParamInfo<Entry>& info) {
                            return info.param.first + "_" + info.param.second;
                          });

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <ancf/element/beam_element.h>
+
 #include "test_support.h"
 
 namespace ancf {
@@ -33,8 +34,8 @@ TEST(DistributedLoad, EqualsQuadratureOfShapeFunctions) {
 // h = 1e-6 on |s| ~ 1: truncation ~1e-12, round-off ~1e-10; bound 1e-8 relative.
 TEST(PointMoment, MatchesVirtualWorkOfTangentAngle) {
   const double M_z = 2.5, h = 1e-6;
-  for (const Eigen::Vector2d& s : {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.3, -1.2),
-                                  Eigen::Vector2d(-0.8, 0.05), Eigen::Vector2d(-1e-3, 2e-3)}) {
+  for (const Eigen::Vector2d& s : {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.3, -1.2), Eigen::Vector2d(-0.8, 0.05),
+                                   Eigen::Vector2d(-1e-3, 2e-3)}) {
     Eigen::Vector2d Q;
     Eigen::Matrix2d Q_D_s;
     PointMomentForce(s, M_z, &Q, &Q_D_s);
@@ -44,8 +45,7 @@ TEST(PointMoment, MatchesVirtualWorkOfTangentAngle) {
       Eigen::Vector2d plus = s, minus = s;
       plus(k) += step;
       minus(k) -= step;
-      const double fd = M_z * (std::atan2(plus.y(), plus.x()) - std::atan2(minus.y(), minus.x())) /
-                        (2 * step);
+      const double fd = M_z * (std::atan2(plus.y(), plus.x()) - std::atan2(minus.y(), minus.x())) / (2 * step);
       EXPECT_NEAR(Q(k), fd, 1e-8 * scale * s.norm());
       Eigen::Vector2d Qp, Qm;
       Eigen::Matrix2d unused;

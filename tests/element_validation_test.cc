@@ -6,8 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include <ancf/input_error.h>
 #include <ancf/element/beam_element.h>
+#include <ancf/input_error.h>
+
 #include "test_support.h"
 
 namespace ancf {
@@ -22,7 +23,9 @@ std::string ErrorOf(const ElementParameters& p) {
   return "no error";
 }
 
-ElementParameters Good() { return testing::Parameters("gerstmayr_irschik", "", 1.0, 1e4, 2.0); }
+ElementParameters Good() {
+  return testing::Parameters("gerstmayr_irschik", "", 1.0, 1e4, 2.0);
+}
 
 TEST(ElementValidation, NamesFieldProblemAndValue) {
   ElementParameters p = Good();

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <ancf/element/beam_element.h>
+
 #include "test_support.h"
 
 namespace ancf {
@@ -22,8 +23,7 @@ double RelativeSpread(double delta) {
   const Vector8 e = RigidPlacement(0.2, 0.4, 0.9, l) + delta * v;
   std::vector<double> energies;
   for (const auto& [formulation, rule] : AvailableFormulations()) {
-    energies.push_back(
-        BeamElement::Create(testing::Parameters(formulation, rule, l, EA, EI)).Energy(e));
+    energies.push_back(BeamElement::Create(testing::Parameters(formulation, rule, l, EA, EI)).Energy(e));
   }
   double spread = 0;
   for (double U : energies) spread = std::max(spread, std::abs(U - energies[0]) / energies[0]);
@@ -42,7 +42,9 @@ TEST(Formulations, AgreeToFirstOrderForSmallStrains) {
 }
 
 // At 30 % deformation the models are different theories: more than 1 % apart in energy.
-TEST(Formulations, DifferMeasurablyForLargeStrains) { EXPECT_GT(RelativeSpread(0.3), 1e-2); }
+TEST(Formulations, DifferMeasurablyForLargeStrains) {
+  EXPECT_GT(RelativeSpread(0.3), 1e-2);
+}
 
 }  // namespace
 }  // namespace ancf

@@ -8,13 +8,14 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/mass_matrix.h"
-#include "assembly/force_assembler.h"
-#include <ancf/model/model.h>
 #include <ancf/io/dynamic_output.h>
+#include <ancf/model/model.h>
 #include <ancf/solvers/time_integration.h>
-#include "test_scene.h"
+
+#include "assembly/force_assembler.h"
+#include "assembly/mass_matrix.h"
 #include "dynamics/dynamic_system.h"
+#include "test_scene.h"
 
 namespace ancf {
 
@@ -48,8 +49,7 @@ TestScene Pendulum(int elements) {
 }
 
 // Kinetic + strain + gravity energy; the potential is measured from the reference state.
-double TotalEnergy(const Model& model, const ForceAssembler& system, const SparseMatrix& M,
-                   const DynamicState& s) {
+double TotalEnergy(const Model& model, const ForceAssembler& system, const SparseMatrix& M, const DynamicState& s) {
   return 0.5 * s.v.dot(M * s.v) + system.TotalPotential(s.q, 1.0, model.reference());
 }
 
@@ -68,19 +68,17 @@ TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
     options.rho_infinity = rho;
     double E0 = 0, drift = 0, largest_kinetic = 0;
     bool first = true;
-    const DynamicSummary summary = Integrate(
-        model, options, InitialMotion{},
-        [&](const DynamicState& s) {
-          const double E = TotalEnergy(model, system, M, s);
-          if (first) E0 = E;
-          first = false;
-          drift = std::max(drift, std::abs(E - E0));
-          largest_kinetic = std::max(largest_kinetic, 0.5 * s.v.dot(M * s.v));
-        });
+    const DynamicSummary summary = Integrate(model, options, InitialMotion{}, [&](const DynamicState& s) {
+      const double E = TotalEnergy(model, system, M, s);
+      if (first) E0 = E;
+      first = false;
+      drift = std::max(drift, std::abs(E - E0));
+      largest_kinetic = std::max(largest_kinetic, 0.5 * s.v.dot(M * s.v));
+    });
     ASSERT_TRUE(summary.usable()) << summary.message;
-    std::printf("rho_inf %.1f: %d steps, %d iterations, energy drift %.3e of the largest kinetic energy %.4f, %.1f ms\n",
-                rho, summary.steps, summary.iterations, drift / largest_kinetic, largest_kinetic,
-                summary.wall_time_seconds * 1e3);
+    std::printf(
+        "rho_inf %.1f: %d steps, %d iterations, energy drift %.3e of the largest kinetic energy %.4f, %.1f ms\n", rho,
+        summary.steps, summary.iterations, drift / largest_kinetic, largest_kinetic, summary.wall_time_seconds * 1e3);
     EXPECT_GT(largest_kinetic, 10.0);  // it really swings: m g L/2 = 70 J available
     EXPECT_LT(drift / largest_kinetic, 1e-3) << "rho_inf " << rho;
   }
@@ -103,19 +101,19 @@ TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
     options.time_step = 5e-4;
     options.rho_infinity = 0.6;
     options.modified_newton = modified == 1;
-    summaries[modified] = Integrate(model, options, InitialMotion{},
-                                    [&](const DynamicState& s) {
-                                      tips[modified].push_back(model.Expand(s.q, 1.0).segment<2>(tip));
-                                    });
+    summaries[modified] = Integrate(model, options, InitialMotion{}, [&](const DynamicState& s) {
+      tips[modified].push_back(model.Expand(s.q, 1.0).segment<2>(tip));
+    });
     ASSERT_TRUE(summaries[modified].usable()) << summaries[modified].message;
   }
   ASSERT_EQ(tips[0].size(), tips[1].size());
   double largest = 0;
   for (size_t k = 0; k < tips[0].size(); ++k) largest = std::max(largest, (tips[0][k] - tips[1][k]).norm());
-  std::printf("full Newton: %d iterations, %d factorizations, %.1f ms; modified: %d iterations, %d factorizations, "
-              "%.1f ms; tips differ by %.2e m at most\n",
-              summaries[0].iterations, summaries[0].factorizations, summaries[0].wall_time_seconds * 1e3,
-              summaries[1].iterations, summaries[1].factorizations, summaries[1].wall_time_seconds * 1e3, largest);
+  std::printf(
+      "full Newton: %d iterations, %d factorizations, %.1f ms; modified: %d iterations, %d factorizations, "
+      "%.1f ms; tips differ by %.2e m at most\n",
+      summaries[0].iterations, summaries[0].factorizations, summaries[0].wall_time_seconds * 1e3,
+      summaries[1].iterations, summaries[1].factorizations, summaries[1].wall_time_seconds * 1e3, largest);
   EXPECT_GE(summaries[0].factorizations, summaries[0].steps);
   EXPECT_LE(summaries[1].factorizations, summaries[1].steps / 10);
   EXPECT_LT(largest, summaries[1].steps * 1e-10 * 1.2);
@@ -155,21 +153,21 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
   Eigen::Vector2d p0;
   double E0 = 0, momentum_error = 0, energy_drift = 0;
   bool first = true;
-  const DynamicSummary summary = Integrate(model, options, scene.initial,
-      [&](const DynamicState& s) {
-        const Eigen::VectorXd Mv = M * s.v;
-        const Eigen::Vector2d p(ones_x.dot(Mv), ones_y.dot(Mv));
-        const double E = 0.5 * s.v.dot(Mv) + system.StrainEnergy(s.q, 1.0);
-        if (first) {
-          p0 = p;
-          E0 = E;
-          first = false;
-        }
-        momentum_error = std::max(momentum_error, (p - p0).norm());
-        energy_drift = std::max(energy_drift, std::abs(E - E0) / E0);
-      });
+  const DynamicSummary summary = Integrate(model, options, scene.initial, [&](const DynamicState& s) {
+    const Eigen::VectorXd Mv = M * s.v;
+    const Eigen::Vector2d p(ones_x.dot(Mv), ones_y.dot(Mv));
+    const double E = 0.5 * s.v.dot(Mv) + system.StrainEnergy(s.q, 1.0);
+    if (first) {
+      p0 = p;
+      E0 = E;
+      first = false;
+    }
+    momentum_error = std::max(momentum_error, (p - p0).norm());
+    energy_drift = std::max(energy_drift, std::abs(E - E0) / E0);
+  });
   ASSERT_TRUE(summary.usable()) << summary.message;
-  std::printf("spin: momentum (%.3f, %.3f), error %.2e; energy drift %.2e\n", p0.x(), p0.y(), momentum_error, energy_drift);
+  std::printf("spin: momentum (%.3f, %.3f), error %.2e; energy drift %.2e\n", p0.x(), p0.y(), momentum_error,
+              energy_drift);
   EXPECT_NEAR(p0.x(), 0.3, 1e-12);  // total mass 1
   EXPECT_NEAR(p0.y(), -0.2, 1e-12);
   EXPECT_LT(momentum_error, 1e-11);
@@ -193,8 +191,7 @@ TEST(GeneralizedAlpha, SecondOrderInTime) {
       options.time_step = 4e-3 / (1 << k);
       options.rho_infinity = rho;
       Eigen::VectorXd q;
-      const DynamicSummary summary = Integrate(model, options, scene.initial,
-          [&](const DynamicState& s) { q = s.q; });
+      const DynamicSummary summary = Integrate(model, options, scene.initial, [&](const DynamicState& s) { q = s.q; });
       ASSERT_TRUE(summary.usable()) << summary.message;
       tips[k] = model.Expand(q, 1.0).segment<2>(tip);
     }
@@ -270,13 +267,12 @@ TEST(GeneralizedAlpha, MomentSpinUpBalancesEnergyOverTurns) {
   double turned = 0;
   Eigen::Vector2d s_previous(1, 0);
   const int tip = model.RawIndex(0, 8, kSlopeX);
-  const DynamicSummary summary = Integrate(
-      model, scene.dynamic, scene.initial, [&](const DynamicState& s) {
-        recorder.Observe(s);
-        const Eigen::Vector2d slope = model.Expand(s.q, 1.0).segment<2>(tip);
-        turned += TurnAngle(s_previous, slope);
-        s_previous = slope;
-      });
+  const DynamicSummary summary = Integrate(model, scene.dynamic, scene.initial, [&](const DynamicState& s) {
+    recorder.Observe(s);
+    const Eigen::Vector2d slope = model.Expand(s.q, 1.0).segment<2>(tip);
+    turned += TurnAngle(s_previous, slope);
+    s_previous = slope;
+  });
   ASSERT_TRUE(summary.usable()) << summary.message;
   std::printf("spin-up: %.2f turns, energy drift %.2e\n", turned / (2 * M_PI), summary.energy_drift);
   EXPECT_GT(turned, 2 * 2 * M_PI);  // more than two turns

@@ -2,19 +2,21 @@
 // conservation laws (D1, D3 of docs/reference-problems.md), their refusals on stiff
 // or constrained scenes, and strain-rate damping against its closed-form decay rate.
 
+#include "solvers/integrators.h"
+
 #include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include <ancf/input_error.h>
-#include "dynamics/dynamic_system.h"
-#include <ancf/model/model.h>
 #include <ancf/io/dynamic_output.h>
 #include <ancf/io/scene_reader.h>
-#include "scene_files.h"
+#include <ancf/model/model.h>
 #include <ancf/solvers/time_integration.h>
-#include "solvers/integrators.h"
+
+#include "dynamics/dynamic_system.h"
+#include "scene_files.h"
 
 namespace ancf {
 
@@ -52,8 +54,9 @@ Drifts Conservation(const TestScene& scene) {
   const Model model = BuildModel(scene);
   const DynamicSystem system(model, scene.dynamic.damping);
   DynamicRecorder recorder(model, scene.output);
-  const DynamicSummary summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
-                                           [&](const DynamicState& s) { recorder.Observe(s); });
+  const DynamicSummary summary =
+      IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
+                      [&](const DynamicState& s) { recorder.Observe(s); });
   EXPECT_TRUE(summary.usable()) << summary.message;
   Drifts d;
   const Eigen::Vector2d momentum(summary.linear_momentum_drift, summary.angular_momentum_drift);
@@ -112,8 +115,7 @@ TEST(Integrators, AllSchemesAgreeOnTheFlexiblePendulum) {
     scene.dynamic.absolute_tolerance = 1e-11;
     const Model model = BuildModel(scene);
     Eigen::VectorXd q;
-    DynamicSummary summary = Integrate(model, scene.dynamic, scene.initial,
-                                       [&](const DynamicState& s) { q = s.q; });
+    DynamicSummary summary = Integrate(model, scene.dynamic, scene.initial, [&](const DynamicState& s) { q = s.q; });
     EXPECT_TRUE(summary.usable()) << summary.message;
     std::printf("integrator %d, h %.1e: %d steps, %d rejected, %ld force evaluations, %.1f ms\n",
                 static_cast<int>(integrator), h, summary.steps, summary.rejected_steps, summary.force_evaluations,
@@ -126,7 +128,7 @@ TEST(Integrators, AllSchemesAgreeOnTheFlexiblePendulum) {
   const Eigen::Vector2d midpoint = tip(DynamicOptions::Integrator::kMidpoint, 1e-4);
   std::printf("tip at 1 s: dopri5 (%.8f, %.8f); rk4 off %.1e, generalized-alpha %.1e, midpoint %.1e\n", reference.x(),
               reference.y(), (rk4 - reference).norm(), (alpha - reference).norm(), (midpoint - reference).norm());
-  EXPECT_LT((rk4 - reference).norm(), 1e-6);  // fourth order at h omega_max ~ 0.3
+  EXPECT_LT((rk4 - reference).norm(), 1e-6);    // fourth order at h omega_max ~ 0.3
   EXPECT_LT((alpha - reference).norm(), 1e-3);  // second order
   EXPECT_LT((midpoint - reference).norm(), 1e-3);
 }
@@ -186,20 +188,22 @@ TEST(Damping, StrainRateDampingDecaysTheFirstModeAtItsClosedFormRate) {
   const int tip = model.RawIndex(0, 8, kY);
   std::vector<std::pair<double, double>> peaks;  // (t, deflection) at the downward extremes
   double previous = 0, before = 0, previous_t = 0;
-  const DynamicSummary summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
-                                           [&](const DynamicState& s) {
-                                             recorder.Observe(s);
-                                             const double y = model.Expand(s.q, 1.0)(tip);
-                                             if (previous < before && previous < y) peaks.emplace_back(previous_t, previous);
-                                             before = previous;
-                                             previous = y;
-                                             previous_t = s.t;
-                                           });
+  const DynamicSummary summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(),
+                                                 InitialVelocities(model, scene.initial), [&](const DynamicState& s) {
+                                                   recorder.Observe(s);
+                                                   const double y = model.Expand(s.q, 1.0)(tip);
+                                                   if (previous < before && previous < y)
+                                                     peaks.emplace_back(previous_t, previous);
+                                                   before = previous;
+                                                   previous = y;
+                                                   previous_t = s.t;
+                                                 });
   ASSERT_TRUE(summary.usable()) << summary.message;
   ASSERT_GE(peaks.size(), 5u);
   // Static deflection P L^3 / 3EI with P the beam's weight as a distributed load q L: q L^4 / 8EI.
   const double rest = -1.2 * 1.2 * 1.2 * 1.2 / (8 * 100);
-  const double decay = std::log((peaks[1].second - rest) / (peaks[4].second - rest)) / (peaks[4].first - peaks[1].first);
+  const double decay =
+      std::log((peaks[1].second - rest) / (peaks[4].second - rest)) / (peaks[4].first - peaks[1].first);
   std::printf("damping: decay rate %.4f 1/s, closed form zeta omega_1 = %.4f 1/s; energy balance %.1e\n", decay,
               0.02 * omega, summary.energy_drift);
   EXPECT_NEAR(decay / (0.02 * omega), 1.0, 0.03);  // higher modes and the discrete mesh: a few %

@@ -3,16 +3,18 @@
 // integrator's DynamicSystem), and the distributed-load kernel runs only for scenes with
 // distributed loads or gravity.
 
+#include "common/kernel_counters.h"
+
 #include <gtest/gtest.h>
 
-#include "common/kernel_counters.h"
-#include <ancf/model/model.h>
 #include <ancf/io/dynamic_output.h>
+#include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
 #include <ancf/solvers/time_integration.h>
-#include "static_test_scenes.h"
+
 #include "dynamics/dynamic_system.h"
 #include "solvers/integrators.h"
+#include "static_test_scenes.h"
 
 namespace ancf {
 
@@ -69,8 +71,9 @@ TEST(KernelCounters, GeneralizedAlphaRunAssemblesTheMassMatrixOnce) {
   const Model model = BuildModel(scene);
   const DynamicSystem system(model, scene.dynamic.damping);
   DynamicRecorder recorder(model, scene.output);  // as ancf dynamic runs it: the recorder shares M
-  const DynamicSummary summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
-                                           [&](const DynamicState& s) { recorder.Observe(s); });
+  const DynamicSummary summary =
+      IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
+                      [&](const DynamicState& s) { recorder.Observe(s); });
   ASSERT_TRUE(summary.usable()) << summary.message;
   ASSERT_EQ(summary.steps, 10);
   const kernel_counters::Snapshot counts = kernel_counters::Read();
@@ -88,8 +91,7 @@ TEST(KernelCounters, ExplicitRunsNeverEvaluateAStiffnessKernel) {
     scene.dynamic.time_step = 1e-4;
     kernel_counters::Reset();
     const Model model = BuildModel(scene);
-    const DynamicSummary summary =
-        Integrate(model, scene.dynamic, scene.initial, [](const DynamicState&) {});
+    const DynamicSummary summary = Integrate(model, scene.dynamic, scene.initial, [](const DynamicState&) {});
     ASSERT_TRUE(summary.usable()) << summary.message;
     const kernel_counters::Snapshot counts = kernel_counters::Read();
     EXPECT_EQ(counts.hessian, 0);
@@ -106,8 +108,7 @@ TEST(KernelCounters, DampingKernelsRunOnlyWithDamping) {
   scene.dynamic.damping.strain_rate = 1e-3;
   kernel_counters::Reset();
   const Model model = BuildModel(scene);
-  const DynamicSummary summary =
-      Integrate(model, scene.dynamic, scene.initial, [](const DynamicState&) {});
+  const DynamicSummary summary = Integrate(model, scene.dynamic, scene.initial, [](const DynamicState&) {});
   ASSERT_TRUE(summary.usable()) << summary.message;
   const kernel_counters::Snapshot counts = kernel_counters::Read();
   EXPECT_GT(counts.damping, 0);

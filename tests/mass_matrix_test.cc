@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <ancf/element/beam_element.h>
+
 #include "test_support.h"
 
 namespace ancf {
@@ -62,8 +63,7 @@ TEST(MassMatrix, RigidRotationKineticEnergy) {
   const Matrix8 M = BeamElement::Create(p).MassMatrix();
   const Eigen::Vector2d n(-std::sin(theta), std::cos(theta));  // d(angle) of (cos, sin)
   Vector8 edot;
-  edot << 0, 0, omega * n.x(), omega * n.y(), l * omega * n.x(), l * omega * n.y(),
-      omega * n.x(), omega * n.y();
+  edot << 0, 0, omega * n.x(), omega * n.y(), l * omega * n.x(), l * omega * n.y(), omega * n.x(), omega * n.y();
   const double m = rhoA * l;
   EXPECT_NEAR(0.5 * edot.dot(M * edot), 0.5 * m * l * l / 3 * omega * omega, 1e-13);
 }

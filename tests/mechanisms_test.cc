@@ -10,13 +10,14 @@
 #include <gtest/gtest.h>
 
 #include <ancf/input_error.h>
-#include "dynamics/constraints.h"
-#include "dynamics/dynamic_system.h"
-#include <ancf/model/model.h>
 #include <ancf/io/dynamic_output.h>
 #include <ancf/io/scene_reader.h>
-#include "scene_files.h"
+#include <ancf/model/model.h>
 #include <ancf/solvers/time_integration.h>
+
+#include "dynamics/constraints.h"
+#include "dynamics/dynamic_system.h"
+#include "scene_files.h"
 #include "solvers/integrators.h"
 
 namespace ancf {
@@ -47,7 +48,7 @@ Simulation Simulate(const TestScene& scene) {
   DynamicRecorder recorder(model, scene.output);
   Simulation run;
   run.summary = IntegrateSystem(system, scene.dynamic, model.ReferenceDofs(), InitialVelocities(model, scene.initial),
-                          [&](const DynamicState& s) { recorder.Observe(s); });
+                                [&](const DynamicState& s) { recorder.Observe(s); });
   run.columns = recorder.columns();
   run.rows = recorder.rows();
   run.energy_drift = run.summary.energy_drift;
@@ -77,8 +78,8 @@ TEST(Mechanisms, SpinUpBladeIsBoundedAndCarriesTheCentrifugalForce) {
     }
     force /= samples;
     const double expected = 1.2 * omega * omega * 100 / 2;
-    std::printf("omega_s %2d: extreme tip deflection %.5f m, root force %.2f N (%.2e off), energy drift %.1e\n",
-                omega, extreme, force, force / expected - 1, run.energy_drift);
+    std::printf("omega_s %2d: extreme tip deflection %.5f m, root force %.2f N (%.2e off), energy drift %.1e\n", omega,
+                extreme, force, force / expected - 1, run.energy_drift);
     EXPECT_LT(std::abs(extreme), 1.0);  // bounded: a model without stiffening diverges at 6
     // The blade's stretch adds ~(2/3) rhoA Omega^2 L^2 / EA (3e-4 at 10 rad/s); the residual
     // bending vibration after spin-up (period ~1 s) leaves its share in the 10 s mean
@@ -106,7 +107,8 @@ TEST(Mechanisms, SpinUpTipDeflectionConverges) {
     return e;
   };
   const double coarse = extreme(10, 0.01), fine_h = extreme(10, 0.005), fine_mesh = extreme(20, 0.01);
-  std::printf("extreme tip deflection: %.6f (10 el, h 0.01), %.6f (h 0.005), %.6f (20 el)\n", coarse, fine_h, fine_mesh);
+  std::printf("extreme tip deflection: %.6f (10 el, h 0.01), %.6f (h 0.005), %.6f (20 el)\n", coarse, fine_h,
+              fine_mesh);
   EXPECT_LT(std::abs(coarse - fine_h), 1e-3);
   EXPECT_LT(std::abs(coarse - fine_mesh), 1e-3);
   EXPECT_LT(coarse, -0.4);  // it really deflects
@@ -130,7 +132,8 @@ TEST(Mechanisms, SliderCrankFollowsTheRigidKinematicsAndBalancesEnergy) {
     ASSERT_TRUE(run.summary.usable()) << run.summary.message;
     const int crank = run.Column("crank_angle"), slider = run.Column("slider_x");
     double deviation = 0;
-    for (const auto& row : run.rows) deviation = std::max(deviation, std::abs(row[slider] - RigidSliderPosition(row[crank], 0.15, 0.3)));
+    for (const auto& row : run.rows)
+      deviation = std::max(deviation, std::abs(row[slider] - RigidSliderPosition(row[crank], 0.15, 0.3)));
     std::printf("stiffening %g: slider off the rigid kinematics by %.2e m, energy drift %.1e\n", stiffening, deviation,
                 run.energy_drift);
     EXPECT_LT(deviation, stiffening > 1 ? 1e-7 : 1e-4);
@@ -162,7 +165,8 @@ TEST(Mechanisms, BeamNodeOnASliderStaysOnItsLine) {
   scene.output.nodes = {{0, scene.beams[0].elements, "output.nodes[0]"}};
   const Simulation run = Simulate(scene);
   ASSERT_TRUE(run.summary.usable()) << run.summary.message;
-  const int uy = run.Column("pendulum_8_uy"), ux = run.Column("pendulum_8_ux"), force = run.Column("lambda_joints[0]_0");
+  const int uy = run.Column("pendulum_8_uy"), ux = run.Column("pendulum_8_ux"),
+            force = run.Column("lambda_joints[0]_0");
   double off_line = 0, slid = 0, mean_force = 0;
   for (const auto& row : run.rows) {
     off_line = std::max(off_line, std::abs(row[uy]));
@@ -170,8 +174,9 @@ TEST(Mechanisms, BeamNodeOnASliderStaysOnItsLine) {
     mean_force += row[force] / run.rows.size();
   }
   const double weight = 9.972 * 1.2 * 9.81;
-  std::printf("slider: end off its line by %.1e m, slid %.4f m, mean reaction %.3f N (weight / 2 = %.3f), energy drift %.1e\n",
-              off_line, slid, mean_force, weight / 2, run.energy_drift);
+  std::printf(
+      "slider: end off its line by %.1e m, slid %.4f m, mean reaction %.3f N (weight / 2 = %.3f), energy drift %.1e\n",
+      off_line, slid, mean_force, weight / 2, run.energy_drift);
   EXPECT_LT(off_line, 1e-10);
   EXPECT_LT(slid, -1e-3);  // the sagging beam pulls its end along the line
   EXPECT_NEAR(std::abs(mean_force), weight / 2, 0.05 * weight);
@@ -242,8 +247,10 @@ TEST(TimeFunctions, DerivativesMatchFiniteDifferences) {
     for (double t : {0.3, 2.2, 14.9, 15.1, 20.0}) {
       const double h = 1e-5;
       const Eigen::Vector3d at = f(t), plus = f(t + h), minus = f(t - h);
-      EXPECT_NEAR(at(1), (plus(0) - minus(0)) / (2 * h), 1e-6 * (1 + std::abs(at(1)))) << static_cast<int>(f.type) << " t " << t;
-      EXPECT_NEAR(at(2), (plus(1) - minus(1)) / (2 * h), 1e-5 * (1 + std::abs(at(2)))) << static_cast<int>(f.type) << " t " << t;
+      EXPECT_NEAR(at(1), (plus(0) - minus(0)) / (2 * h), 1e-6 * (1 + std::abs(at(1))))
+          << static_cast<int>(f.type) << " t " << t;
+      EXPECT_NEAR(at(2), (plus(1) - minus(1)) / (2 * h), 1e-5 * (1 + std::abs(at(2))))
+          << static_cast<int>(f.type) << " t " << t;
     }
   }
   // The spin-up is continuous at T_s with the steady spin: theta(T) = omega T / 2.

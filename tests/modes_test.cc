@@ -11,6 +11,7 @@
 #include <ancf/model/model.h>
 #include <ancf/solvers/modes.h>
 #include <ancf/solvers/static_solver.h>
+
 #include "static_test_scenes.h"
 
 namespace ancf {
@@ -64,8 +65,8 @@ TEST_P(Frequencies, MatchEulerBernoulli) {
     for (int n = 0; n < 4; ++n) {
       const double exact = c.beta_L[n] * c.beta_L[n];
       const double error = std::abs(modes.omega(c.rigid_modes + n) - exact) / exact;
-      std::printf("%s %s mode %d: omega %.10f, exact %.10f, relative error %.2e\n", c.name,
-                  formulation, n + 1, modes.omega(c.rigid_modes + n), exact, error);
+      std::printf("%s %s mode %d: omega %.10f, exact %.10f, relative error %.2e\n", c.name, formulation, n + 1,
+                  modes.omega(c.rigid_modes + n), exact, error);
       EXPECT_LT(error, 1e-3 * std::pow(c.beta_L[n] / 16, 4)) << formulation << " mode " << n + 1;
     }
   }

@@ -16,17 +16,14 @@ namespace ancf {
 namespace {
 
 // Beam "a": 4 elements from (0, 0) to (1, 0); beam "b": 2 elements from (1, 0) to (1, 2).
-const std::string kBeamA =
-    R"({"name": "a", "start": [0, 0], "direction": [1, 0], "length": 1, "elements": 4,)"
-    R"( "EA": 1e7, "EI": 1})";
-const std::string kBeamB =
-    R"({"name": "b", "start": [1, 0], "direction": [0, 1], "length": 2, "elements": 2,)"
-    R"( "EA": 1e7, "EI": 1})";
+const std::string kBeamA = R"({"name": "a", "start": [0, 0], "direction": [1, 0], "length": 1, "elements": 4,)"
+                           R"( "EA": 1e7, "EI": 1})";
+const std::string kBeamB = R"({"name": "b", "start": [1, 0], "direction": [0, 1], "length": 2, "elements": 2,)"
+                           R"( "EA": 1e7, "EI": 1})";
 const std::string kStatic = R"({"type": "static"})";
 
 // A scene with `beams`, `analysis` and then `rest` (", ..." or empty) at the top level.
-std::string Text(const std::string& beams, const std::string& rest = "",
-                 const std::string& analysis = kStatic) {
+std::string Text(const std::string& beams, const std::string& rest = "", const std::string& analysis = kStatic) {
   return R"({"beams": [)" + beams + R"(], "analysis": )" + analysis + rest + "}";
 }
 
@@ -218,8 +215,8 @@ TEST(SceneReader, AppliesDefaults) {
 
 // A beam given by its end point takes the length |end - start|; a matching length is accepted.
 TEST(SceneReader, EndPointGivesLengthAndDirection) {
-  const std::string beam = With(kBeamA, R"("direction": [1, 0], "length": 1)",
-                                R"("end": [-3, 4], "length": 5.000000000001)");
+  const std::string beam =
+      With(kBeamA, R"("direction": [1, 0], "length": 1)", R"("end": [-3, 4], "length": 5.000000000001)");
   const Scene scene = ParseScene(Text(beam));
   EXPECT_EQ(scene.model.spec().beams[0].length, 5);
   EXPECT_EQ(scene.model.spec().beams[0].direction, Eigen::Vector2d(-0.6, 0.8));
@@ -231,7 +228,9 @@ struct BadScene {
   std::string error;
 };
 
-void PrintTo(const BadScene& c, std::ostream* out) { *out << c.name; }
+void PrintTo(const BadScene& c, std::ostream* out) {
+  *out << c.name;
+}
 
 class SceneReaderRejects : public ::testing::TestWithParam<BadScene> {};
 
@@ -244,21 +243,26 @@ const std::string kAB = kBeamA + ", " + kBeamB;
 const std::string kMassiveA = With(kBeamA, R"("EI": 1)", R"("EI": 1, "rhoA": 2)");
 
 // A load list holding `load`, on beams a and b.
-std::string Load(const std::string& load) { return Text(kAB, R"(, "loads": [)" + load + "]"); }
+std::string Load(const std::string& load) {
+  return Text(kAB, R"(, "loads": [)" + load + "]");
+}
 std::string Support(const std::string& support) {
   return Text(kAB, R"(, "supports": [)" + support + "]");
 }
-std::string Analysis(const std::string& analysis) { return Text(kAB, "", analysis); }
+std::string Analysis(const std::string& analysis) {
+  return Text(kAB, "", analysis);
+}
 // A dynamic scene of the massive beam "a" with `rest`; kHub adds a body "h" at the origin.
-std::string Dynamic(const std::string& rest) { return Text(kMassiveA, rest, R"({"type": "dynamic"})"); }
+std::string Dynamic(const std::string& rest) {
+  return Text(kMassiveA, rest, R"({"type": "dynamic"})");
+}
 const std::string kHub = R"(, "bodies": [{"name": "h", "position": [0, 0], "mass": 1, "inertia": 1}])";
 
 const BadScene kBadScenes[] = {
     {"syntax_error", "{\"beams\": [\n  {\"name\": \"a\",, }]}",
      "scene: parse error at line 2, column 16: syntax error while parsing object key - "
      "unexpected ','; expected string literal"},
-    {"number_overflow", Text(With(kBeamA, "1e7", "1e400")),
-     "scene: number overflow parsing '1e400'"},
+    {"number_overflow", Text(With(kBeamA, "1e7", "1e400")), "scene: number overflow parsing '1e400'"},
     {"repeated_field_in_array",
      Load(R"({"type": "force", "beam": "a", "node": 1, "value": [0, 1]},)"
           R"( {"type": "moment", "beam": "a", "type": "force"})"),
@@ -269,28 +273,22 @@ const BadScene kBadScenes[] = {
     {"unknown_beam_field", Text(With(kBeamA, R"("EI": 1)", R"("EIx": 1)")),
      "beams[0].EIx: unknown field; known: name, start, direction, end, length, elements, EA, "
      "EI, rhoA, formulation, quadrature, reference_strain, reference_curvature"},
-    {"unknown_output_node_field",
-     Text(kBeamA, R"(, "output": {"nodes": [{"beam": "a", "nod": 1}]})"),
+    {"unknown_output_node_field", Text(kBeamA, R"(, "output": {"nodes": [{"beam": "a", "nod": 1}]})"),
      "output.nodes[0].nod: unknown field; known: beam, node"},
-    {"repeated_field", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "EI": 2)")),
-     "beams[0].EI: field given twice"},
-    {"wrong_type_number", Text(With(kBeamA, "1e7", R"("abc")")),
-     R"(beams[0].EA: must be a number, got "abc")"},
+    {"repeated_field", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "EI": 2)")), "beams[0].EI: field given twice"},
+    {"wrong_type_number", Text(With(kBeamA, "1e7", R"("abc")")), R"(beams[0].EA: must be a number, got "abc")"},
     {"wrong_type_vector", Text(With(kBeamA, "[0, 0]", "[0]")),
      "beams[0].start: must be an array of 2 numbers, got [0]"},
-    {"wrong_type_bool", Text(kBeamA, R"(, "output": {"shape": 1})"),
-     "output.shape: must be true or false, got 1"},
+    {"wrong_type_bool", Text(kBeamA, R"(, "output": {"shape": 1})"), "output.shape: must be true or false, got 1"},
     {"wrong_type_array", Text(kBeamA, R"(, "loads": {})"), "loads: must be an array, got {}"},
-    {"missing_required", Text(With(kBeamA, R"("EA": 1e7, )", "")),
-     "beams[0].EA: required field missing"},
+    {"missing_required", Text(With(kBeamA, R"("EA": 1e7, )", "")), "beams[0].EA: required field missing"},
     {"missing_beams", R"({"analysis": {"type": "static"}})", "beams: required field missing"},
     {"missing_analysis", R"({"beams": [)" + kBeamA + "]}", "analysis: required field missing"},
     {"empty_beams", Text(""), "beams: at least one beam required"},
     {"empty_name", Text(With(kBeamA, R"("a")", R"("")")), "beams[0].name: must not be empty"},
     {"duplicate_beam_name", Text(kBeamA + ", " + With(kBeamB, R"("b")", R"("a")")),
      R"(beams[1].name: "a" is already the name of beams[0])"},
-    {"length_zero", Text(With(kBeamA, R"("length": 1)", R"("length": 0)")),
-     "beams[0].length: must be > 0, got 0"},
+    {"length_zero", Text(With(kBeamA, R"("length": 1)", R"("length": 0)")), "beams[0].length: must be > 0, got 0"},
     {"length_disagrees_with_end",
      Text(With(kBeamA, R"("direction": [1, 0], "length": 1)", R"("end": [3, 4], "length": 4)")),
      "beams[0].length: 4 disagrees with |end - start| = 5"},
@@ -298,8 +296,7 @@ const BadScene kBadScenes[] = {
      "beams[0]: give direction or end, not both"},
     {"neither_direction_nor_end", Text(With(kBeamA, R"("direction": [1, 0], )", "")),
      "beams[0]: direction or end required"},
-    {"zero_direction", Text(With(kBeamA, "[1, 0]", "[0, 0]")),
-     "beams[0].direction: must not be zero, got [0,0]"},
+    {"zero_direction", Text(With(kBeamA, "[1, 0]", "[0, 0]")), "beams[0].direction: must not be zero, got [0,0]"},
     {"end_at_start", Text(With(kBeamA, R"("direction": [1, 0], "length": 1)", R"("end": [0, 0])")),
      "beams[0].end: must differ from start, got [0,0]"},
     {"end_too_far",
@@ -310,8 +307,7 @@ const BadScene kBadScenes[] = {
      "beams[0].elements: must be >= 1, got 0"},
     {"elements_fractional", Text(With(kBeamA, R"("elements": 4)", R"("elements": 2.5)")),
      "beams[0].elements: must be an integer, got 2.5"},
-    {"EI_negative", Text(With(kBeamA, R"("EI": 1)", R"("EI": -1)")),
-     "beams[0].EI: must be >= 0, got -1"},
+    {"EI_negative", Text(With(kBeamA, R"("EI": 1)", R"("EI": -1)")), "beams[0].EI: must be >= 0, got -1"},
     {"unknown_formulation", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "formulation": "euler")")),
      R"(beams[0].formulation: unknown formulation "euler"; known: chord_frame, )"
      "gerstmayr_irschik, berzeri_shabana"},
@@ -336,22 +332,17 @@ const BadScene kBadScenes[] = {
      R"(joints[0].type: unknown type "weld"; known: revolute, rigid, prismatic)"},
     {"fixed_without_coordinates", Support(R"({"type": "fixed", "beam": "a", "node": 0})"),
      "supports[0].coordinates: required field missing"},
-    {"fixed_bad_coordinate",
-     Support(R"({"type": "fixed", "beam": "a", "node": 0, "coordinates": ["x", "z"]})"),
+    {"fixed_bad_coordinate", Support(R"({"type": "fixed", "beam": "a", "node": 0, "coordinates": ["x", "z"]})"),
      R"(supports[0].coordinates[1]: unknown coordinate "z"; known: x, y, slope_x, slope_y)"},
-    {"fixed_repeated_coordinate",
-     Support(R"({"type": "fixed", "beam": "a", "node": 0, "coordinates": ["y", "y"]})"),
+    {"fixed_repeated_coordinate", Support(R"({"type": "fixed", "beam": "a", "node": 0, "coordinates": ["y", "y"]})"),
      R"(supports[0].coordinates[1]: coordinate "y" listed twice)"},
-    {"clamp_with_coordinates",
-     Support(R"({"type": "clamp", "beam": "a", "node": 0, "coordinates": ["x"]})"),
+    {"clamp_with_coordinates", Support(R"({"type": "clamp", "beam": "a", "node": 0, "coordinates": ["x"]})"),
      R"(supports[0].coordinates: only a "fixed" support takes coordinates)"},
     {"moment_vector", Load(R"({"type": "moment", "beam": "a", "node": "end", "value": [0, 1]})"),
      "loads[0].value: must be a number, got [0,1]"},
-    {"distributed_with_node",
-     Load(R"({"type": "distributed", "beam": "a", "node": 1, "value": [0, 1]})"),
+    {"distributed_with_node", Load(R"({"type": "distributed", "beam": "a", "node": 1, "value": [0, 1]})"),
      "loads[0].node: a distributed load acts on the whole beam and takes no node"},
-    {"gravity_with_beam",
-     Text(kMassiveA, R"(, "loads": [{"type": "gravity", "beam": "a", "value": [0, -9.81]}])"),
+    {"gravity_with_beam", Text(kMassiveA, R"(, "loads": [{"type": "gravity", "beam": "a", "value": [0, -9.81]}])"),
      "loads[0].beam: gravity acts on every beam and takes no beam"},
     {"gravity_without_mass", Load(R"({"type": "gravity", "value": [0, -9.81]})"),
      "loads[0]: gravity acts on rhoA and bodies, but every beam has rhoA = 0 and there are no bodies"},
@@ -362,13 +353,10 @@ const BadScene kBadScenes[] = {
      "min_step, max_iterations, tolerance, controlled, ceres, modes"},
     {"unknown_solver", Analysis(R"({"type": "static", "solver": "lbfgs"})"),
      R"(analysis.solver: unknown solver "lbfgs"; known: newton, ceres)"},
-    {"load_steps_zero", Analysis(R"({"type": "static", "load_steps": 0})"),
-     "analysis.load_steps: must be >= 1, got 0"},
-    {"load_factors_and_steps",
-     Analysis(R"({"type": "static", "load_steps": 2, "load_factors": [1]})"),
+    {"load_steps_zero", Analysis(R"({"type": "static", "load_steps": 0})"), "analysis.load_steps: must be >= 1, got 0"},
+    {"load_factors_and_steps", Analysis(R"({"type": "static", "load_steps": 2, "load_factors": [1]})"),
      "analysis.load_steps: give load_steps or load_factors, not both"},
-    {"ceres_options_without_ceres",
-     Analysis(R"({"type": "static", "ceres": {"form": "energy"}})"),
+    {"ceres_options_without_ceres", Analysis(R"({"type": "static", "ceres": {"form": "energy"}})"),
      "analysis.ceres: only the \"ceres\" solver takes ceres options"},
     {"ceres_unknown_linear_solver",
      Analysis(R"({"type": "static", "solver": "ceres", "ceres": {"linear_solver": "lu"}})"),
@@ -377,8 +365,7 @@ const BadScene kBadScenes[] = {
     {"ceres_dogleg_with_cgnr",
      Analysis(R"({"type": "static", "solver": "ceres", "ceres": {"linear_solver": "cgnr", "trust_region": "dogleg"}})"),
      "analysis.ceres.trust_region: dogleg needs a factorizing linear solver, not \"cgnr\""},
-    {"dynamic_rho_out_of_range",
-     Analysis(R"({"type": "dynamic", "rho_infinity": 1.5})"),
+    {"dynamic_rho_out_of_range", Analysis(R"({"type": "dynamic", "rho_infinity": 1.5})"),
      "analysis.rho_infinity: must be in [0, 1], got 1.5"},
     {"dynamic_static_field", Analysis(R"({"type": "dynamic", "load_steps": 4})"),
      "analysis.load_steps: unknown field; known: type, integrator, end_time, time_step, min_time_step, "
@@ -386,30 +373,37 @@ const BadScene kBadScenes[] = {
      "absolute_tolerance, damping, modified_newton"},
     {"body_negative_mass", Dynamic(R"(, "bodies": [{"name": "h", "position": [0, 0], "mass": -1, "inertia": 1}])"),
      "bodies[0].mass: must be > 0, got -1"},
-    {"joint_unknown_body", Dynamic(kHub + R"(, "joints": [{"type": "revolute", "points": [{"body": "x"}, {"ground": [0, 0]}]}])"),
+    {"joint_unknown_body",
+     Dynamic(kHub + R"(, "joints": [{"type": "revolute", "points": [{"body": "x"}, {"ground": [0, 0]}]}])"),
      R"(joints[0].points[0].body: no body named "x"; bodies: h)"},
     {"joint_points_both_nodes",
      Dynamic(R"(, "joints": [{"type": "revolute", "points": [{"beam": "a", "node": 0}, {"beam": "a", "node": 1}]}])"),
      R"(joints[0].points: joins two beam nodes: list them as "nodes" (eliminated exactly, no multipliers))"},
-    {"prismatic_without_axis", Dynamic(kHub + R"(, "joints": [{"type": "prismatic", "points": [{"body": "h"}, {"ground": [0, 0]}]}])"),
+    {"prismatic_without_axis",
+     Dynamic(kHub + R"(, "joints": [{"type": "prismatic", "points": [{"body": "h"}, {"ground": [0, 0]}]}])"),
      "joints[0].axis: required field missing"},
     {"prismatic_with_nodes",
      Dynamic(R"(, "joints": [{"type": "prismatic", "nodes": [{"beam": "a", "node": 0}, {"beam": "a", "node": 1}]}])"),
      R"(joints[0].type: a prismatic joint takes "points" (a point and the body or ground it slides on))"},
     {"revolute_points_apart",
-     Dynamic(kHub + R"(, "joints": [{"type": "revolute", "points": [{"body": "h", "point": [0.5, 0]}, {"ground": [0, 0]}]}])"),
+     Dynamic(kHub +
+             R"(, "joints": [{"type": "revolute", "points": [{"body": "h", "point": [0.5, 0]}, {"ground": [0, 0]}]}])"),
      R"(joints[0].points: body "h" point (0.5, 0) is at (0.5, 0) but ground point (0, 0) is at (0, 0); joined points must coincide)"},
     {"drive_not_starting_at_zero",
      Dynamic(kHub + R"(, "drives": [{"body": "h", "function": {"type": "constant", "value": 2}}])"),
      "drives[0].function: must be 0 at t = 0 (the body starts at its reference), got 2"},
-    {"function_foreign_field", Dynamic(kHub + R"(, "drives": [{"body": "h", "function": {"type": "ramp", "speed": 1}}])"),
+    {"function_foreign_field",
+     Dynamic(kHub + R"(, "drives": [{"body": "h", "function": {"type": "ramp", "speed": 1}}])"),
      R"(drives[0].function.speed: a "ramp" function takes rate, not speed)"},
     {"table_not_increasing",
-     Dynamic(R"(, "loads": [{"type": "force", "beam": "a", "node": 1, "value": [0, 1], "time_function": {"type": "table", "points": [[0, 0], [0, 1]]}}])"),
+     Dynamic(
+         R"(, "loads": [{"type": "force", "beam": "a", "node": 1, "value": [0, 1], "time_function": {"type": "table", "points": [[0, 0], [0, 1]]}}])"),
      "loads[0].time_function.points[1]: t must exceed the previous point's 0, got 0"},
     {"bodies_in_static_scene", Text(kMassiveA, kHub), R"(bodies: rigid bodies need a "dynamic" analysis)"},
     {"time_function_in_static_scene",
-     Text(kMassiveA, R"(, "loads": [{"type": "force", "beam": "a", "node": 1, "value": [0, 1], "time_function": {"type": "ramp", "rate": 1}}])"),
+     Text(
+         kMassiveA,
+         R"(, "loads": [{"type": "force", "beam": "a", "node": 1, "value": [0, 1], "time_function": {"type": "ramp", "rate": 1}}])"),
      R"(loads[0].time_function: only a "dynamic" analysis takes time functions)"},
     {"vtk_in_static_scene", Text(kMassiveA, R"(, "output": {"vtk": true})"),
      R"(output.vtk: only a "dynamic" analysis writes this output)"},
@@ -424,15 +418,15 @@ const BadScene kBadScenes[] = {
     {"nul_in_field_name", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "\u0000": 1)")),
      R"(beams[0]."\u0000": unknown field; known: name, start, direction, end, length, elements, EA, EI, rhoA, )"
      "formulation, quadrature, reference_strain, reference_curvature"},
-    {"nested_too_deep", std::string(100, '[') + std::string(100, ']'), "scene: nested deeper than 64 levels: not a scene"},
+    {"nested_too_deep", std::string(100, '[') + std::string(100, ']'),
+     "scene: nested deeper than 64 levels: not a scene"},
     {"element_length_underflows", Text(With(kBeamA, R"("length": 1)", R"("length": 1e-320)")),
      "beams[0].length: the element length 1e-320 / 4 is below the smallest normal double"},
     {"initial_in_static_scene", Text(kAB, R"(, "initial": {"angular_velocity": 1})"),
      "initial: only a \"dynamic\" analysis takes initial velocities"},
     {"too_many_elements", Text(With(kBeamA, R"("elements": 4)", R"("elements": 2000000000)")),
      "beams[0].elements: at most 10000000, got 2000000000"},
-    {"load_factors_not_increasing",
-     Analysis(R"({"type": "static", "load_factors": [0.5, 0.5, 1]})"),
+    {"load_factors_not_increasing", Analysis(R"({"type": "static", "load_factors": [0.5, 0.5, 1]})"),
      "analysis.load_factors[1]: must exceed the previous factor 0.5, got 0.5"},
     {"load_factors_not_ending_at_1", Analysis(R"({"type": "static", "load_factors": [0.5, 0.9]})"),
      "analysis.load_factors[1]: the last load factor must be 1, got 0.9"},
@@ -442,8 +436,7 @@ const BadScene kBadScenes[] = {
      "analysis.max_iterations: must be >= 1, got 0"},
     {"tolerance_negative", Analysis(R"({"type": "static", "tolerance": -1e-10})"),
      "analysis.tolerance: must be > 0, got -1e-10"},
-    {"displacement_control_without_controlled",
-     Analysis(R"({"type": "static", "control": "displacement"})"),
+    {"displacement_control_without_controlled", Analysis(R"({"type": "static", "control": "displacement"})"),
      R"(analysis.controlled: required when control is "displacement")"},
     {"load_control_with_controlled",
      Analysis(R"({"type": "static", "controlled": {"beam": "a", "node": "end",)"
@@ -456,9 +449,7 @@ const BadScene kBadScenes[] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Malformed, SceneReaderRejects, ::testing::ValuesIn(kBadScenes),
-                         [](const ::testing::TestParamInfo<BadScene>& info) {
-                           return std::string(info.param.name);
-                         });
+                         [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "scene_reader_test_" + name;
@@ -507,8 +498,7 @@ TEST(SceneReader, DocumentedExamplesParse) {
   text << in.rdbuf();
   const std::string markdown = text.str();
   int examples = 0;
-  for (size_t at = markdown.find("```json\n"); at != std::string::npos;
-       at = markdown.find("```json\n", at)) {
+  for (size_t at = markdown.find("```json\n"); at != std::string::npos; at = markdown.find("```json\n", at)) {
     const size_t begin = at + 8;
     const size_t end = markdown.find("```", begin);
     ASSERT_NE(end, std::string::npos);

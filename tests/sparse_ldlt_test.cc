@@ -1,11 +1,13 @@
 // The LDL^T wrapper's ordering choice and its solutions against a dense factorization.
 
+#include "linalg/sparse_ldlt.h"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "linalg/sparse_ldlt.h"
-#include "assembly/force_assembler.h"
 #include <ancf/model/model.h>
+
+#include "assembly/force_assembler.h"
 #include "static_test_scenes.h"
 
 namespace ancf {

@@ -7,10 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/force_assembler.h"
 #include <ancf/input_error.h>
 #include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
+#include "assembly/force_assembler.h"
 #include "static_test_scenes.h"
 
 namespace ancf {
@@ -163,8 +164,7 @@ TEST(StaticFailure, NonConvergenceKeepsWhatWasComputed) {
   EXPECT_LT(summary.load_factor, 1.0);
   EXPECT_EQ(summary.path.back().load_factor, summary.load_factor);
   EXPECT_EQ(static_cast<int>(summary.path.size()), summary.steps + 1);
-  EXPECT_NE(summary.message.find("Newton did not converge in 3 iterations"), std::string::npos)
-      << summary.message;
+  EXPECT_NE(summary.message.find("Newton did not converge in 3 iterations"), std::string::npos) << summary.message;
   EXPECT_NE(summary.message.find("last converged load factor"), std::string::npos);
 }
 

@@ -11,9 +11,10 @@
 
 #include <gtest/gtest.h>
 
-#include <ancf/model/model.h>
 #include <ancf/io/static_output.h>
+#include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
 #include "static_test_scenes.h"
 
 namespace ancf {
@@ -23,12 +24,11 @@ using testing::TestScene;
 namespace {
 
 // S1 reference, alpha = 1..10: u/L, w/L, tip rotation.
-constexpr double kS1[10][3] = {
-    {0.05643323628, 0.3017207738, 0.4613519497}, {0.1606417208, 0.4934574804, 0.7817498316},
-    {0.2544201846, 0.6032534411, 0.9860169467}, {0.3289412422, 0.6699641813, 1.121239347},
-    {0.3876283607, 0.7137915236, 1.215368118},  {0.4345888287, 0.7445711489, 1.283697286},
-    {0.4729274284, 0.7673690997, 1.334959857},  {0.5048277321, 0.7849823750, 1.374431507},
-    {0.5318205627, 0.7990555275, 1.405465334},  {0.5549955978, 0.8106090249, 1.430285539}};
+constexpr double kS1[10][3] = {{0.05643323628, 0.3017207738, 0.4613519497}, {0.1606417208, 0.4934574804, 0.7817498316},
+                               {0.2544201846, 0.6032534411, 0.9860169467},  {0.3289412422, 0.6699641813, 1.121239347},
+                               {0.3876283607, 0.7137915236, 1.215368118},   {0.4345888287, 0.7445711489, 1.283697286},
+                               {0.4729274284, 0.7673690997, 1.334959857},   {0.5048277321, 0.7849823750, 1.374431507},
+                               {0.5318205627, 0.7990555275, 1.405465334},   {0.5549955978, 0.8106090249, 1.430285539}};
 
 struct Tip {
   Eigen::Vector2d displacement;
@@ -47,14 +47,16 @@ std::vector<Tip> TipPath(const Model& model, const StaticSummary& summary) {
   return out;
 }
 
-StaticSummary Solve(const TestScene& scene, const Model& model) { return SolveStatic(model, scene.analysis); }
+StaticSummary Solve(const TestScene& scene, const Model& model) {
+  return SolveStatic(model, scene.analysis);
+}
 
 struct Case {
   const char* formulation;
-  double s1_tolerance;        // u, w [L] and rotation [rad], alpha = 1..10
-  double s2_position_k1;      // tip position error [L] for k <= 1
-  double s2_rotation_k1;      // [rad]
-  double s2_position_k2;      // k = 2
+  double s1_tolerance;    // u, w [L] and rotation [rad], alpha = 1..10
+  double s2_position_k1;  // tip position error [L] for k <= 1
+  double s2_rotation_k1;  // [rad]
+  double s2_position_k2;  // k = 2
   double s2_rotation_k2;
 };
 
@@ -99,8 +101,7 @@ TEST_P(Reference, TipMomentRollsIntoCircles) {
     const double a = 2 * M_PI * k;
     const Eigen::Vector2d exact(std::sin(a) / a - 1, (1 - std::cos(a)) / a);  // displacement
     const bool two_turns = k > 1;
-    EXPECT_LE((path[step].displacement - exact).norm(), two_turns ? c.s2_position_k2 : c.s2_position_k1)
-        << "k = " << k;
+    EXPECT_LE((path[step].displacement - exact).norm(), two_turns ? c.s2_position_k2 : c.s2_position_k1) << "k = " << k;
     EXPECT_NEAR(path[step].rotation, a, two_turns ? c.s2_rotation_k2 : c.s2_rotation_k1) << "k = " << k;
   }
 }
@@ -120,8 +121,8 @@ TEST_P(Reference, ConvergesUnderMeshRefinement) {
   }
   const double order_1 = std::log2(errors[0] / errors[1]), order_2 = std::log2(errors[1] / errors[2]);
   RecordProperty("observed_orders", std::to_string(order_1) + " " + std::to_string(order_2));
-  std::printf("%s: S1 alpha=3 errors %.3e %.3e %.3e (16, 32, 64), observed orders %.2f %.2f\n",
-              c.formulation, errors[0], errors[1], errors[2], order_1, order_2);
+  std::printf("%s: S1 alpha=3 errors %.3e %.3e %.3e (16, 32, 64), observed orders %.2f %.2f\n", c.formulation,
+              errors[0], errors[1], errors[2], order_1, order_2);
   EXPECT_GE(errors[0] / errors[1], 4.0);
   EXPECT_GE(errors[1] / errors[2], 4.0);
 }

@@ -7,9 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/force_assembler.h"
 #include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
+#include "assembly/force_assembler.h"
 #include "test_scene.h"
 
 namespace ancf {
@@ -18,8 +19,8 @@ using testing::BuildModel;
 using testing::TestScene;
 namespace {
 
-BeamSpec Beam(const std::string& name, Eigen::Vector2d start, Eigen::Vector2d direction,
-              double length, int elements, int index) {
+BeamSpec Beam(const std::string& name, Eigen::Vector2d start, Eigen::Vector2d direction, double length, int elements,
+              int index) {
   BeamSpec beam;
   beam.name = name;
   beam.start = start;
@@ -203,7 +204,8 @@ double TrussLoad(double v) {
 
 TEST(StaticStructures, DisplacementControlPassesTheSnapThroughLimitPoint) {
   TestScene scene = VonMisesTruss();
-  scene.driven = testing::Driven({0, 4, "analysis.controlled"}, kY, -0.2);  // the mirror image: through the flat state and back
+  scene.driven =
+      testing::Driven({0, 4, "analysis.controlled"}, kY, -0.2);  // the mirror image: through the flat state and back
   scene.analysis.load_steps = 40;
   const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
@@ -260,4 +262,3 @@ TEST(StaticStructures, LoadControlAboveTheLimitLoadSnapsOrStopsThere) {
 
 }  // namespace
 }  // namespace ancf
-

@@ -11,8 +11,7 @@ namespace ancf::testing {
 
 // A cantilever of length L along +x, clamped at the start, `elements` elements; the tip is
 // the one output node.
-inline TestScene Cantilever(const std::string& formulation, int elements, double EA, double EI,
-                        double L = 1.0) {
+inline TestScene Cantilever(const std::string& formulation, int elements, double EA, double EI, double L = 1.0) {
   TestScene scene;
   BeamSpec beam;
   beam.name = "cantilever";
@@ -31,11 +30,13 @@ inline TestScene Cantilever(const std::string& formulation, int elements, double
   return scene;
 }
 
-inline NodeRef Tip(const TestScene& scene) { return {0, scene.beams[0].elements, "tip"}; }
+inline NodeRef Tip(const TestScene& scene) {
+  return {0, scene.beams[0].elements, "tip"};
+}
 
 // S1: dead tip load P = alpha_max EI / L^2 downward, in `steps` equal load steps.
 inline TestScene S1(const std::string& formulation, int elements, double alpha_max, int steps,
-                double EA_L2_over_EI = 1e7) {
+                    double EA_L2_over_EI = 1e7) {
   TestScene scene = Cantilever(formulation, elements, EA_L2_over_EI, 1.0);
   LoadSpec load;
   load.type = LoadSpec::Type::kForce;
@@ -48,8 +49,7 @@ inline TestScene S1(const std::string& formulation, int elements, double alpha_m
 }
 
 // S2: tip moment M = 2 pi k_max EI / L, in `steps` equal load steps.
-inline TestScene S2(const std::string& formulation, int elements, double k_max, int steps,
-                double EA_L2_over_EI = 1e7) {
+inline TestScene S2(const std::string& formulation, int elements, double k_max, int steps, double EA_L2_over_EI = 1e7) {
   TestScene scene = Cantilever(formulation, elements, EA_L2_over_EI, 1.0);
   LoadSpec load;
   load.type = LoadSpec::Type::kMoment;

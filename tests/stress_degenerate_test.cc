@@ -13,12 +13,13 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/mass_matrix.h"
-#include "assembly/force_assembler.h"
 #include <ancf/element/beam_element.h>
-#include <ancf/model/model.h>
 #include <ancf/io/static_output.h>
+#include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
+#include "assembly/force_assembler.h"
+#include "assembly/mass_matrix.h"
 #include "static_test_scenes.h"
 #include "stress_support.h"
 #include "test_support.h"
@@ -53,8 +54,7 @@ double IndependentPotential(const Model& model, const Eigen::VectorXd& q, double
 // Largest |dPi/dq| by central differences, relative to the force scale the solver reported.
 // Steps of 1e-6 of each dof's scale: truncation ~1e-12 and round-off ~eps |Pi| / 1e-6, far
 // below the 1e-5 accepted (a state that is not an equilibrium is off by O(1)).
-double RelativeStationarity(const Model& model, const Eigen::VectorXd& q, double lambda,
-                            double force_scale) {
+double RelativeStationarity(const Model& model, const Eigen::VectorXd& q, double lambda, double force_scale) {
   const Eigen::VectorXd scale = model.StepScale();
   double worst = 0;
   Eigen::VectorXd p = q;
@@ -109,8 +109,8 @@ Outcome CheckHonest(const Model& model, const StaticSummary& summary, const std:
 
 // A clamped cantilever of `elements` elements, EA L^2/EI = 1e4, no loads; the tip holds
 // `fixed_coordinate` at its reference and drives `driven` to `target`, in 10 load steps.
-TestScene Driven(const std::pair<std::string, std::string>& formulation, int elements, int fixed_coordinate,
-             int driven, double target) {
+TestScene Driven(const std::pair<std::string, std::string>& formulation, int elements, int fixed_coordinate, int driven,
+                 double target) {
   TestScene scene = testing::Cantilever(formulation.first, elements, 1e4, 1.0);
   scene.beams[0].section.quadrature = formulation.second;
   SupportSpec fixed;
@@ -134,8 +134,8 @@ TEST(StressDegenerate, TipSlopeDrivenToZeroLength) {
         const TestScene scene = Driven(formulation, elements, kSlopeY, kSlopeX, target);
         const Model model = BuildModel(scene);
         const StaticSummary summary = SolveStatic(model, scene.analysis);
-        const std::string what = Name(formulation) + " " + std::to_string(elements) +
-                                 " elements, slope_x -> " + std::to_string(target);
+        const std::string what =
+            Name(formulation) + " " + std::to_string(elements) + " elements, slope_x -> " + std::to_string(target);
         const Outcome o = CheckHonest(model, summary, what);
         std::printf("%-28s n=%d slope_x->%-6g %-13s lambda %.4f stationarity %.1e\n", Name(formulation).c_str(),
                     elements, target, o.status.c_str(), o.load_factor, o.stationarity);
@@ -159,11 +159,11 @@ TEST(StressDegenerate, ElementFoldedBackOnItself) {
         const TestScene scene = Driven(formulation, elements, kY, kX, target);
         const Model model = BuildModel(scene);
         const StaticSummary summary = SolveStatic(model, scene.analysis);
-        const std::string what = Name(formulation) + " " + std::to_string(elements) +
-                                 " elements, tip x -> " + std::to_string(target);
+        const std::string what =
+            Name(formulation) + " " + std::to_string(elements) + " elements, tip x -> " + std::to_string(target);
         const Outcome o = CheckHonest(model, summary, what);
-        std::printf("%-28s n=%d tip x->%-6g %-13s lambda %.4f stationarity %.1e\n", Name(formulation).c_str(),
-                    elements, target, o.status.c_str(), o.load_factor, o.stationarity);
+        std::printf("%-28s n=%d tip x->%-6g %-13s lambda %.4f stationarity %.1e\n", Name(formulation).c_str(), elements,
+                    target, o.status.c_str(), o.load_factor, o.stationarity);
       }
     }
   }
@@ -186,14 +186,16 @@ TEST(StressDegenerate, StringWithoutBendingStiffness) {
         scene.loads[0].value = transverse ? Eigen::Vector2d(0, -P) : Eigen::Vector2d(P, 0);
         const Model model = BuildModel(scene);
         const StaticSummary summary = SolveStatic(model, scene.analysis);
-        const std::string what = Name(formulation) + " EI = " + std::to_string(EI) + (transverse ? " transverse" : " axial");
+        const std::string what =
+            Name(formulation) + " EI = " + std::to_string(EI) + (transverse ? " transverse" : " axial");
         const Outcome o = CheckHonest(model, summary, what);
         std::printf("%-28s EI=%-5g %-10s %-13s lambda %.4f stationarity %.1e\n", Name(formulation).c_str(), EI,
                     transverse ? "transverse" : "axial", o.status.c_str(), o.load_factor, o.stationarity);
         if (transverse || !summary.usable()) continue;
         double stretch = 1 + P / EA;
         if (formulation.first == "berzeri_shabana") {  // the cubic's root by Newton, to round-off
-          for (int k = 0; k < 20; ++k) stretch -= (stretch * stretch * stretch - stretch - 2 * P / EA) / (3 * stretch * stretch - 1);
+          for (int k = 0; k < 20; ++k)
+            stretch -= (stretch * stretch * stretch - stretch - 2 * P / EA) / (3 * stretch * stretch - 1);
         }
         const double u = stretch - 1;
         const int v = model.RawIndex(testing::Tip(scene), kX);
@@ -228,22 +230,24 @@ TEST(StressDegenerate, ColumnCrushedByItsWeightInDynamics) {
     double lowest_tip = 1, shortest_slope = 1;
     const int tip = model.RawIndex(testing::Tip(scene), kY);
     const DynamicSummary summary = testing::RunGeneralizedAlpha(model, scene.dynamic, [&](const DynamicState& s) {
-          finite = finite && s.q.allFinite() && s.v.allFinite() && s.qdd.allFinite() && std::isfinite(s.t);
-          const Eigen::VectorXd x = model.Expand(s.q, 1.0);
-          lowest_tip = std::min(lowest_tip, x(tip));
-          const double kinetic = 0.5 * s.v.dot(M * s.v);
-          const double E = kinetic + system.TotalPotential(s.q, 1.0, model.reference());
-          if (std::isnan(E0)) E0 = E;
-          drift = std::max(drift, std::abs(E - E0));
-          largest_kinetic = std::max(largest_kinetic, kinetic);
-          for (int node = 0; node <= 8; ++node) {
-            shortest_slope = std::min(shortest_slope, x.segment<2>(model.RawIndex(0, node, kSlopeX)).norm());
-          }
-        });
-    std::printf("%-28s crushed column: %s at t = %.4f (%d steps, %d rejected), lowest tip y %.3f, shortest |r'| %.3f, energy drift %.1e of %.1f%s%s\n",
-                Name(formulation).c_str(), StatusName(summary.status), summary.time_reached, summary.steps,
-                summary.rejected_steps, lowest_tip, shortest_slope, drift, largest_kinetic, summary.message.empty() ? "" : ": ",
-                summary.message.c_str());
+      finite = finite && s.q.allFinite() && s.v.allFinite() && s.qdd.allFinite() && std::isfinite(s.t);
+      const Eigen::VectorXd x = model.Expand(s.q, 1.0);
+      lowest_tip = std::min(lowest_tip, x(tip));
+      const double kinetic = 0.5 * s.v.dot(M * s.v);
+      const double E = kinetic + system.TotalPotential(s.q, 1.0, model.reference());
+      if (std::isnan(E0)) E0 = E;
+      drift = std::max(drift, std::abs(E - E0));
+      largest_kinetic = std::max(largest_kinetic, kinetic);
+      for (int node = 0; node <= 8; ++node) {
+        shortest_slope = std::min(shortest_slope, x.segment<2>(model.RawIndex(0, node, kSlopeX)).norm());
+      }
+    });
+    std::printf(
+        "%-28s crushed column: %s at t = %.4f (%d steps, %d rejected), lowest tip y %.3f, shortest |r'| %.3f, energy "
+        "drift %.1e of %.1f%s%s\n",
+        Name(formulation).c_str(), StatusName(summary.status), summary.time_reached, summary.steps,
+        summary.rejected_steps, lowest_tip, shortest_slope, drift, largest_kinetic, summary.message.empty() ? "" : ": ",
+        summary.message.c_str());
     EXPECT_TRUE(finite) << Name(formulation);
     // Not NaN-free nonsense either: without dissipation (rho_inf = 1) the energy balance
     // holds to the integrator's error, measured 0.2-1.3 % of the largest kinetic energy

@@ -13,6 +13,7 @@
 
 #include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
 #include "static_test_scenes.h"
 #include "stress_support.h"
 
@@ -59,7 +60,8 @@ void ExpectIdentical(const StaticSummary& a, const StaticSummary& b, const std::
 TEST(StressDeterminism, StaticPathIsBitIdentical) {
   for (const auto& formulation : AvailableFormulations()) {
     for (bool ceres : {false, true}) {
-      TestScene scene = ceres ? testing::S1(formulation.first, 32, 3.0, 3) : testing::S1(formulation.first, 64, 10.0, 10);
+      TestScene scene =
+          ceres ? testing::S1(formulation.first, 32, 3.0, 3) : testing::S1(formulation.first, 64, 10.0, 10);
       scene.beams[0].section.quadrature = formulation.second;
       if (ceres) scene.analysis.solver = StaticOptions::Solver::kCeres;
       const StaticSummary first = Solve(scene);
@@ -97,8 +99,7 @@ TEST(StressDeterminism, DynamicRunIsBitIdentical) {
 
   auto Run = [&](std::vector<DynamicState>* states) {
     const Model model = BuildModel(scene);
-    return testing::RunGeneralizedAlpha(model, scene.dynamic,
-                                        [&](const DynamicState& s) { states->push_back(s); });
+    return testing::RunGeneralizedAlpha(model, scene.dynamic, [&](const DynamicState& s) { states->push_back(s); });
   };
   std::vector<DynamicState> a, b;
   const DynamicSummary first = Run(&a);

@@ -11,10 +11,11 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/mass_matrix.h"
-#include "assembly/force_assembler.h"
 #include <ancf/element/beam_element.h>
 #include <ancf/model/model.h>
+
+#include "assembly/force_assembler.h"
+#include "assembly/mass_matrix.h"
 #include "stress_support.h"
 #include "test_scene.h"
 
@@ -54,9 +55,9 @@ TestScene SlenderCantilever(const std::pair<std::string, std::string>& formulati
 
 struct RunResult {
   DynamicSummary summary;
-  double tip_y = NAN;         // at the end
-  double lowest_tip = 0;      // over the run
-  double energy_drift = 0;    // max |E - E0|, E = kinetic + strain - work of gravity
+  double tip_y = NAN;       // at the end
+  double lowest_tip = 0;    // over the run
+  double energy_drift = 0;  // max |E - E0|, E = kinetic + strain - work of gravity
   bool finite = true;
 };
 
@@ -98,10 +99,10 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodSettleToStatics) {
   for (const auto& formulation : AvailableFormulations()) {
     for (double rho : {0.0, 0.5}) {
       const RunResult run = Release(SlenderCantilever(formulation, kG), 100.0, 10.0, rho);
-      std::printf("%-28s rho_inf %.1f h = 10: %s, %d steps (%d rejected), %d iterations, tip %.9f (static %.9f, rel %.1e)\n",
-                  Name(formulation).c_str(), rho, StatusName(run.summary.status), run.summary.steps,
-                  run.summary.rejected_steps, run.summary.iterations, run.tip_y, kStaticTip,
-                  std::abs(run.tip_y / kStaticTip - 1));
+      std::printf(
+          "%-28s rho_inf %.1f h = 10: %s, %d steps (%d rejected), %d iterations, tip %.9f (static %.9f, rel %.1e)\n",
+          Name(formulation).c_str(), rho, StatusName(run.summary.status), run.summary.steps, run.summary.rejected_steps,
+          run.summary.iterations, run.tip_y, kStaticTip, std::abs(run.tip_y / kStaticTip - 1));
       ASSERT_TRUE(run.summary.usable()) << Name(formulation) << ": " << run.summary.message;
       EXPECT_TRUE(run.finite);
       EXPECT_NEAR(run.tip_y / kStaticTip, 1.0, rho == 0 ? 1e-4 : 2e-3) << Name(formulation) << " rho " << rho;
@@ -128,9 +129,11 @@ TEST(StressDynamic, StepsLongerThanTheLowestPeriodKeepTheEnergy) {
     // whose integral is q L^5/(20 EI) = (2/5) L w_tip.
     const double work = std::abs(kG) * 0.4 * std::abs(kStaticTip);
     const double bound = std::abs(kStaticTip) + std::sqrt(work / 3.0);
-    std::printf("%-28s rho_inf 1.0 h = 10: %s, %d steps (%d rejected), energy drift %.2e of W = %.2e, lowest tip %.4f x static (bound %.4f)\n",
-                Name(formulation).c_str(), StatusName(run.summary.status), run.summary.steps, run.summary.rejected_steps,
-                run.energy_drift, work, run.lowest_tip / kStaticTip, bound / std::abs(kStaticTip));
+    std::printf(
+        "%-28s rho_inf 1.0 h = 10: %s, %d steps (%d rejected), energy drift %.2e of W = %.2e, lowest tip %.4f x static "
+        "(bound %.4f)\n",
+        Name(formulation).c_str(), StatusName(run.summary.status), run.summary.steps, run.summary.rejected_steps,
+        run.energy_drift, work, run.lowest_tip / kStaticTip, bound / std::abs(kStaticTip));
     ASSERT_TRUE(run.summary.usable()) << Name(formulation) << ": " << run.summary.message;
     EXPECT_TRUE(run.finite);
     EXPECT_LT(run.energy_drift, 1e-3 * work) << Name(formulation);

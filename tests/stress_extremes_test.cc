@@ -12,6 +12,7 @@
 #include <ancf/element/beam_element.h>
 #include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
 #include "static_test_scenes.h"
 #include "stress_support.h"
 
@@ -70,10 +71,10 @@ Elastica Shoot(double alpha) {
 TEST(StressExtremes, ShootingReproducesTheElasticaTable) {
   constexpr double kS1[10][3] = {
       {0.05643323628, 0.3017207738, 0.4613519497}, {0.1606417208, 0.4934574804, 0.7817498316},
-      {0.2544201846, 0.6032534411, 0.9860169467}, {0.3289412422, 0.6699641813, 1.121239347},
-      {0.3876283607, 0.7137915236, 1.215368118},  {0.4345888287, 0.7445711489, 1.283697286},
-      {0.4729274284, 0.7673690997, 1.334959857},  {0.5048277321, 0.7849823750, 1.374431507},
-      {0.5318205627, 0.7990555275, 1.405465334},  {0.5549955978, 0.8106090249, 1.430285539}};
+      {0.2544201846, 0.6032534411, 0.9860169467},  {0.3289412422, 0.6699641813, 1.121239347},
+      {0.3876283607, 0.7137915236, 1.215368118},   {0.4345888287, 0.7445711489, 1.283697286},
+      {0.4729274284, 0.7673690997, 1.334959857},   {0.5048277321, 0.7849823750, 1.374431507},
+      {0.5318205627, 0.7990555275, 1.405465334},   {0.5549955978, 0.8106090249, 1.430285539}};
   for (int alpha = 1; alpha <= 10; ++alpha) {
     const Elastica e = Shoot(alpha);
     EXPECT_NEAR(e.u, kS1[alpha - 1][0], 5e-10) << "alpha " << alpha;
@@ -101,9 +102,10 @@ TEST(StressExtremes, TipLoadsUpToAlpha100EveryFormulation) {
       const Eigen::VectorXd x = model.Expand(summary.q(), 1.0);
       const double u = 1 - x(v), w = -x(v + 1), theta = std::atan2(-x(v + 3), x(v + 2));
       const double bound = formulation.first == "chord_frame" ? 1e-3 : 1e-4;
-      std::printf("%-28s alpha %3.0f: u %.6f (ref %.6f) w %.6f (ref %.6f) theta %.6f (ref %.6f), %d steps %d iterations\n",
-                  Name(formulation).c_str(), alpha, u, reference.u, w, reference.w, theta, reference.theta,
-                  summary.steps, summary.iterations);
+      std::printf(
+          "%-28s alpha %3.0f: u %.6f (ref %.6f) w %.6f (ref %.6f) theta %.6f (ref %.6f), %d steps %d iterations\n",
+          Name(formulation).c_str(), alpha, u, reference.u, w, reference.w, theta, reference.theta, summary.steps,
+          summary.iterations);
       EXPECT_NEAR(u, reference.u, bound) << Name(formulation) << " alpha " << alpha;
       EXPECT_NEAR(w, reference.w, bound) << Name(formulation) << " alpha " << alpha;
       EXPECT_NEAR(theta, reference.theta, bound) << Name(formulation) << " alpha " << alpha;

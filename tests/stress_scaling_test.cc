@@ -15,10 +15,11 @@
 
 #include <gtest/gtest.h>
 
-#include "assembly/force_assembler.h"
 #include <ancf/element/beam_element.h>
 #include <ancf/model/model.h>
 #include <ancf/solvers/static_solver.h>
+
+#include "assembly/force_assembler.h"
 #include "static_test_scenes.h"
 #include "stress_support.h"
 
@@ -72,8 +73,8 @@ TipState SolveTip(const TestScene& scene) {
   const int v = model.RawIndex(testing::Tip(scene), 0);
   const Eigen::VectorXd x = model.Expand(summary.q(), summary.load_factor);
   const Eigen::VectorXd& x0 = model.reference();
-  return {x.segment<2>(v) - x0.segment<2>(v), TurnAngle(x0.segment<2>(v + 2), x.segment<2>(v + 2)),
-          summary.steps, summary.iterations};
+  return {x.segment<2>(v) - x0.segment<2>(v), TurnAngle(x0.segment<2>(v + 2), x.segment<2>(v + 2)), summary.steps,
+          summary.iterations};
 }
 
 using testing::Name;
@@ -88,8 +89,8 @@ using testing::Name;
 //  - against the elastica table: the bound of static_extreme_test (mesh error 1e-4 chord_frame,
 //    1e-6 Gauss models, plus 4 or 2 times the axial effect alpha/(EA L^2/EI) = 3e-5).
 TEST(StressScaling, ElementLengths1em4To1e2AndForceScales) {
-  const std::vector<std::pair<double, double>> scales = {
-      {1e-4, 1}, {1e-3, 1}, {1e-2, 1e6}, {1e-1, 1e-6}, {1, 1}, {10, 1e6}, {100, 1}, {100, 1e-6}, {1e-4, 1e6}};
+  const std::vector<std::pair<double, double>> scales = {{1e-4, 1}, {1e-3, 1}, {1e-2, 1e6}, {1e-1, 1e-6}, {1, 1},
+                                                         {10, 1e6}, {100, 1},  {100, 1e-6}, {1e-4, 1e6}};
   double worst = 0;
   for (const auto& formulation : AvailableFormulations()) {
     TestScene unit = testing::S1(formulation.first, 64, 3.0, 1, kSlenderness);
@@ -136,7 +137,8 @@ TEST(StressScaling, TipMomentCircleAtExtremeElementLengthsBothSolvers) {
         // Tip rotation 2 pi wraps to ~0 in TurnAngle: compare the wrapped values.
         EXPECT_NEAR(scaled.rotation, reference.rotation, bound) << Name(formulation) << " l = " << l;
         std::printf("%s %s l = %g: diff %.2e rot %.2e\n", Name(formulation).c_str(), ceres ? "ceres" : "newton", l,
-                    (scaled.displacement / s - reference.displacement).norm(), std::abs(scaled.rotation - reference.rotation));
+                    (scaled.displacement / s - reference.displacement).norm(),
+                    std::abs(scaled.rotation - reference.rotation));
       }
     }
   }
@@ -201,8 +203,8 @@ TEST(StressScaling, DisplacementControlledTrussReactionScales) {
       EXPECT_NEAR(reactions[k] / a, unit_reactions[k], 1e-9 * largest) << "s = " << s << " point " << k;
       EXPECT_NEAR(apex[k] / s, 0.0, 1e-12) << "s = " << s << " point " << k;
     }
-    std::printf("truss s = %g, a = %g: %zu path points, reaction error %.2e of the largest (%.3f), apex x %.2e\n",
-                s, a, reactions.size(), worst_reaction, largest, worst_apex);
+    std::printf("truss s = %g, a = %g: %zu path points, reaction error %.2e of the largest (%.3f), apex x %.2e\n", s, a,
+                reactions.size(), worst_reaction, largest, worst_apex);
   }
 }
 
@@ -239,7 +241,8 @@ TEST(StressScaling, PendulumDynamicsScaleInTime) {
     auto Run = [](const TestScene& scene, int* steps, int* iterations) {
       const Model model = BuildModel(scene);
       Eigen::VectorXd q;
-      const DynamicSummary summary = testing::RunGeneralizedAlpha(model, scene.dynamic, [&](const DynamicState& state) { q = state.q; });
+      const DynamicSummary summary =
+          testing::RunGeneralizedAlpha(model, scene.dynamic, [&](const DynamicState& state) { q = state.q; });
       EXPECT_TRUE(summary.usable()) << summary.message;
       *steps = summary.steps;
       *iterations = summary.iterations;
@@ -261,7 +264,8 @@ TEST(StressScaling, PendulumDynamicsScaleInTime) {
       EXPECT_LE((tip / s - unit_tip).norm(), 1e-9 * 1.2) << Name(formulation) << " s = " << s;
       EXPECT_EQ(steps, unit_steps) << Name(formulation) << " s = " << s;
       EXPECT_EQ(iterations, unit_iterations) << Name(formulation) << " s = " << s;
-      std::printf("%s s = %g: diff %.2e steps %d/%d it %d/%d\n", Name(formulation).c_str(), s, (tip / s - unit_tip).norm(), steps, unit_steps, iterations, unit_iterations);
+      std::printf("%s s = %g: diff %.2e steps %d/%d it %d/%d\n", Name(formulation).c_str(), s,
+                  (tip / s - unit_tip).norm(), steps, unit_steps, iterations, unit_iterations);
     }
   }
 }

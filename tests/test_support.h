@@ -89,8 +89,8 @@ inline double IndependentEnergy(const ElementParameters& p, const Vector8& e) {
     const Eigen::Vector2d j(-i.y(), i.x());
     for (const auto& [xi, w] : GaussLegendreUnit(12)) {
       const Hermite H(xi, l);
-      const double axial = Hermite::Apply(H.dN, e).dot(i) - 1;   // du_l/dx
-      const double bending = Hermite::Apply(H.ddN, e).dot(j);    // d2u_t/dx2
+      const double axial = Hermite::Apply(H.dN, e).dot(i) - 1;  // du_l/dx
+      const double bending = Hermite::Apply(H.ddN, e).dot(j);   // d2u_t/dx2
       U += 0.5 * (p.EA * axial * axial + p.EI * bending * bending) * w * l;
     }
     return U;
@@ -114,8 +114,8 @@ inline double IndependentEnergy(const ElementParameters& p, const Vector8& e) {
   return U;
 }
 
-inline ElementParameters Parameters(const std::string& formulation, const std::string& rule,
-                                    double l, double EA, double EI) {
+inline ElementParameters Parameters(const std::string& formulation, const std::string& rule, double l, double EA,
+                                    double EI) {
   ElementParameters p;
   p.length = l;
   p.EA = EA;

@@ -6,18 +6,18 @@
 //   solvers  SolveStatic, ComputeModes, Integrate
 //   io       scene files (ReadSceneFile) and result files (WriteStaticResults, DynamicRecorder)
 
-#include <ancf/version.h>
-#include <ancf/input_error.h>
 #include <ancf/element/beam_element.h>
-#include <ancf/model/model_spec.h>
-#include <ancf/model/model_builder.h>
-#include <ancf/model/model.h>
-#include <ancf/solvers/solve_status.h>
-#include <ancf/solvers/static_solver.h>
-#include <ancf/solvers/modes.h>
-#include <ancf/solvers/time_integration.h>
+#include <ancf/input_error.h>
+#include <ancf/io/dynamic_output.h>
+#include <ancf/io/result_files.h>
 #include <ancf/io/scene.h>
 #include <ancf/io/scene_reader.h>
-#include <ancf/io/result_files.h>
 #include <ancf/io/static_output.h>
-#include <ancf/io/dynamic_output.h>
+#include <ancf/model/model.h>
+#include <ancf/model/model_builder.h>
+#include <ancf/model/model_spec.h>
+#include <ancf/solvers/modes.h>
+#include <ancf/solvers/solve_status.h>
+#include <ancf/solvers/static_solver.h>
+#include <ancf/solvers/time_integration.h>
+#include <ancf/version.h>

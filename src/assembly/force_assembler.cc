@@ -1,4 +1,3 @@
-#include "common/check.h"
 #include "assembly/force_assembler.h"
 
 #include <algorithm>
@@ -10,6 +9,8 @@
 #endif
 
 #include <ancf/input_error.h>
+
+#include "common/check.h"
 #include "common/kernel_counters.h"
 #include "loads/nodal_loads.h"
 
@@ -25,14 +26,16 @@ constexpr size_t kParallelElements = 1000;
 // whose cores other processes keep busy, each barrier waits a time slice for the thread that
 // lost its core: measured up to 80 ms per assembly of 30 to 3000 elements, against at most
 // 1.7 ms on one thread (benchmarks/README.md).
-int AssemblyThreads() { return std::getenv("OMP_NUM_THREADS") != nullptr ? omp_get_max_threads() : 1; }
+int AssemblyThreads() {
+  return std::getenv("OMP_NUM_THREADS") != nullptr ? omp_get_max_threads() : 1;
+}
 #endif
 
 }  // namespace
 
 template <int N>
-Eigen::Matrix<double, N, 1> ForceAssembler::Local(const Gather& g, const Slots& slots,
-                                                const Eigen::VectorXd& q, double lambda) {
+Eigen::Matrix<double, N, 1> ForceAssembler::Local(const Gather& g, const Slots& slots, const Eigen::VectorXd& q,
+                                                  double lambda) {
   Eigen::Matrix<double, N, 1> x = g.offset + lambda * g.offset_rate;
   if (slots.selection) {
     for (int r = 0; r < N; ++r) {
@@ -134,7 +137,7 @@ ForceAssembler::Slots ForceAssembler::MakeSlots(const Gather& g) const {
 }
 
 double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
-                              SparseMatrix* tangent, const std::vector<double>* load_factors) const {
+                                SparseMatrix* tangent, const std::vector<double>* load_factors) const {
   ANCF_CHECK(residual != nullptr);
   residual->setZero(num_dofs());
   double* values = nullptr;
@@ -256,7 +259,8 @@ double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::
   if (load_factors == nullptr) {
     if (model_.distributed_load().size() > 0) add_distributed(model_.distributed_load(), lambda);
   } else {
-    for (const DistributedLoadVector& d : model_.distributed_loads()) add_distributed(d.value, lambda * (*load_factors)[d.load]);
+    for (const DistributedLoadVector& d : model_.distributed_loads())
+      add_distributed(d.value, lambda * (*load_factors)[d.load]);
   }
   return force_scale;
 }
@@ -302,7 +306,7 @@ double ForceAssembler::StrainEnergy(const Eigen::VectorXd& q, double lambda) con
 }
 
 double ForceAssembler::LoadWork(const Eigen::VectorXd& x_from, const Eigen::VectorXd& x_to,
-                              const std::vector<double>* load_factors) const {
+                                const std::vector<double>* load_factors) const {
   ANCF_CHECK(symmetric_);
   auto factor = [&](int load) { return load_factors != nullptr ? (*load_factors)[load] : 1.0; };
   double work = 0;
@@ -317,18 +321,18 @@ double ForceAssembler::LoadWork(const Eigen::VectorXd& x_from, const Eigen::Vect
   if (load_factors == nullptr) {
     if (model_.distributed_load().size() > 0) work += model_.distributed_load().dot(x_to - x_from);
   } else {
-    for (const DistributedLoadVector& d : model_.distributed_loads()) work += factor(d.load) * d.value.dot(x_to - x_from);
+    for (const DistributedLoadVector& d : model_.distributed_loads())
+      work += factor(d.load) * d.value.dot(x_to - x_from);
   }
   return work;
 }
 
-double ForceAssembler::TotalPotential(const Eigen::VectorXd& q, double lambda,
-                                    const Eigen::VectorXd& x_start) const {
+double ForceAssembler::TotalPotential(const Eigen::VectorXd& q, double lambda, const Eigen::VectorXd& x_start) const {
   return StrainEnergy(q, lambda) - lambda * LoadWork(x_start, model_.Expand(q, lambda));
 }
 
 void ForceAssembler::AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta,
-                                        Eigen::VectorXd* residual, SparseMatrix* damping) const {
+                                          Eigen::VectorXd* residual, SparseMatrix* damping) const {
   const std::vector<ModelElement>& elements = model_.elements();
   for (size_t n = 0; n < elements.size(); ++n) {
     const ModelElement& e = elements[n];

@@ -33,8 +33,8 @@ class ForceAssembler {
   // scale: the largest entry of any element's internal force or of lambda Q, the size
   // against which R's round-off is judged. `load_factors`, when given, scales each load
   // (indexed as Model::loads()) on top of lambda: the loads' time functions. @pre residual != nullptr.
-  double Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
-                  SparseMatrix* tangent, const std::vector<double>* load_factors = nullptr) const;
+  double Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual, SparseMatrix* tangent,
+                  const std::vector<double>* load_factors = nullptr) const;
 
   // f_int - lambda Q in raw coordinates: at a supported or driven coordinate, the reaction
   // that the constraint exerts on the node it names.
@@ -64,8 +64,8 @@ class ForceAssembler {
   // and, unless null, eta J^T J to `damping` (pattern()), J the element's strain-residual
   // Jacobian at x(q, 1) and e' its nodal velocities. A rigid motion leaves the strain
   // residuals unchanged (J e' = 0), so it is not damped.
-  void AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta,
-                            Eigen::VectorXd* residual, SparseMatrix* damping) const;
+  void AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta, Eigen::VectorXd* residual,
+                            SparseMatrix* damping) const;
 
   const SparseMatrix& pattern() const { return pattern_; }
 
@@ -77,8 +77,8 @@ class ForceAssembler {
   };
   Slots MakeSlots(const Gather& g) const;
   template <int N>
-  static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots,
-                                           const Eigen::VectorXd& q, double lambda);
+  static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots, const Eigen::VectorXd& q,
+                                           double lambda);
 
   // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
   // kParallelElements elements on): the

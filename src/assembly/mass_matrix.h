@@ -4,8 +4,9 @@
 // (Eq. 7-8 per element, assembled as in the finite element method). It depends on nothing
 // that changes during a run: assemble it once. Static solves never call this.
 
-#include "assembly/force_assembler.h"
 #include <ancf/model/model.h>
+
+#include "assembly/force_assembler.h"
 
 namespace ancf {
 

@@ -74,8 +74,8 @@ int Demo() {
   p.rhoA = 2.0;
   const Eigen::IOFormat fmt(6, 0, "  ", "\n", "    ", "");
   const ancf::BeamElement reference = ancf::BeamElement::Create(p);
-  std::cout << "Element: l = " << p.length << ", EA = " << p.EA << ", EI = " << p.EI
-            << ", rhoA = " << p.rhoA << "\n\nMass matrix M (Eq. 8):\n"
+  std::cout << "Element: l = " << p.length << ", EA = " << p.EA << ", EI = " << p.EI << ", rhoA = " << p.rhoA
+            << "\n\nMass matrix M (Eq. 8):\n"
             << reference.MassMatrix().format(fmt) << "\n";
   const ancf::Vector8 e = DeformedState(p.length);
   std::cout << "\nDeformed state e:\n" << e.transpose().format(fmt) << "\n";
@@ -86,8 +86,9 @@ int Demo() {
     ancf::Vector8 force;
     ancf::Matrix8 stiffness;
     const double U = element.EnergyForceStiffness(e, &force, &stiffness);
-    std::cout << "\n" << formulation << " (" << rule << "): " << element.kernels().title
-              << "\n  strain energy U = " << U << "\n  internal force dU/de:\n"
+    std::cout << "\n"
+              << formulation << " (" << rule << "): " << element.kernels().title << "\n  strain energy U = " << U
+              << "\n  internal force dU/de:\n"
               << force.transpose().format(fmt) << "\n  tangent stiffness d2U/de2:\n"
               << stiffness.format(fmt) << "\n";
   }
@@ -130,8 +131,8 @@ Arguments ParseArguments(const std::vector<std::string>& args) {
 void PrintTracked(const ancf::Model& model, const ancf::StaticResults& results) {
   for (const ancf::NodeHistory& h : results.tracked) {
     std::cout << "  " << model.beams()[h.node.beam].name << " node " << h.node.node << ": displacement ("
-              << h.displacement.back().x() << ", " << h.displacement.back().y() << "), rotation "
-              << h.rotation.back() << " rad\n";
+              << h.displacement.back().x() << ", " << h.displacement.back().y() << "), rotation " << h.rotation.back()
+              << " rad\n";
   }
 }
 
@@ -233,12 +234,9 @@ int RunScene(const std::string& command, const std::vector<std::string>& args) {
   }
   ancf::PrepareOutputDirectory(parsed.directory);
   switch (type) {
-    case Analysis::Type::kStatic:
-      return RunStatic(scene, parsed.scene_file, parsed.directory);
-    case Analysis::Type::kModes:
-      return RunModes(scene, parsed.scene_file, parsed.directory);
-    case Analysis::Type::kDynamic:
-      break;
+    case Analysis::Type::kStatic: return RunStatic(scene, parsed.scene_file, parsed.directory);
+    case Analysis::Type::kModes: return RunModes(scene, parsed.scene_file, parsed.directory);
+    case Analysis::Type::kDynamic: break;
   }
   return RunDynamic(scene, parsed.scene_file, parsed.directory);
 }

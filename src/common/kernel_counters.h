@@ -29,13 +29,14 @@ enum Counter {
 };
 
 struct Snapshot {
-  long energy = 0, gradient = 0, hessian = 0, strain_residuals = 0, mass_matrix = 0,
-       distributed_load = 0, damping = 0;
+  long energy = 0, gradient = 0, hessian = 0, strain_residuals = 0, mass_matrix = 0, distributed_load = 0, damping = 0;
 };
 
 inline std::atomic<long> counts[kNumCounters];
 
-inline void Add(Counter counter, long n) { counts[counter].fetch_add(n, std::memory_order_relaxed); }
+inline void Add(Counter counter, long n) {
+  counts[counter].fetch_add(n, std::memory_order_relaxed);
+}
 
 inline void Reset() {
   for (std::atomic<long>& c : counts) c.store(0, std::memory_order_relaxed);

@@ -1,9 +1,10 @@
-#include "common/check.h"
 #include "dynamics/constraints.h"
 
 #include <ceres/jet.h>
 
 #include <ancf/input_error.h>
+
+#include "common/check.h"
 #include "common/planar.h"
 
 namespace ancf {
@@ -71,9 +72,7 @@ void ConstraintSet::Local(const Item& item, const T* y, T* g) {
       if (item.size_a == 3) g[1] = ya[2] - angle_b - K(item.reference);
       break;
     }
-    case Item::Type::kDrive:
-      g[0] = y[0] - K(item.reference);
-      break;
+    case Item::Type::kDrive: g[0] = y[0] - K(item.reference); break;
   }
 }
 
@@ -86,12 +85,13 @@ ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
       case PointRef::Kind::kBody:
         for (int c = 0; c < 3; ++c) raw->push_back(model.BodyRawIndex(p.body, c));
         return 3;
-      case PointRef::Kind::kGround:
-        break;
+      case PointRef::Kind::kGround: break;
     }
     return 0;
   };
-  auto angle_of = [&](const PointRef& p) { return p.kind == PointRef::Kind::kBody ? model.bodies()[p.body].angle : 0.0; };
+  auto angle_of = [&](const PointRef& p) {
+    return p.kind == PointRef::Kind::kBody ? model.bodies()[p.body].angle : 0.0;
+  };
   for (const PointJointSpec& joint : model.point_joints()) {
     Item item;
     item.path = joint.path;
@@ -143,10 +143,12 @@ ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
   }
 }
 
-const std::string& ConstraintSet::RowPath(int k) const { return items_[row_item_[k]].path; }
+const std::string& ConstraintSet::RowPath(int k) const {
+  return items_[row_item_[k]].path;
+}
 
-void ConstraintSet::EvaluateItem(const Item& item, const Eigen::VectorXd& q, Eigen::VectorXd* g,
-                                 Eigen::MatrixXd* J, std::vector<Eigen::MatrixXd>* H) const {
+void ConstraintSet::EvaluateItem(const Item& item, const Eigen::VectorXd& q, Eigen::VectorXd* g, Eigen::MatrixXd* J,
+                                 std::vector<Eigen::MatrixXd>* H) const {
   const Gather& gather = item.gather;
   const int n = item.size_a + item.size_b;
   Eigen::VectorXd y = gather.offset + gather.offset_rate;  // load factor 1, as dynamics runs

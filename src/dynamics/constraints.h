@@ -62,7 +62,7 @@ class ConstraintSet {
     int size_a = 0, size_b = 0;
     Eigen::Vector2d point_a = Eigen::Vector2d::Zero(), point_b = Eigen::Vector2d::Zero();  // body frame or ground
     Eigen::Vector2d direction = Eigen::Vector2d::UnitX();  // rigid: slope in b's frame; prismatic: normal in b's frame
-    double reference = 0;  // prismatic between bodies: reference angle a - b; drive: c_ref
+    double reference = 0;   // prismatic between bodies: reference angle a - b; drive: c_ref
     TimeFunction function;  // drive
     int rows = 0, first_row = 0;
     Gather gather;

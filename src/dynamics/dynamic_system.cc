@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "assembly/mass_matrix.h"
 #include <ancf/input_error.h>
 
+#include "assembly/mass_matrix.h"
 #include "common/check.h"
 #include "common/kernel_counters.h"
 
@@ -88,7 +88,7 @@ double DynamicSystem::DampingPower(const Eigen::VectorXd& q, const Eigen::Vector
 }
 
 bool ImplicitStepMatrix::Factorize(const SparseMatrix& K, const SparseMatrix* C, double s, double s_C,
-                           const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, const RowSparseMatrix* G) {
+                                   const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, const RowSparseMatrix* G) {
   const SparseMatrix& M = system_.mass();
   s_ = s_C_ = -1;
   if (S_.nonZeros() != M.nonZeros()) S_ = M;
@@ -188,7 +188,7 @@ bool ImplicitStepMatrix::FactorizeSaddle(const SparseMatrix& S, const RowSparseM
 }
 
 void ImplicitStepMatrix::Solve(const Eigen::VectorXd& top, const Eigen::VectorXd& bottom, Eigen::VectorXd* dq,
-                       Eigen::VectorXd* mu) {
+                               Eigen::VectorXd* mu) {
   if (!saddle_) {
     *dq = ldlt_.Solve(top);
     mu->resize(0);
@@ -232,8 +232,7 @@ ConsistentStart MakeConsistentStart(const DynamicSystem& system, ImplicitStepMat
     start.v = v0;
   }
   system.Forces(q0, start.v, t0, &F, nullptr, nullptr);
-  const Eigen::VectorXd gamma =
-      constrained ? constraints.AccelerationRightSide(q0, start.v, t0) : Eigen::VectorXd();
+  const Eigen::VectorXd gamma = constrained ? constraints.AccelerationRightSide(q0, start.v, t0) : Eigen::VectorXd();
   solver->Solve(-F, gamma, &start.qdd, &start.lambda);
   if (!start.qdd.allFinite() || !start.lambda.allFinite()) {
     throw InputError("analysis", "the initial accelerations are not finite (singular mass or constraint matrix)");

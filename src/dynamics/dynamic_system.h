@@ -47,8 +47,8 @@ class DynamicSystem {
   // K holds the exact stiffness of R; damping's dependence on q through the strain
   // Jacobians is left out of K (the Newton iteration then converges linearly, not
   // quadratically, when strain-rate damping is on).
-  void Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, Eigen::VectorXd* F,
-              SparseMatrix* K, SparseMatrix* C) const;
+  void Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, Eigen::VectorXd* F, SparseMatrix* K,
+              SparseMatrix* C) const;
 
   // Kinetic energy v^T M v / 2, and the linear and angular momentum (about the origin) of
   // the raw state x, x' (beams: integral of rhoA r x r'; bodies: m X x X' + J angle').
@@ -75,15 +75,14 @@ class ImplicitStepMatrix {
  public:
   explicit ImplicitStepMatrix(const DynamicSystem& system) : system_(system) {}
   // False when the matrix is singular.
-  bool Factorize(const SparseMatrix& K, const SparseMatrix* C, double s, double s_C,
-                 const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, const RowSparseMatrix* G);
+  bool Factorize(const SparseMatrix& K, const SparseMatrix* C, double s, double s_C, const Eigen::VectorXd& q,
+                 const Eigen::VectorXd& lambda, const RowSparseMatrix* G);
   // The M-block alone (s = 0) with the constraint rows: initial conditions.
   bool FactorizeMass(const RowSparseMatrix* G);
   // True when the factorized matrix is the iteration matrix of a step with these s, s_C
   // (at some earlier state): what modified Newton reuses.
   bool Holds(double s, double s_C) const { return s == s_ && s_C == s_C_; }
-  void Solve(const Eigen::VectorXd& top, const Eigen::VectorXd& bottom, Eigen::VectorXd* dq,
-             Eigen::VectorXd* mu);
+  void Solve(const Eigen::VectorXd& top, const Eigen::VectorXd& bottom, Eigen::VectorXd* dq, Eigen::VectorXd* mu);
 
  private:
   bool FactorizeSaddle(const SparseMatrix& S, const RowSparseMatrix& G, const std::vector<Eigen::Triplet<double>>& H);
@@ -92,7 +91,7 @@ class ImplicitStepMatrix {
   SparseMatrix S_;
   SparseLDLT ldlt_;
   Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
-  SparseMatrix A_;  // the saddle-point matrix; its pattern is fixed on first use
+  SparseMatrix A_;                                // the saddle-point matrix; its pattern is fixed on first use
   std::vector<int> S_slots_, G_slots_, H_slots_;  // where each source entry goes in A_
   std::vector<Eigen::Triplet<double>> H_;
   double s_ = -1, s_C_ = -1;  // of the factorized matrix; -1: none, or M alone

@@ -31,8 +31,9 @@ void EnergyBalance::Step(DynamicState* state) {
     if (!constraints.empty() && s.lambda.size() > 0) {
       // The constraint forces -G^T lambda do work only through moving constraints: power
       // -v^T G^T lambda = lambda^T g_t.
-      drive_work_ += 0.5 * h * (previous_.lambda.dot(constraints.TimeDerivative(previous_.t)) +
-                                s.lambda.dot(constraints.TimeDerivative(s.t)));
+      drive_work_ += 0.5 * h *
+                     (previous_.lambda.dot(constraints.TimeDerivative(previous_.t)) +
+                      s.lambda.dot(constraints.TimeDerivative(s.t)));
     }
   }
   x_previous_ = x;
@@ -55,7 +56,8 @@ void EnergyBalance::Step(DynamicState* state) {
   largest_kinetic_ = std::max(largest_kinetic_, e.kinetic);
   const double drift = std::abs(e.total - first_.total);
   total_drift_ = std::max(total_drift_, drift);
-  momentum_drift_(0) = std::max(momentum_drift_(0), std::hypot(e.momentum(0) - first_.momentum(0), e.momentum(1) - first_.momentum(1)));
+  momentum_drift_(0) =
+      std::max(momentum_drift_(0), std::hypot(e.momentum(0) - first_.momentum(0), e.momentum(1) - first_.momentum(1)));
   momentum_drift_(1) = std::max(momentum_drift_(1), std::abs(e.momentum(2) - first_.momentum(2)));
   const double balance_error = energy_in_play_ > 0 ? drift / energy_in_play_ : 0;
   if (balance_error > kDivergence) {

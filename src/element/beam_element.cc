@@ -1,12 +1,13 @@
-#include <ancf/element/beam_element.h>
+#include "ancf/element/beam_element.h"
 
 #include <cmath>
 #include <sstream>
 
+#include <ancf/generated/element_loads.h>
 #include <ancf/input_error.h>
+
 #include "common/check.h"
 #include "common/kernel_counters.h"
-#include <ancf/generated/element_loads.h>
 
 namespace ancf {
 namespace {
@@ -32,8 +33,7 @@ void RequireNonNegative(double value, const std::string& path) {
   if (value < 0) throw InputError(path, "must be >= 0, got " + Show(value));
 }
 
-const generated::FormulationKernels* FindKernels(const ElementParameters& p,
-                                                 const std::string& path) {
+const generated::FormulationKernels* FindKernels(const ElementParameters& p, const std::string& path) {
   std::string known_formulations;
   std::string known_rules;
   for (int k = 0; k < generated::kNumFormulationKernels; ++k) {
@@ -46,11 +46,11 @@ const generated::FormulationKernels* FindKernels(const ElementParameters& p,
     known_rules += std::string(known_rules.empty() ? "" : ", ") + entry.rule;
   }
   if (known_rules.empty()) {
-    throw InputError(path + ".formulation", "unknown formulation \"" + p.formulation +
-                                                "\"; known: " + known_formulations);
+    throw InputError(path + ".formulation",
+                     "unknown formulation \"" + p.formulation + "\"; known: " + known_formulations);
   }
-  throw InputError(path + ".quadrature", "formulation \"" + p.formulation + "\" has no rule \"" +
-                                             p.quadrature + "\"; known: " + known_rules);
+  throw InputError(path + ".quadrature",
+                   "formulation \"" + p.formulation + "\" has no rule \"" + p.quadrature + "\"; known: " + known_rules);
 }
 
 }  // namespace
@@ -58,8 +58,7 @@ const generated::FormulationKernels* FindKernels(const ElementParameters& p,
 std::vector<std::pair<std::string, std::string>> AvailableFormulations() {
   std::vector<std::pair<std::string, std::string>> out;
   for (int k = 0; k < generated::kNumFormulationKernels; ++k) {
-    out.emplace_back(generated::kFormulationKernels[k].formulation,
-                     generated::kFormulationKernels[k].rule);
+    out.emplace_back(generated::kFormulationKernels[k].formulation, generated::kFormulationKernels[k].rule);
   }
   return out;
 }
@@ -74,14 +73,16 @@ BeamElement BeamElement::Create(const ElementParameters& p, const std::string& p
   const generated::FormulationKernels* kernels = FindKernels(p, path);
   if (!kernels->uses_reference_strain) {
     if (p.reference_strain != 0) {
-      throw InputError(path + ".reference_strain",
-                       "formulation \"" + p.formulation + "\" has a straight, unstrained "
-                       "reference only; got " + Show(p.reference_strain));
+      throw InputError(path + ".reference_strain", "formulation \"" + p.formulation +
+                                                       "\" has a straight, unstrained "
+                                                       "reference only; got " +
+                                                       Show(p.reference_strain));
     }
     if (p.reference_curvature != 0) {
-      throw InputError(path + ".reference_curvature",
-                       "formulation \"" + p.formulation + "\" has a straight, unstrained "
-                       "reference only; got " + Show(p.reference_curvature));
+      throw InputError(path + ".reference_curvature", "formulation \"" + p.formulation +
+                                                          "\" has a straight, unstrained "
+                                                          "reference only; got " +
+                                                          Show(p.reference_curvature));
     }
   }
   return BeamElement(p, kernels);
@@ -97,15 +98,16 @@ BeamElement::BeamElement(const ElementParameters& p, const generated::Formulatio
   input_.kappa0 = p.reference_curvature;
 }
 
-double BeamElement::Energy(const Vector8& e) const { return kernels_->energy(e, input_); }
+double BeamElement::Energy(const Vector8& e) const {
+  return kernels_->energy(e, input_);
+}
 
 double BeamElement::EnergyForce(const Vector8& e, Vector8* force) const {
   ANCF_CHECK(force != nullptr);
   return kernels_->energy_gradient(e, input_, force);
 }
 
-double BeamElement::EnergyForceStiffness(const Vector8& e, Vector8* force,
-                                         Matrix8* stiffness) const {
+double BeamElement::EnergyForceStiffness(const Vector8& e, Vector8* force, Matrix8* stiffness) const {
   ANCF_CHECK(force != nullptr && stiffness != nullptr);
   return kernels_->energy_gradient_hessian(e, input_, force, stiffness);
 }
@@ -134,8 +136,7 @@ Vector8 BeamElement::DistributedLoad(const Eigen::Vector2d& q) const {
   return Q;
 }
 
-void PointMomentForce(const Eigen::Vector2d& s, double M_z, Eigen::Vector2d* Q,
-                      Eigen::Matrix2d* Q_D_s) {
+void PointMomentForce(const Eigen::Vector2d& s, double M_z, Eigen::Vector2d* Q, Eigen::Matrix2d* Q_D_s) {
   ANCF_CHECK(Q != nullptr && Q_D_s != nullptr);
   generated::PointMoment(s, M_z, Q, Q_D_s);
 }

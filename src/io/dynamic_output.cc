@@ -1,4 +1,4 @@
-#include <ancf/io/dynamic_output.h>
+#include "ancf/io/dynamic_output.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/planar.h"
 #include <ancf/io/result_files.h>
+
+#include "common/planar.h"
 
 namespace ancf {
 namespace {
@@ -26,8 +27,8 @@ std::string NodeLabel(const Model& model, const NodeRef& node) {
 
 DynamicRecorder::DynamicRecorder(const Model& model, const OutputSpec& output, const std::string& directory)
     : model_(model), output_(output), directory_(directory) {
-  columns_ = {"t", "kinetic", "strain", "potential", "dissipated", "drive_work", "total",
-              "momentum_x", "momentum_y", "angular_momentum"};
+  columns_ = {"t",          "kinetic", "strain",     "potential",  "dissipated",
+              "drive_work", "total",   "momentum_x", "momentum_y", "angular_momentum"};
   const std::vector<std::string> multipliers = MultiplierNames(model);
   num_multipliers_ = static_cast<int>(multipliers.size());
   if (!multipliers.empty()) {
@@ -66,8 +67,8 @@ void DynamicRecorder::Observe(const DynamicState& s) {
   if (!s.sampled) return;
   const Eigen::VectorXd x = model_.Expand(s.q, 1.0);
   const EnergySample& e = s.energy;
-  std::vector<double> row = {s.t, e.kinetic, e.strain, e.potential, e.dissipated, e.drive_work, e.total,
-                             e.momentum(0), e.momentum(1), e.momentum(2)};
+  std::vector<double> row = {s.t,          e.kinetic, e.strain,      e.potential,   e.dissipated,
+                             e.drive_work, e.total,   e.momentum(0), e.momentum(1), e.momentum(2)};
   if (num_multipliers_ > 0) {
     row.push_back(e.constraint_violation);
     for (int k = 0; k < num_multipliers_; ++k) row.push_back(k < s.lambda.size() ? s.lambda(k) : 0.0);
@@ -84,7 +85,8 @@ void DynamicRecorder::Observe(const DynamicState& s) {
   for (const RelativeOutput& r : output_.relative) {
     const int v = model_.RawIndex(r.node, 0), body = model_.BodyRawIndex(r.body, 0);
     const Eigen::Vector2d local = Rotate(-x(body + 2), x.segment<2>(v) - x.segment<2>(body));
-    const Eigen::Vector2d local_ref = Rotate(-reference(body + 2), reference.segment<2>(v) - reference.segment<2>(body));
+    const Eigen::Vector2d local_ref =
+        Rotate(-reference(body + 2), reference.segment<2>(v) - reference.segment<2>(body));
     row.push_back(local.x() - local_ref.x());
     row.push_back(local.y() - local_ref.y());
   }
@@ -121,8 +123,8 @@ void DynamicRecorder::WriteVtk(const DynamicState& s, const Eigen::VectorXd& x) 
   }
   std::ostringstream out;
   out << std::setprecision(12) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
-      << "<Piece NumberOfPoints=\"" << points.size() << "\" NumberOfVerts=\"" << bodies
-      << "\" NumberOfLines=\"" << line_ends.size() << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+      << "<Piece NumberOfPoints=\"" << points.size() << "\" NumberOfVerts=\"" << bodies << "\" NumberOfLines=\""
+      << line_ends.size() << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const Eigen::Vector2d& p : points) out << p.x() << " " << p.y() << " 0\n";
   out << "</DataArray>\n</Points>\n<Verts>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
   for (size_t b = 0; b < bodies; ++b) out << line_ends.back() + static_cast<int>(b) << "\n";
@@ -142,7 +144,8 @@ void DynamicRecorder::WriteVtk(const DynamicState& s, const Eigen::VectorXd& x) 
 
 void DynamicRecorder::WriteSeries() const {
   std::ostringstream out;
-  out << std::setprecision(17) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  out << std::setprecision(17)
+      << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   for (const auto& [t, name] : vtk_files_) out << "<DataSet timestep=\"" << t << "\" file=\"vtk/" << name << "\"/>\n";
   out << "</Collection>\n</VTKFile>\n";
   WriteFileAtomically(directory_ + "/series.pvd", out.str());

@@ -18,16 +18,10 @@ class RepeatedKeyCheck {
  public:
   void Event(Json::parse_event_t event, const Json& parsed) {
     switch (event) {
-      case Json::parse_event_t::object_start:
-        Open(true);
-        break;
-      case Json::parse_event_t::array_start:
-        Open(false);
-        break;
+      case Json::parse_event_t::object_start: Open(true); break;
+      case Json::parse_event_t::array_start: Open(false); break;
       case Json::parse_event_t::object_end:
-      case Json::parse_event_t::array_end:
-        open_.pop_back();
-        break;
+      case Json::parse_event_t::array_end: open_.pop_back(); break;
       case Json::parse_event_t::key: {
         Container& object = open_.back();
         object.key = parsed.get<std::string>();
@@ -123,8 +117,7 @@ const Json& AsArray(const Json& value, const std::string& path) {
   return value;
 }
 
-int AsChoice(const Json& value, const std::string& path, const std::string& what,
-             const Names& names) {
+int AsChoice(const Json& value, const std::string& path, const std::string& what, const Names& names) {
   const std::string text = AsString(value, path);
   const auto found = std::find(names.begin(), names.end(), text);
   if (found == names.end()) {
@@ -139,8 +132,7 @@ void RequirePositive(double value, const std::string& path) {
 
 void RequireAtLeast(int value, int minimum, const std::string& path) {
   if (value < minimum) {
-    throw InputError(path,
-                     "must be >= " + std::to_string(minimum) + ", got " + std::to_string(value));
+    throw InputError(path, "must be >= " + std::to_string(minimum) + ", got " + std::to_string(value));
   }
 }
 

@@ -66,8 +66,7 @@ Json Parse(const std::string& text, const std::string& source);
 // in every error. Accessors without a fallback are for required fields.
 class Fields {
  public:
-  Fields(const Json& json, std::string path, const Names& known)
-      : json_(json), path_(std::move(path)) {
+  Fields(const Json& json, std::string path, const Names& known) : json_(json), path_(std::move(path)) {
     if (!json_.is_object()) throw InputError(path_, "must be an object, got " + Shown(json_));
     for (const auto& item : json_.items()) {
       if (std::find(known.begin(), known.end(), item.key()) == known.end()) {
@@ -92,9 +91,7 @@ class Fields {
   }
 
   double Number(const std::string& key) const { return AsNumber(Required(key), PathOf(key)); }
-  double Number(const std::string& key, double fallback) const {
-    return Has(key) ? Number(key) : fallback;
-  }
+  double Number(const std::string& key, double fallback) const { return Has(key) ? Number(key) : fallback; }
   double Positive(const std::string& key, double fallback) const {
     const double value = Number(key, fallback);
     RequirePositive(value, PathOf(key));
@@ -120,9 +117,7 @@ class Fields {
     }
     return value.get<bool>();
   }
-  Eigen::Vector2d Vector(const std::string& key) const {
-    return AsVector(Required(key), PathOf(key));
-  }
+  Eigen::Vector2d Vector(const std::string& key) const { return AsVector(Required(key), PathOf(key)); }
   int Choice(const std::string& key, const Names& names) const {
     return AsChoice(Required(key), PathOf(key), key, names);
   }

@@ -1,4 +1,4 @@
-#include <ancf/io/result_files.h>
+#include "ancf/io/result_files.h"
 
 #include <cerrno>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include <ancf/io/scene_reader.h>
+#include "ancf/io/scene_reader.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -19,13 +19,13 @@ namespace {
 using namespace json;  // NOLINT: the schema is written in the JSON helpers' vocabulary
 
 constexpr const char* kTopFields[] = {"beams",  "bodies",   "joints",  "supports", "loads",
-                               "drives", "analysis", "initial", "output"};
+                                      "drives", "analysis", "initial", "output"};
 constexpr const char* kBodyFields[] = {"name", "position", "angle", "mass", "inertia"};
 constexpr const char* kPointFields[] = {"beam", "node", "body", "point", "ground"};
 constexpr const char* kDriveFields[] = {"body", "coordinate", "function"};
 constexpr const char* kBodyCoordinates[] = {"x", "y", "angle"};
 constexpr const char* kFunctionFields[] = {"type",      "value",     "rate",  "speed", "time",
-                                   "amplitude", "frequency", "phase", "points"};
+                                           "amplitude", "frequency", "phase", "points"};
 constexpr const char* kFunctionTypes[] = {"constant", "ramp", "spin_up", "harmonic", "table"};
 constexpr const char* kDampingFields[] = {"strain_rate", "mass_proportional"};
 constexpr const char* kRelativeFields[] = {"beam", "node", "body"};
@@ -40,20 +40,17 @@ constexpr const char* kSupportTypes[] = {"clamp", "pin", "fixed"};
 constexpr const char* kCoordinates[] = {"x", "y", "slope_x", "slope_y"};
 constexpr const char* kLoadFields[] = {"type", "beam", "node", "value", "time_function"};
 constexpr const char* kLoadTypes[] = {"force", "moment", "follower", "distributed", "gravity"};
-constexpr const char* kAnalysisFields[] = {"type",           "solver",       "control",
-                                   "load_steps",     "load_factors", "min_step",
-                                   "max_iterations", "tolerance",    "controlled",
-                                   "ceres",          "modes"};
+constexpr const char* kAnalysisFields[] = {"type",         "solver",   "control",        "load_steps",
+                                           "load_factors", "min_step", "max_iterations", "tolerance",
+                                           "controlled",   "ceres",    "modes"};
 constexpr const char* kCeresFields[] = {"form", "linear_solver", "trust_region"};
 constexpr const char* kCeresForms[] = {"energy", "equilibrium"};
-constexpr const char* kCeresLinearSolvers[] = {"sparse_normal_cholesky", "dense_qr",
-                                       "dense_normal_cholesky", "cgnr"};
+constexpr const char* kCeresLinearSolvers[] = {"sparse_normal_cholesky", "dense_qr", "dense_normal_cholesky", "cgnr"};
 constexpr const char* kCeresTrustRegions[] = {"levenberg_marquardt", "dogleg"};
-constexpr const char* kDynamicFields[] = {"type",           "integrator",         "end_time",
-                                  "time_step",      "min_time_step",      "rho_infinity",
-                                  "max_iterations", "tolerance",          "output_interval",
-                                  "max_steps",      "relative_tolerance", "absolute_tolerance",
-                                  "damping",        "modified_newton"};
+constexpr const char* kDynamicFields[] = {
+    "type",           "integrator",     "end_time",        "time_step", "min_time_step",      "rho_infinity",
+    "max_iterations", "tolerance",      "output_interval", "max_steps", "relative_tolerance", "absolute_tolerance",
+    "damping",        "modified_newton"};
 constexpr const char* kInitialFields[] = {"velocity", "angular_velocity", "center"};
 constexpr const char* kSolvers[] = {"newton", "ceres"};
 constexpr const char* kControls[] = {"load", "displacement"};
@@ -129,17 +126,13 @@ TimeFunction ReadFunction(const Json& json, const std::string& path) {
   for (const char* key : kFunctionFields) {
     const auto& mine = uses[type];
     if (std::string(key) != "type" && f.Has(key) && std::find(mine.begin(), mine.end(), key) == mine.end()) {
-      throw InputError(f.PathOf(key), "a " + Quote(kFunctionTypes[type]) + " function takes " + Join(mine) +
-                                          ", not " + key);
+      throw InputError(f.PathOf(key),
+                       "a " + Quote(kFunctionTypes[type]) + " function takes " + Join(mine) + ", not " + key);
     }
   }
   switch (fn.type) {
-    case TimeFunction::Type::kConstant:
-      fn.value = f.Number("value");
-      break;
-    case TimeFunction::Type::kRamp:
-      fn.rate = f.Number("rate");
-      break;
+    case TimeFunction::Type::kConstant: fn.value = f.Number("value"); break;
+    case TimeFunction::Type::kRamp: fn.rate = f.Number("rate"); break;
     case TimeFunction::Type::kSpinUp:
       fn.speed = f.Number("speed");
       fn.time = f.Number("time");
@@ -221,7 +214,8 @@ void AddJoint(const Json& json, const std::string& path, ModelBuilder* builder) 
     return;
   }
   if (type == static_cast<int>(PointJointSpec::Type::kPrismatic)) {
-    throw InputError(f.PathOf("type"), "a prismatic joint takes \"points\" (a point and the body or ground it slides on)");
+    throw InputError(f.PathOf("type"),
+                     "a prismatic joint takes \"points\" (a point and the body or ground it slides on)");
   }
   f.Forbid("axis", "only a prismatic joint takes an axis");
   JointSpec joint;
@@ -411,7 +405,8 @@ OutputSpec ReadOutput(const Json& json, const ModelBuilder& builder, bool dynami
     output.nodes.push_back(ReadNodeRef(Fields(node, path, kNodeRefFields), builder));
   });
   if (!dynamic) {
-    for (const char* key : {"bodies", "relative", "vtk"}) f.Forbid(key, "only a \"dynamic\" analysis writes this output");
+    for (const char* key : {"bodies", "relative", "vtk"})
+      f.Forbid(key, "only a \"dynamic\" analysis writes this output");
   }
   f.ForEach("bodies", [&](const Json& body, const std::string& path) {
     output.bodies.push_back(builder.FindBody(AsString(body, path), path));
@@ -472,15 +467,13 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
   for (size_t b = 0; b < beams.size(); ++b) builder.AddBeam(ReadBeam(beams[b], ElementPath("beams", b)));
   f.ForEach("bodies", [&](const Json& body, const std::string& path) { builder.AddBody(ReadBody(body, path)); });
   f.ForEach("joints", [&](const Json& joint, const std::string& path) { AddJoint(joint, path, &builder); });
-  f.ForEach("drives", [&](const Json& drive, const std::string& path) {
-    builder.AddDrive(ReadDrive(drive, path, builder));
-  });
+  f.ForEach("drives",
+            [&](const Json& drive, const std::string& path) { builder.AddDrive(ReadDrive(drive, path, builder)); });
   f.ForEach("supports", [&](const Json& support, const std::string& path) {
     builder.AddSupport(ReadSupport(support, path, builder));
   });
-  f.ForEach("loads", [&](const Json& load, const std::string& path) {
-    builder.AddLoad(ReadLoad(load, path, builder));
-  });
+  f.ForEach("loads",
+            [&](const Json& load, const std::string& path) { builder.AddLoad(ReadLoad(load, path, builder)); });
   Scene scene;
   scene.analysis = ReadAnalysis(f.Required("analysis"), &builder);
   const bool dynamic = scene.analysis.type == Analysis::Type::kDynamic;

@@ -1,4 +1,4 @@
-#include <ancf/io/static_output.h>
+#include "ancf/io/static_output.h"
 
 #include <cerrno>
 #include <cmath>

@@ -96,8 +96,12 @@ Eigen::VectorXd SparseLDLT::Solve(const Eigen::VectorXd& b) const {
   return x;
 }
 
-Eigen::VectorXd SparseLDLT::D() const { return natural_ ? diagonal_ : amd_ldlt_.vectorD(); }
+Eigen::VectorXd SparseLDLT::D() const {
+  return natural_ ? diagonal_ : amd_ldlt_.vectorD();
+}
 
-int SparseLDLT::RowOfPivot(int i) const { return natural_ ? i : amd_ldlt_.permutationPinv().indices()(i); }
+int SparseLDLT::RowOfPivot(int i) const {
+  return natural_ ? i : amd_ldlt_.permutationPinv().indices()(i);
+}
 
 }  // namespace ancf

@@ -15,7 +15,7 @@ namespace ancf {
 
 // @pre Q, Q_D_x != nullptr. `value` is the force (global) or follower (tangent frame)
 // vector; `moment` the moment.
-void NodalLoadForce(LoadSpec::Type type, const Eigen::Vector2d& value, double moment,
-                    const Eigen::Vector4d& node, Eigen::Vector4d* Q, Eigen::Matrix4d* Q_D_x);
+void NodalLoadForce(LoadSpec::Type type, const Eigen::Vector2d& value, double moment, const Eigen::Vector4d& node,
+                    Eigen::Vector4d* Q, Eigen::Matrix4d* Q_D_x);
 
 }  // namespace ancf

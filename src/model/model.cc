@@ -1,4 +1,4 @@
-#include <ancf/model/model.h>
+#include "ancf/model/model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -68,8 +68,9 @@ class Eliminator {
       // user to ~9 digits at best; 1e-9 of that size tells the two apart.
       const double tolerance = 1e-9 * std::max(1.0, length_scale) * largest;
       if (std::abs(rhs0) <= tolerance && std::abs(rhs1) <= tolerance) return;  // redundant
-      throw InputError(c.path, c.what + " conflicts with the supports, joints or driven "
-                                        "coordinate before it");
+      throw InputError(c.path, c.what +
+                                   " conflicts with the supports, joints or driven "
+                                   "coordinate before it");
     }
     Linear solved;
     for (const auto& [f, coef] : sum.terms) {
@@ -192,8 +193,8 @@ Model Model::Build(const ModelSpec& spec) {
       throw InputError(driven.path + ".target",
                        "equals the coordinate's reference value " + value.str() + ": nothing to drive");
     }
-    constraints.push_back({{{v, 1.0}}, model.reference_(v), driven.target - model.reference_(v), driven.path,
-                           "the driven coordinate"});
+    constraints.push_back(
+        {{{v, 1.0}}, model.reference_(v), driven.target - model.reference_(v), driven.path, "the driven coordinate"});
   }
 
   Eliminator eliminator(n);
@@ -299,7 +300,8 @@ Eigen::VectorXd Model::StepScale() const {
 
 RawKind Model::Kind(int v) const {
   if (v >= body_offset_) return (v - body_offset_) % 3 < 2 ? RawKind::kBodyPosition : RawKind::kBodyAngle;
-  const int b = static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) - beam_offset_.begin()) - 1;
+  const int b =
+      static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) - beam_offset_.begin()) - 1;
   return (v - beam_offset_[b]) % 4 < 2 ? RawKind::kPosition : RawKind::kSlope;
 }
 
@@ -360,8 +362,8 @@ std::string Model::DescribeRaw(int v) const {
     constexpr const char* kNames[3] = {"x", "y", "angle"};
     return "body \"" + spec_.bodies[(v - body_offset_) / 3].name + "\" " + kNames[(v - body_offset_) % 3];
   }
-  const int b = static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) -
-                                 beam_offset_.begin()) - 1;
+  const int b =
+      static_cast<int>(std::upper_bound(beam_offset_.begin(), beam_offset_.end(), v) - beam_offset_.begin()) - 1;
   std::ostringstream out;
   out << "beam \"" << spec_.beams[b].name << "\" node " << (v - beam_offset_[b]) / 4 << " "
       << kCoordinateNames[(v - beam_offset_[b]) % 4];

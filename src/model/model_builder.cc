@@ -1,4 +1,4 @@
-#include <ancf/model/model_builder.h>
+#include "ancf/model/model_builder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,9 +16,13 @@ namespace {
 // asking for gigabytes.
 constexpr int kMaxElements = 10000000;
 
-std::string ShowPoint(const Eigen::Vector2d& p) { return "(" + Show(p.x()) + ", " + Show(p.y()) + ")"; }
+std::string ShowPoint(const Eigen::Vector2d& p) {
+  return "(" + Show(p.x()) + ", " + Show(p.y()) + ")";
+}
 
-std::string IndexedPath(const char* list, size_t index) { return std::string(list) + "[" + std::to_string(index) + "]"; }
+std::string IndexedPath(const char* list, size_t index) {
+  return std::string(list) + "[" + std::to_string(index) + "]";
+}
 
 void NameOnce(std::string* path, const char* list, size_t index) {
   if (path->empty()) *path = IndexedPath(list, index);
@@ -61,14 +65,13 @@ void CheckFunction(const TimeFunction& fn, const std::string& path) {
       if (fn.points.size() < 2) throw InputError(path + ".points", "must list at least 2 [t, f] points");
       for (size_t k = 1; k < fn.points.size(); ++k) {
         if (!(fn.points[k].x() > fn.points[k - 1].x())) {
-          throw InputError(path + ".points[" + std::to_string(k) + "]", "t must exceed the previous point's " +
-                                                                           Show(fn.points[k - 1].x()) + ", got " +
-                                                                           Show(fn.points[k].x()));
+          throw InputError(
+              path + ".points[" + std::to_string(k) + "]",
+              "t must exceed the previous point's " + Show(fn.points[k - 1].x()) + ", got " + Show(fn.points[k].x()));
         }
       }
       break;
-    default:
-      break;
+    default: break;
   }
 }
 
@@ -88,8 +91,8 @@ int ModelBuilder::AddBeam(BeamSpec beam) {
     throw InputError(beam.path + ".elements", "must be >= 1, got " + std::to_string(beam.elements));
   }
   if (beam.elements > kMaxElements) {
-    throw InputError(beam.path + ".elements", "at most " + std::to_string(kMaxElements) + ", got " +
-                                                  std::to_string(beam.elements));
+    throw InputError(beam.path + ".elements",
+                     "at most " + std::to_string(kMaxElements) + ", got " + std::to_string(beam.elements));
   }
   ElementParameters element;
   static_cast<BeamSection&>(element) = beam.section;
@@ -153,17 +156,15 @@ int ModelBuilder::FindBody(const std::string& name, const std::string& path) con
   for (size_t b = 0; b < spec_.bodies.size(); ++b) {
     if (spec_.bodies[b].name == name) return static_cast<int>(b);
   }
-  throw InputError(path, "no body named " + Quote(name) +
-                             (spec_.bodies.empty() ? std::string("; the model has no bodies")
-                                                   : "; bodies: " + Names(spec_.bodies)));
+  throw InputError(
+      path, "no body named " + Quote(name) +
+                (spec_.bodies.empty() ? std::string("; the model has no bodies") : "; bodies: " + Names(spec_.bodies)));
 }
 
 void ModelBuilder::CheckPoint(PointRef* point, const std::string& default_path) const {
   if (point->path.empty()) point->path = default_path;
   switch (point->kind) {
-    case PointRef::Kind::kNode:
-      CheckNode(&point->node, point->path);
-      break;
+    case PointRef::Kind::kNode: CheckNode(&point->node, point->path); break;
     case PointRef::Kind::kBody:
       if (point->body < 0 || point->body >= static_cast<int>(spec_.bodies.size())) {
         throw InputError(point->path + ".body", "no body " + std::to_string(point->body) + "; the model has " +
@@ -171,9 +172,7 @@ void ModelBuilder::CheckPoint(PointRef* point, const std::string& default_path) 
       }
       RequireFinite(point->point, point->path + ".point");
       break;
-    case PointRef::Kind::kGround:
-      RequireFinite(point->point, point->path + ".ground");
-      break;
+    case PointRef::Kind::kGround: RequireFinite(point->point, point->path + ".ground"); break;
   }
 }
 
@@ -183,26 +182,22 @@ std::string ModelBuilder::Describe(const NodeRef& node) const {
 
 std::string ModelBuilder::Describe(const PointRef& point) const {
   switch (point.kind) {
-    case PointRef::Kind::kNode:
-      return Describe(point.node);
+    case PointRef::Kind::kNode: return Describe(point.node);
     case PointRef::Kind::kBody:
       return "body " + Quote(spec_.bodies[point.body].name) + " point " + ShowPoint(point.point);
-    case PointRef::Kind::kGround:
-      break;
+    case PointRef::Kind::kGround: break;
   }
   return "ground point " + ShowPoint(point.point);
 }
 
 Eigen::Vector2d ModelBuilder::ReferencePoint(const PointRef& point) const {
   switch (point.kind) {
-    case PointRef::Kind::kNode:
-      return ReferencePosition(spec_.beams[point.node.beam], point.node.node);
+    case PointRef::Kind::kNode: return ReferencePosition(spec_.beams[point.node.beam], point.node.node);
     case PointRef::Kind::kBody: {
       const BodySpec& body = spec_.bodies[point.body];
       return body.position + Rotate(body.angle, point.point);
     }
-    case PointRef::Kind::kGround:
-      break;
+    case PointRef::Kind::kGround: break;
   }
   return point.point;
 }
@@ -252,7 +247,8 @@ void ModelBuilder::AddJoint(PointJointSpec joint) {
   }
   if (prismatic) {
     if (b == Kind::kNode) {
-      throw InputError(points + "[1]", "the line of a prismatic joint belongs to a body or the ground, not a beam node");
+      throw InputError(points + "[1]",
+                       "the line of a prismatic joint belongs to a body or the ground, not a beam node");
     }
     if (a == Kind::kGround) throw InputError(points + "[0]", "the ground cannot slide: list the sliding point first");
     const double norm = joint.axis.norm();
@@ -265,10 +261,10 @@ void ModelBuilder::AddJoint(PointJointSpec joint) {
   const Eigen::Vector2d d = pa - pb;
   const double off = prismatic ? std::abs(joint.axis.x() * d.y() - joint.axis.y() * d.x()) : d.norm();
   if (off > CoincidenceTolerance()) {
-    throw InputError(points, Describe(joint.a) + " is at " + ShowPoint(pa) + " but " + Describe(joint.b) + " is at " +
-                                 ShowPoint(pb) +
-                                 (prismatic ? "; the sliding point must start on the joint's line"
-                                            : "; joined points must coincide"));
+    throw InputError(
+        points,
+        Describe(joint.a) + " is at " + ShowPoint(pa) + " but " + Describe(joint.b) + " is at " + ShowPoint(pb) +
+            (prismatic ? "; the sliding point must start on the joint's line" : "; joined points must coincide"));
   }
   spec_.point_joints.push_back(std::move(joint));
 }
@@ -285,7 +281,8 @@ void ModelBuilder::AddSupport(SupportSpec support) {
   for (size_t k = 0; k < support.coordinates.size(); ++k) {
     const int c = support.coordinates[k];
     const std::string item = list + "[" + std::to_string(k) + "]";
-    if (c < kX || c > kSlopeY) throw InputError(item, "must be 0..3 (x, y, slope_x, slope_y), got " + std::to_string(c));
+    if (c < kX || c > kSlopeY)
+      throw InputError(item, "must be 0..3 (x, y, slope_x, slope_y), got " + std::to_string(c));
     if (std::count(support.coordinates.begin(), support.coordinates.begin() + k, c) > 0) {
       throw InputError(item, std::string("coordinate \"") + kCoordinateNames[c] + "\" listed twice");
     }
@@ -299,12 +296,11 @@ void ModelBuilder::AddLoad(LoadSpec load) {
   RequireFinite(load.value, load.path + ".value");
   switch (load.type) {
     case LoadSpec::Type::kForce:
-    case LoadSpec::Type::kFollower:
-      CheckNode(&load.node, load.path);
-      break;
+    case LoadSpec::Type::kFollower: CheckNode(&load.node, load.path); break;
     case LoadSpec::Type::kMoment:
       CheckNode(&load.node, load.path);
-      if (!std::isfinite(load.moment)) throw InputError(load.path + ".value", "must be finite, got " + Show(load.moment));
+      if (!std::isfinite(load.moment))
+        throw InputError(load.path + ".value", "must be finite, got " + Show(load.moment));
       break;
     case LoadSpec::Type::kDistributed:
       if (load.beam < 0 || load.beam >= static_cast<int>(spec_.beams.size())) {
@@ -313,11 +309,11 @@ void ModelBuilder::AddLoad(LoadSpec load) {
       }
       break;
     case LoadSpec::Type::kGravity: {
-      const bool has_mass = !spec_.bodies.empty() ||
-                            std::any_of(spec_.beams.begin(), spec_.beams.end(),
-                                        [](const BeamSpec& b) { return b.section.rhoA > 0; });
+      const bool has_mass = !spec_.bodies.empty() || std::any_of(spec_.beams.begin(), spec_.beams.end(),
+                                                                 [](const BeamSpec& b) { return b.section.rhoA > 0; });
       if (!has_mass) {
-        throw InputError(load.path, "gravity acts on rhoA and bodies, but every beam has rhoA = 0 and there are no bodies");
+        throw InputError(load.path,
+                         "gravity acts on rhoA and bodies, but every beam has rhoA = 0 and there are no bodies");
       }
       break;
     }
@@ -337,20 +333,24 @@ void ModelBuilder::AddDrive(DriveSpec drive) {
   CheckFunction(drive.function, drive.path + ".function");
   const double start = drive.function(0)(0);
   if (start != 0) {
-    throw InputError(drive.path + ".function", "must be 0 at t = 0 (the body starts at its reference), got " + Show(start));
+    throw InputError(drive.path + ".function",
+                     "must be 0 at t = 0 (the body starts at its reference), got " + Show(start));
   }
   spec_.drives.push_back(std::move(drive));
 }
 
 void ModelBuilder::DriveCoordinate(DrivenCoordinate driven) {
   if (driven.path.empty()) driven.path = "driven";
-  if (spec_.driven) throw InputError(driven.path, "a model drives one coordinate at most; " + spec_.driven->path + " is driven already");
+  if (spec_.driven)
+    throw InputError(driven.path,
+                     "a model drives one coordinate at most; " + spec_.driven->path + " is driven already");
   CheckNode(&driven.node, driven.path);
   if (driven.coordinate < kX || driven.coordinate > kSlopeY) {
     throw InputError(driven.path + ".coordinate",
                      "must be 0..3 (x, y, slope_x, slope_y), got " + std::to_string(driven.coordinate));
   }
-  if (!std::isfinite(driven.target)) throw InputError(driven.path + ".target", "must be finite, got " + Show(driven.target));
+  if (!std::isfinite(driven.target))
+    throw InputError(driven.path + ".target", "must be finite, got " + Show(driven.target));
   spec_.driven = std::move(driven);
 }
 

@@ -8,10 +8,8 @@ namespace ancf {
 Eigen::Vector3d TimeFunction::operator()(double t) const {
   constexpr double kTwoPi = 6.283185307179586;
   switch (type) {
-    case Type::kConstant:
-      return {value, 0, 0};
-    case Type::kRamp:
-      return {rate * t, rate, 0};
+    case Type::kConstant: return {value, 0, 0};
+    case Type::kRamp: return {rate * t, rate, 0};
     case Type::kSpinUp: {
       if (t >= time) return {speed * (t - time / 2), speed, 0};
       const double w = kTwoPi / time, k = speed / time;

@@ -1,13 +1,14 @@
 #include "solvers/ceres_solver.h"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 
-#include "assembly/force_assembler.h"
+#include <ceres/ceres.h>
+
 #include <ancf/input_error.h>
+
+#include "assembly/force_assembler.h"
 #include "common/kernel_counters.h"
 
 namespace ancf {
@@ -89,16 +90,15 @@ class GatherCost : public ceres::CostFunction {
  protected:
   const Gather& gather_;
   const StepState& state_;
-  std::vector<int> blocks_;                   // parameter blocks, in order of first use
-  std::vector<std::pair<int, int>> column_;   // per gather dof: (index into blocks_, offset)
+  std::vector<int> blocks_;                  // parameter blocks, in order of first use
+  std::vector<std::pair<int, int>> column_;  // per gather dof: (index into blocks_, offset)
 };
 
 // Strain residuals of one element.
 class ElementCost : public GatherCost {
  public:
   ElementCost(const ModelElement& element, const BlockLayout& layout, const StepState& state)
-      : GatherCost(element.gather, layout, state, element.element.num_strain_residuals()),
-        element_(element.element) {}
+      : GatherCost(element.gather, layout, state, element.element.num_strain_residuals()), element_(element.element) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const Vector8 e = Local(parameters);
@@ -260,8 +260,7 @@ ceres::LinearSolverType LinearSolverOf(CeresOptions::LinearSolver solver) {
 class CeresStepSolver : public StepSolver {
  public:
   CeresStepSolver(const Model& model, const StaticOptions& options)
-      : model_(model), options_(options), system_(model), layout_(MakeLayout(model)),
-        q_(model.ReferenceDofs()) {
+      : model_(model), options_(options), system_(model), layout_(MakeLayout(model)), q_(model.ReferenceDofs()) {
     problem_options_.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     const bool equilibrium = options.ceres.form == CeresOptions::Form::kEquilibrium;
     if (equilibrium) {
@@ -288,9 +287,10 @@ class CeresStepSolver : public StepSolver {
     // Loads grouped by node: forces and moments, and the distributed loads' nodal vector.
     std::map<int, std::pair<Eigen::Vector4d, double>> node_loads;
     if (const std::string follower = model.FirstFollowerLoad(); !follower.empty()) {
-      throw InputError(follower, "a follower load has no potential, so the ceres solver "
-                                 "(which minimizes the total potential energy) cannot take "
-                                 "it; use \"solver\": \"newton\"");
+      throw InputError(follower,
+                       "a follower load has no potential, so the ceres solver "
+                       "(which minimizes the total potential energy) cannot take "
+                       "it; use \"solver\": \"newton\"");
     }
     for (const NodalLoad& load : model.nodal_loads()) {
       auto& [Q, moment] = node_loads.try_emplace(load.node_raw, Eigen::Vector4d::Zero(), 0.0).first->second;
@@ -304,11 +304,11 @@ class CeresStepSolver : public StepSolver {
       entry.first(v % 4) += distributed(v);
     }
     for (const auto& [node_raw, load] : node_loads) {
-      gathers_.push_back(std::make_unique<Gather>(
-          model.MakeGather({node_raw, node_raw + 1, node_raw + 2, node_raw + 3})));
+      gathers_.push_back(
+          std::make_unique<Gather>(model.MakeGather({node_raw, node_raw + 1, node_raw + 2, node_raw + 3})));
       if (gathers_.back()->dofs.empty()) continue;  // a fully supported node does no work
-      node_costs_.push_back(new NodeLoadCost(*gathers_.back(), load.first, load.second,
-                                             model.length_scale(), layout_, state_));
+      node_costs_.push_back(
+          new NodeLoadCost(*gathers_.back(), load.first, load.second, model.length_scale(), layout_, state_));
       node_raw_.push_back(node_raw);
       AddResidual(node_costs_.back());
     }
@@ -358,8 +358,7 @@ class CeresStepSolver : public StepSolver {
   void ConfigureSolver(const StaticOptions& options) {
     solver_options_.linear_solver_type = LinearSolverOf(options.ceres.linear_solver);
     solver_options_.trust_region_strategy_type =
-        options.ceres.trust_region == CeresOptions::TrustRegion::kDogleg ? ceres::DOGLEG
-                                                                         : ceres::LEVENBERG_MARQUARDT;
+        options.ceres.trust_region == CeresOptions::TrustRegion::kDogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
     solver_options_.max_num_iterations = kIterationsPerNewton * options.max_iterations;
     solver_options_.parameter_tolerance = options.tolerance;
     solver_options_.function_tolerance = 1e-16;

@@ -3,9 +3,10 @@
 #include <random>
 #include <sstream>
 
-#include "linalg/sparse_ldlt.h"
 #include <ancf/input_error.h>
+
 #include "dynamics/dynamic_system.h"
+#include "linalg/sparse_ldlt.h"
 #include "solvers/integrators.h"
 
 namespace ancf {
@@ -62,9 +63,8 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
   const char* name = adaptive ? "dopri5" : "rk4";
   const Model& model = system.model();
   if (!system.constraints().empty()) {
-    throw InputError(system.constraints().FirstPath(),
-                     std::string("needs multipliers, which the explicit ") + name +
-                         " integrator does not take; use \"generalized_alpha\"");
+    throw InputError(system.constraints().FirstPath(), std::string("needs multipliers, which the explicit ") + name +
+                                                           " integrator does not take; use \"generalized_alpha\"");
   }
   SparseLDLT mass;
   mass.Analyze(system.mass());
@@ -85,15 +85,15 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
                          " steps; a stiff scene wants \"generalized_alpha\"");
   }
   if (needed > static_cast<double>(options.max_steps)) {
-    throw InputError("analysis.max_steps",
-                     std::string(name) + " would need ~" + Show(needed) + " steps (omega_max ~ " +
-                         Show(summary.omega_max) + " rad/s, stable step ~" + Show(stable_step) +
-                         "), more than max_steps " + std::to_string(options.max_steps) +
-                         "; a stiff scene wants \"generalized_alpha\"");
+    throw InputError("analysis.max_steps", std::string(name) + " would need ~" + Show(needed) + " steps (omega_max ~ " +
+                                               Show(summary.omega_max) + " rad/s, stable step ~" + Show(stable_step) +
+                                               "), more than max_steps " + std::to_string(options.max_steps) +
+                                               "; a stiff scene wants \"generalized_alpha\"");
   }
   if (adaptive && needed > 1e5) {
-    summary.warning = "stiffness holds the step near " + Show(stable_step) + " (omega_max ~ " + Show(summary.omega_max) +
-                      " rad/s): ~" + Show(needed) + " steps; \"generalized_alpha\" takes far larger steps";
+    summary.warning = "stiffness holds the step near " + Show(stable_step) + " (omega_max ~ " +
+                      Show(summary.omega_max) + " rad/s): ~" + Show(needed) +
+                      " steps; \"generalized_alpha\" takes far larger steps";
   }
 
   const int n = model.num_dofs();
@@ -113,7 +113,8 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
   // Per-component error scale (dopri5): positions against the structure's size, velocities
   // against that size per unit of the run's duration.
   Eigen::VectorXd atol(2 * n);
-  atol << options.absolute_tolerance * model.StepScale(), options.absolute_tolerance * model.StepScale() / options.end_time;
+  atol << options.absolute_tolerance * model.StepScale(),
+      options.absolute_tolerance * model.StepScale() / options.end_time;
   double h = options.time_step;
   std::string failure;
   while (state.t < options.end_time) {
@@ -149,7 +150,8 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
                                      {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
                                      {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
                                      {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
-      static const double e[7] = {71.0 / 57600, 0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
+      static const double e[7] = {71.0 / 57600,      0,          -71.0 / 16695, 71.0 / 1920,
+                                  -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
       Eigen::VectorXd kq[7], kv[7];
       kq[0] = v;
       kv[0] = state.qdd;

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <ancf/input_error.h>
+
 #include "dynamics/dynamic_system.h"
 #include "solvers/integrators.h"
 #include "solvers/step_solver.h"
@@ -114,8 +115,9 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
       // fits (a correction that the next one exceeds is undone); later ones are kept while
       // the contraction promises convergence within two more, and within the budget.
       const double passes_left = std::log(options.tolerance / norm) / std::log(theta);
-      if (options.modified_newton && (!measured || (theta <= kReuseContraction &&
-                        passes_left <= std::min(2, options.max_iterations - outcome.iterations)))) {
+      if (options.modified_newton &&
+          (!measured ||
+           (theta <= kReuseContraction && passes_left <= std::min(2, options.max_iterations - outcome.iterations)))) {
         last_norm = apply();
         w->kept_dq = dq;
         w->kept_mu = mu;
@@ -161,8 +163,9 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   const Model& model = system.model();
   const ConstraintSet& constraints = system.constraints();
   if (midpoint && !constraints.empty()) {
-    throw InputError(constraints.FirstPath(), "the midpoint integrator takes no multiplier constraints; "
-                                              "use \"generalized_alpha\"");
+    throw InputError(constraints.FirstPath(),
+                     "the midpoint integrator takes no multiplier constraints; "
+                     "use \"generalized_alpha\"");
   }
   const double rho = options.rho_infinity;
   const double alpha_m = (2 * rho - 1) / (rho + 1), alpha_f = rho / (rho + 1);
@@ -175,8 +178,9 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   const ConsistentStart consistent = MakeConsistentStart(system, &solver, q0, v0, 0.0);
   DynamicSummary summary;
   if (!midpoint && !constraints.empty() && rho >= 1) {
-    summary.warning = "rho_infinity = 1 leaves the index-3 multipliers undamped (Arnold & Bruls): "
-                      "with multiplier constraints use rho_infinity < 1, e.g. 0.8";
+    summary.warning =
+        "rho_infinity = 1 leaves the index-3 multipliers undamped (Arnold & Bruls): "
+        "with multiplier constraints use rho_infinity < 1, e.g. 0.8";
   }
   DynamicState state;
   state.q = q0;
@@ -191,7 +195,8 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   double h = options.time_step;
   while (state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
-      summary.message = "max_steps (" + std::to_string(options.max_steps) + ") reached at t = " + std::to_string(state.t);
+      summary.message =
+          "max_steps (" + std::to_string(options.max_steps) + ") reached at t = " + std::to_string(state.t);
       break;
     }
     const bool last = options.end_time - state.t <= h * (1 + 1e-9);

@@ -1,10 +1,11 @@
-#include <ancf/solvers/modes.h>
+#include "ancf/solvers/modes.h"
 
 #include <Eigen/Eigenvalues>
 
-#include "assembly/mass_matrix.h"
-#include "assembly/force_assembler.h"
 #include <ancf/input_error.h>
+
+#include "assembly/force_assembler.h"
+#include "assembly/mass_matrix.h"
 
 namespace ancf {
 

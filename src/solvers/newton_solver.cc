@@ -1,9 +1,10 @@
 // Newton-Raphson on the exact tangent, with the sparse factorization's symbolic analysis done
 // once and reused for every iteration and step.
 
-#include <Eigen/SparseLU>
 #include <cmath>
 #include <sstream>
+
+#include <Eigen/SparseLU>
 
 #include "assembly/force_assembler.h"
 #include "linalg/sparse_ldlt.h"
@@ -25,7 +26,8 @@ class NewtonStepSolver : public StepSolver {
     for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
       result.force_scale = system_.Evaluate(*q, lambda, &R, &K_);
       result.residual_norm = R.lpNorm<Eigen::Infinity>();
-      if (!std::isfinite(result.residual_norm)) return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
+      if (!std::isfinite(result.residual_norm))
+        return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
       if (result.residual_norm <= options_.tolerance * result.force_scale) {
         result.status = SolveStatus::kConverged;
         return result;
@@ -40,14 +42,15 @@ class NewtonStepSolver : public StepSolver {
       if (step.cwiseQuotient(scale_).lpNorm<Eigen::Infinity>() <= options_.tolerance) {
         result.force_scale = system_.Evaluate(*q, lambda, &R, nullptr);
         result.residual_norm = R.lpNorm<Eigen::Infinity>();
-        if (!std::isfinite(result.residual_norm)) return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
+        if (!std::isfinite(result.residual_norm))
+          return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
         result.status = SolveStatus::kConverged;
         return result;
       }
     }
     std::ostringstream message;
-    message << "Newton did not converge in " << options_.max_iterations
-            << " iterations (residual " << result.residual_norm << ")";
+    message << "Newton did not converge in " << options_.max_iterations << " iterations (residual "
+            << result.residual_norm << ")";
     return Fail(SolveStatus::kNotConverged, message.str(), &result);
   }
 
@@ -72,8 +75,7 @@ class NewtonStepSolver : public StepSolver {
       lu_.factorize(K_);
       if (lu_.info() == Eigen::Success) return true;
       Fail(SolveStatus::kSingular,
-           "the tangent is singular (" + lu_.lastErrorMessage() +
-               "): the structure is a mechanism or lacks supports",
+           "the tangent is singular (" + lu_.lastErrorMessage() + "): the structure is a mechanism or lacks supports",
            result);
       return false;
     }
@@ -100,8 +102,7 @@ class NewtonStepSolver : public StepSolver {
     }
     std::string where;
     if (worst >= 0) where = " at " + system_.model().DescribeRaw(system_.model().DofRaw(worst));
-    Fail(SolveStatus::kSingular,
-         "the tangent is singular" + where + ": the structure is a mechanism or lacks supports",
+    Fail(SolveStatus::kSingular, "the tangent is singular" + where + ": the structure is a mechanism or lacks supports",
          result);
     return false;
   }

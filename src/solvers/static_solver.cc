@@ -1,4 +1,4 @@
-#include <ancf/solvers/static_solver.h>
+#include "ancf/solvers/static_solver.h"
 
 #include <algorithm>
 #include <chrono>
@@ -67,10 +67,10 @@ void StaticOptions::Validate(const std::string& path) const {
 
 std::string StaticSummary::BriefReport() const {
   std::ostringstream out;
-  out << solver << ": " << StatusName(status) << (message.empty() ? "" : " (" + message + ")")
-      << "\n  load factor " << load_factor << ", " << steps << " steps (" << rejected_steps
-      << " rejected), " << iterations << " iterations, residual " << residual_norm
-      << " (force scale " << force_scale << "), " << wall_time_seconds * 1e3 << " ms";
+  out << solver << ": " << StatusName(status) << (message.empty() ? "" : " (" + message + ")") << "\n  load factor "
+      << load_factor << ", " << steps << " steps (" << rejected_steps << " rejected), " << iterations
+      << " iterations, residual " << residual_norm << " (force scale " << force_scale << "), "
+      << wall_time_seconds * 1e3 << " ms";
   return out.str();
 }
 
@@ -113,9 +113,8 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
     step = increment / 2;
     if (step < options.min_step) {
       std::ostringstream message;
-      message << result.message << "; a step to load factor " << trial
-              << " failed at the smallest step " << options.min_step << ", last converged load factor "
-              << lambda;
+      message << result.message << "; a step to load factor " << trial << " failed at the smallest step "
+              << options.min_step << ", last converged load factor " << lambda;
       if (result.status == SolveStatus::kSingular && lambda > 0) {
         message << " (a tangent that turns singular along the path marks a limit or bifurcation "
                    "point: displacement control can pass a limit point)";
@@ -133,8 +132,7 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
   }
   if (next == targets.size()) summary.status = SolveStatus::kConverged;
   summary.load_factor = lambda;
-  summary.wall_time_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 

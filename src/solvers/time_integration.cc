@@ -1,4 +1,4 @@
-#include <ancf/solvers/time_integration.h>
+#include "ancf/solvers/time_integration.h"
 
 #include <chrono>
 #include <cmath>
@@ -56,7 +56,9 @@ void DynamicOptions::Validate(const std::string& path) const {
 
 Eigen::VectorXd InitialVelocities(const Model& model, const InitialMotion& m) {
   const Eigen::VectorXd& x = model.reference();
-  auto turn = [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(-m.angular_velocity * p.y(), m.angular_velocity * p.x()); };
+  auto turn = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d(-m.angular_velocity * p.y(), m.angular_velocity * p.x());
+  };
   // The rigid field on every raw coordinate: positions move with it, slopes turn with it.
   Eigen::VectorXd x_dot(model.num_raw());
   for (size_t b = 0; b < model.beams().size(); ++b) {
@@ -86,8 +88,8 @@ DynamicSummary IntegrateSystem(const DynamicSystem& system, const DynamicOptions
   };
   const bool implicit = options.integrator == DynamicOptions::Integrator::kGeneralizedAlpha ||
                         options.integrator == DynamicOptions::Integrator::kMidpoint;
-  DynamicSummary summary = implicit ? IntegrateImplicit(system, options, q0, v0, step)
-                                    : IntegrateExplicit(system, options, q0, v0, step);
+  DynamicSummary summary =
+      implicit ? IntegrateImplicit(system, options, q0, v0, step) : IntegrateExplicit(system, options, q0, v0, step);
   balance.Summarize(&summary);
   return summary;
 }
@@ -99,7 +101,8 @@ DynamicSummary Integrate(const Model& model, const DynamicOptions& options, cons
   const DynamicSystem system(model, options.damping);
   // The system's pattern and mass matrix are part of the run, as a static solve's setup is.
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  DynamicSummary summary = IntegrateSystem(system, options, model.ReferenceDofs(), InitialVelocities(model, initial), observe);
+  DynamicSummary summary =
+      IntegrateSystem(system, options, model.ReferenceDofs(), InitialVelocities(model, initial), observe);
   summary.wall_time_seconds += setup;
   return summary;
 }

@@ -25,13 +25,13 @@ using Matrix8 = generated::Matrix8;
 
 // The cross-section and material of a beam: everything an element needs but its length.
 struct BeamSection {
-  double EA = 0;      // axial stiffness > 0
-  double EI = 0;      // bending stiffness >= 0
-  double rhoA = 0;    // mass per unit length >= 0
+  double EA = 0;                            // axial stiffness > 0
+  double EI = 0;                            // bending stiffness >= 0
+  double rhoA = 0;                          // mass per unit length >= 0
   std::string formulation = "chord_frame";  // see AvailableFormulations()
   std::string quadrature;                   // empty: the formulation's default rule
-  double reference_strain = 0;     // eps0, formulations that support it (gerstmayr_irschik)
-  double reference_curvature = 0;  // kappa0 [1/length], idem
+  double reference_strain = 0;              // eps0, formulations that support it (gerstmayr_irschik)
+  double reference_curvature = 0;           // kappa0 [1/length], idem
 };
 
 struct ElementParameters : BeamSection {
@@ -46,8 +46,7 @@ class BeamElement {
  public:
   // Validates `parameters`; throws InputError whose path is `path` + "." + the field name
   // (e.g. "beams[0].EI: must be >= 0, got -1").
-  static BeamElement Create(const ElementParameters& parameters,
-                            const std::string& path = "element");
+  static BeamElement Create(const ElementParameters& parameters, const std::string& path = "element");
 
   const ElementParameters& parameters() const { return parameters_; }
   const generated::FormulationKernels& kernels() const { return *kernels_; }
@@ -81,8 +80,7 @@ class BeamElement {
 // Generalized force of a point moment M_z on a node whose slope is s (formulation.md,
 // "Loads"): Q = M_z (-s_y, s_x) / |s|^2 on that node's slope coordinates; Q_D_s = dQ/ds.
 // @pre Q, Q_D_s != nullptr.
-void PointMomentForce(const Eigen::Vector2d& s, double M_z, Eigen::Vector2d* Q,
-                      Eigen::Matrix2d* Q_D_s);
+void PointMomentForce(const Eigen::Vector2d& s, double M_z, Eigen::Vector2d* Q, Eigen::Matrix2d* Q_D_s);
 
 // Nodal vector of the element of length l placed rigidly at (X0, Y0) and rotated by theta
 // (Eq. 5-6).

@@ -20,10 +20,10 @@ namespace ancf {
 struct Analysis {
   enum class Type { kStatic, kModes, kDynamic };
   Type type = Type::kStatic;
-  StaticOptions statics;    // static, modes
-  int modes = 10;           // modes: how many frequencies to report
-  DynamicOptions dynamic;   // dynamic
-  InitialMotion initial;    // dynamic
+  StaticOptions statics;   // static, modes
+  int modes = 10;          // modes: how many frequencies to report
+  DynamicOptions dynamic;  // dynamic
+  InitialMotion initial;   // dynamic
 };
 
 // "static", "modes", "dynamic": the names scene files use, in Analysis::Type order.
@@ -44,8 +44,8 @@ struct OutputSpec {
   std::vector<int> bodies;               // dynamic: tracked bodies' x, y, angle
   std::vector<RelativeOutput> relative;  // dynamic
   bool vtk = false;                      // dynamic: a VTK series for ParaView (vtk/*.vtp, series.pvd)
-  bool shape = true;      // shape.csv: every node's coordinates
-  bool load_path = true;  // load_path.csv: one row per converged step
+  bool shape = true;                     // shape.csv: every node's coordinates
+  bool load_path = true;                 // load_path.csv: one row per converged step
 };
 
 struct Scene {

@@ -39,10 +39,10 @@ struct CoordinateMap {
 // A group of raw coordinates that one kernel reads (an element's 8, a node's slope), with
 // the dofs they depend on and the local map: x_local = T_local q[dofs] + offsets.
 struct Gather {
-  std::vector<int> raw;                    // raw coordinate indices
-  std::vector<int> dofs;                   // distinct dofs, ascending
-  Eigen::MatrixXd T;                       // raw.size() x dofs.size()
-  Eigen::VectorXd offset, offset_rate;     // raw.size()
+  std::vector<int> raw;                 // raw coordinate indices
+  std::vector<int> dofs;                // distinct dofs, ascending
+  Eigen::MatrixXd T;                    // raw.size() x dofs.size()
+  Eigen::VectorXd offset, offset_rate;  // raw.size()
 };
 
 struct ModelElement {
@@ -57,7 +57,7 @@ struct NodalLoad {
   int node_raw = 0;     // raw index of the node's x coordinate
   Eigen::Vector2d value = Eigen::Vector2d::Zero();
   double moment = 0;
-  Gather gather;        // the node's 4 raw coordinates
+  Gather gather;  // the node's 4 raw coordinates
   std::string path;
 };
 

@@ -71,11 +71,11 @@ struct SupportSpec {
 struct TimeFunction {
   enum class Type { kConstant, kRamp, kSpinUp, kHarmonic, kTable };
   Type type = Type::kConstant;
-  double value = 1;                              // constant
-  double rate = 0;                               // ramp
-  double speed = 0, time = 0;                    // spin-up
+  double value = 1;                                // constant
+  double rate = 0;                                 // ramp
+  double speed = 0, time = 0;                      // spin-up
   double amplitude = 0, frequency = 0, phase = 0;  // harmonic
-  std::vector<Eigen::Vector2d> points;           // table: (t, f)
+  std::vector<Eigen::Vector2d> points;             // table: (t, f)
   // f(t), f'(t), f''(t).
   Eigen::Vector3d operator()(double t) const;
 };
@@ -88,11 +88,11 @@ struct TimeFunction {
 struct LoadSpec {
   enum class Type { kForce, kMoment, kFollower, kDistributed, kGravity };
   Type type = Type::kForce;
-  NodeRef node;                                      // force, moment, follower
-  int beam = -1;                                     // distributed
-  Eigen::Vector2d value = Eigen::Vector2d::Zero();   // force, follower, distributed, gravity
-  double moment = 0;                                 // moment
-  std::optional<TimeFunction> function;              // dynamics: factor f(t); none: 1
+  NodeRef node;                                     // force, moment, follower
+  int beam = -1;                                    // distributed
+  Eigen::Vector2d value = Eigen::Vector2d::Zero();  // force, follower, distributed, gravity
+  double moment = 0;                                // moment
+  std::optional<TimeFunction> function;             // dynamics: factor f(t); none: 1
   std::string path;
 };
 
@@ -112,9 +112,9 @@ struct BodySpec {
 struct PointRef {
   enum class Kind { kNode, kBody, kGround };
   Kind kind = Kind::kGround;
-  NodeRef node;                                       // kNode
-  int body = -1;                                      // kBody: index into ModelSpec::bodies
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();    // kBody (body frame), kGround (global)
+  NodeRef node;                                     // kNode
+  int body = -1;                                    // kBody: index into ModelSpec::bodies
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // kBody (body frame), kGround (global)
   std::string path;
 };
 
@@ -156,13 +156,13 @@ struct DrivenCoordinate {
 // Everything a Model is built from, each list in the order its items were added.
 struct ModelSpec {
   std::vector<BeamSpec> beams;
-  std::vector<JointSpec> joints;              // joints between beam nodes (eliminated)
+  std::vector<JointSpec> joints;  // joints between beam nodes (eliminated)
   std::vector<SupportSpec> supports;
   std::vector<LoadSpec> loads;
   std::vector<BodySpec> bodies;
-  std::vector<PointJointSpec> point_joints;   // joints with points (multipliers)
+  std::vector<PointJointSpec> point_joints;  // joints with points (multipliers)
   std::vector<DriveSpec> drives;
-  std::optional<DrivenCoordinate> driven;     // displacement control
+  std::optional<DrivenCoordinate> driven;  // displacement control
 };
 
 }  // namespace ancf

@@ -67,12 +67,12 @@ struct StaticSummary {
   SolveStatus status = SolveStatus::kNotConverged;
   std::string message;
   std::string solver;
-  double load_factor = 0;    // last converged load factor
-  int steps = 0;             // converged steps
-  int rejected_steps = 0;    // attempts that were cut back
-  int iterations = 0;        // Newton (or Ceres) iterations, all attempts
-  double residual_norm = 0;  // at the last converged point
-  double force_scale = 0;    // largest internal or external force entry there
+  double load_factor = 0;        // last converged load factor
+  int steps = 0;                 // converged steps
+  int rejected_steps = 0;        // attempts that were cut back
+  int iterations = 0;            // Newton (or Ceres) iterations, all attempts
+  double residual_norm = 0;      // at the last converged point
+  double force_scale = 0;        // largest internal or external force entry there
   double wall_time_seconds = 0;  // the solve, the solver's setup included
   std::vector<PathPoint> path;   // starts with the reference state at lambda = 0
 

@@ -73,11 +73,11 @@ struct DynamicOptions {
   long max_steps = 10000000;         // a run that would need more steps is refused or stopped
   DampingOptions damping;
   double end_time = 1.0;
-  double time_step = 1e-3;       // h; cut by halves on Newton failure, regrown after easy steps
-  double min_time_step = 1e-9;   // below this a failed step stops the run
-  double rho_infinity = 1.0;     // spectral radius at infinity in [0, 1]; 1: no numerical dissipation
-  int max_iterations = 20;       // Newton iterations per step
-  double tolerance = 1e-10;      // scaled Newton step, as in the static solver
+  double time_step = 1e-3;      // h; cut by halves on Newton failure, regrown after easy steps
+  double min_time_step = 1e-9;  // below this a failed step stops the run
+  double rho_infinity = 1.0;    // spectral radius at infinity in [0, 1]; 1: no numerical dissipation
+  int max_iterations = 20;      // Newton iterations per step
+  double tolerance = 1e-10;     // scaled Newton step, as in the static solver
   // Implicit schemes: keep a factorized iteration matrix across iterations and steps while
   // it converges fast (solvers/implicit_integrators.cc); false: a fresh one every step.
   bool modified_newton = true;
