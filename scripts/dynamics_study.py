@@ -1432,7 +1432,7 @@ def notes_general(w, d1, d2, s3):
           + ", ".join(f"{d:.1e} at h = {h:g}" for h, d in drift) +
           f". It falls by ten orders of magnitude once h ≤ {spacing:g} s, the spacing of the "
           f"`table` points: the integrator applies the load at the step times, while the "
-          f"recorder sums the work as factor(t_mid) × Δ(position); when a step straddles a "
+          f"energy balance (`EnergyBalance`, `src/dynamics/energy_balance.h`, which computes the energies the recorder writes) sums the work as factor(t_mid) × Δ(position); when a step straddles a "
           f"kink of the table the two disagree, and the drift measures that disagreement "
           f"(the applied pulse itself is then only coarsely sampled, which is a real "
           f"modelling error of the coarse runs, but a different one). It is not a "
@@ -1441,7 +1441,7 @@ def notes_general(w, d1, d2, s3):
                       if r["scheme"] == "mid" and r["elements"] == 16 and r["status"] == "converged"],
                      reverse=True)
         if mid:
-            w(f"   The midpoint rule, which evaluates the load at t_mid like the recorder, shows "
+            w(f"   The midpoint rule, which evaluates the load at t_mid like the energy balance, shows "
               f"no such jump: " + ", ".join(f"{d:.1e} at h = {h:g}" for h, d in mid) + ".")
     w("")
 
