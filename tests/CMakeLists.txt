@@ -5,7 +5,7 @@ include(GoogleTest)
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
               element_validation scene_reader static_solver static_extreme
               static_structures modes generalized_alpha mechanisms integrators
-              assembly_threads kernel_counters sparse_ldlt)
+              assembly_threads kernel_counters sparse_ldlt library_api)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -117,6 +117,21 @@ add_test(NAME cli_dynamic_divergence_is_stopped
          COMMAND sh -c "sed 's/\"rho_infinity\": 0.8/\"rho_infinity\": 1.0/; s/\"end_time\": 30/\"end_time\": 15.5/' ${PROJECT_SOURCE_DIR}/scenes/d2_spin_up_w6.json > ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1.json && $<TARGET_FILE:ancf> dynamic ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1.json -o ${CMAKE_CURRENT_BINARY_DIR}/d2_rho1; echo exit=$?")
 set_tests_properties(cli_dynamic_divergence_is_stopped PROPERTIES
   PASS_REGULAR_EXPRESSION "not_converged \\(the energy balance is lost.*warning: rho_infinity = 1 leaves the index-3 multipliers undamped.*exit=1")
+
+# The command line's grammar: `run` takes any analysis, options in any order, a missing
+# option value and an unknown option are named, --version and per-command --help answer.
+set(_s1 ${PROJECT_SOURCE_DIR}/scenes/s1_tip_load_gerstmayr_irschik.json)
+add_test(NAME cli_run_dispatches_and_takes_options_in_any_order
+         COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/cli_run; rm -rf $d; $<TARGET_FILE:ancf> run -o $d/s ${_s1}; $<TARGET_FILE:ancf> run ${PROJECT_SOURCE_DIR}/scenes/s3_clamped_free_modes.json --output $d/m; test -s $d/s/summary.json; test -s $d/m/modes.csv; echo dispatched")
+set_tests_properties(cli_run_dispatches_and_takes_options_in_any_order PROPERTIES PASS_REGULAR_EXPRESSION "dispatched")
+add_test(NAME cli_missing_option_value_is_named
+         COMMAND sh -c "$<TARGET_FILE:ancf> run ${_s1} -o; echo exit=$?; $<TARGET_FILE:ancf> run ${_s1} --fast; echo exit=$?")
+set_tests_properties(cli_missing_option_value_is_named PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: command line: -o needs a directory.*exit=2.*unknown option \"--fast\".*exit=2")
+add_test(NAME cli_version_and_command_help
+         COMMAND sh -c "$<TARGET_FILE:ancf> --version; $<TARGET_FILE:ancf> dynamic --help")
+set_tests_properties(cli_version_and_command_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "ancf ${PROJECT_VERSION}\n.*usage: ancf dynamic SCENE.json")
 
 # The installed package as a user meets it (README, "Using the library"): install into a
 # temporary prefix, build examples/cantilever_tip_load against it with find_package(ancf),
