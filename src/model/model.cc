@@ -9,15 +9,16 @@
 #include <ancf/input_error.h>
 
 namespace ancf {
-namespace {
 
 // One linear equation sum a_i x_{v_i} = b0 + lambda b1 on raw coordinates.
-struct Constraint {
+struct LinearConstraint {
   std::vector<std::pair<int, double>> terms;
   double b0 = 0, b1 = 0;
   std::string path;
   std::string what;
 };
+
+namespace {
 
 // A raw coordinate during elimination, in terms of the still-free raw coordinates.
 struct Linear {
@@ -37,7 +38,7 @@ class Eliminator {
     }
   }
 
-  void Apply(const Constraint& c, double length_scale) {
+  void Apply(const LinearConstraint& c, double length_scale) {
     Linear sum;
     double largest = 0;
     for (const auto& [v, a] : c.terms) {
@@ -115,49 +116,22 @@ Eigen::Vector2d ReferencePosition(const BeamSpec& beam, int node) {
   return beam.start + beam.direction * (beam.length * node / beam.elements);
 }
 
-Model Model::Build(const ModelSpec& spec) {
-  Model model;
-  model.spec_ = spec;
-  int n = 0;
-  for (const BeamSpec& beam : spec.beams) {
-    model.beam_offset_.push_back(n);
-    n += 4 * (beam.elements + 1);
-  }
-  model.body_offset_ = n;
-  n += 3 * static_cast<int>(spec.bodies.size());
-  model.length_scale_ = 0;
-  for (const BeamSpec& beam : spec.beams) {
-    model.length_scale_ = std::max(model.length_scale_, beam.length);
-    model.element_length_.push_back(beam.length / beam.elements);
-  }
-  model.reference_.resize(n);
-  for (size_t b = 0; b < spec.beams.size(); ++b) {
-    const BeamSpec& beam = spec.beams[b];
-    for (int node = 0; node <= beam.elements; ++node) {
-      const int v = model.RawIndex(b, node, 0);
-      model.reference_.segment<2>(v) = ReferencePosition(beam, node);
-      model.reference_.segment<2>(v + 2) = beam.direction;
-    }
-  }
-  for (size_t b = 0; b < spec.bodies.size(); ++b) {
-    const int v = model.BodyRawIndex(static_cast<int>(b), 0);
-    model.reference_.segment<2>(v) = spec.bodies[b].position;
-    model.reference_(v + 2) = spec.bodies[b].angle;
-  }
+namespace {
 
-  std::vector<Constraint> constraints;
+// The supports, joints between nodes and the driven coordinate as linear equations on the raw
+// coordinates (Eq. 14 for joints), in the order they were given.
+std::vector<LinearConstraint> LinearConstraints(const Model& model) {
+  const ModelSpec& spec = model.spec();
+  const Eigen::VectorXd& reference = model.reference();
+  std::vector<LinearConstraint> constraints;
   auto fix = [&](int v, const std::string& path, const std::string& what) {
-    constraints.push_back({{{v, 1.0}}, model.reference_(v), 0.0, path, what});
+    constraints.push_back({{{v, 1.0}}, reference(v), 0.0, path, what});
   };
   for (const JointSpec& joint : spec.joints) {
     const int a = model.RawIndex(joint.a, 0), b = model.RawIndex(joint.b, 0);
-    for (int c = 0; c < 2; ++c) {
-      constraints.push_back({{{b + c, 1.0}, {a + c, -1.0}}, 0, 0, joint.path, "the joint"});
-    }
+    for (int c = 0; c < 2; ++c) constraints.push_back({{{b + c, 1.0}, {a + c, -1.0}}, 0, 0, joint.path, "the joint"});
     if (joint.type == JointSpec::Type::kRigid) {
-      const Eigen::Vector2d ta = spec.beams[joint.a.beam].direction;
-      const Eigen::Vector2d tb = spec.beams[joint.b.beam].direction;
-      const double phi = TurnAngle(ta, tb);
+      const double phi = TurnAngle(spec.beams[joint.a.beam].direction, spec.beams[joint.b.beam].direction);
       const double c = std::cos(phi), s = std::sin(phi);
       constraints.push_back({{{b + 2, 1.0}, {a + 2, -c}, {a + 3, s}}, 0, 0, joint.path, "the joint"});
       constraints.push_back({{{b + 3, 1.0}, {a + 2, -s}, {a + 3, -c}}, 0, 0, joint.path, "the joint"});
@@ -169,7 +143,7 @@ Model Model::Build(const ModelSpec& spec) {
       case SupportSpec::Type::kClamp: {
         fix(v, support.path, "the clamp");
         fix(v + 1, support.path, "the clamp");
-        const Eigen::Vector2d t = model.reference_.segment<2>(v + 2);
+        const Eigen::Vector2d t = reference.segment<2>(v + 2);
         constraints.push_back({{{v + 2, -t.y()}, {v + 3, t.x()}}, 0, 0, support.path, "the clamp"});
         break;
       }
@@ -178,91 +152,132 @@ Model Model::Build(const ModelSpec& spec) {
         fix(v + 1, support.path, "the pin");
         break;
       case SupportSpec::Type::kFixed:
-        for (int c : support.coordinates) {
-          fix(v + c, support.path, std::string("fixing ") + kCoordinateNames[c]);
-        }
+        for (int c : support.coordinates) fix(v + c, support.path, std::string("fixing ") + kCoordinateNames[c]);
         break;
     }
   }
   if (spec.driven) {
     const DrivenCoordinate& driven = *spec.driven;
     const int v = model.RawIndex(driven.node, driven.coordinate);
-    if (driven.target == model.reference_(v)) {
+    if (driven.target == reference(v)) {
       std::ostringstream value;
       value << driven.target;
       throw InputError(driven.path + ".target",
                        "equals the coordinate's reference value " + value.str() + ": nothing to drive");
     }
     constraints.push_back(
-        {{{v, 1.0}}, model.reference_(v), driven.target - model.reference_(v), driven.path, "the driven coordinate"});
+        {{{v, 1.0}}, reference(v), driven.target - reference(v), driven.path, "the driven coordinate"});
   }
+  return constraints;
+}
 
+}  // namespace
+
+// Steps: number the raw coordinates and place the reference, eliminate the linear
+// constraints, then the elements and the loads on them.
+Model Model::Build(const ModelSpec& spec) {
+  Model model;
+  model.spec_ = spec;
+  model.LayOut();
+  model.Eliminate(LinearConstraints(model));
+  model.MakeElements();
+  model.MakeLoads();
+  return model;
+}
+
+void Model::LayOut() {
+  int n = 0;
+  for (const BeamSpec& beam : spec_.beams) {
+    beam_offset_.push_back(n);
+    n += 4 * (beam.elements + 1);
+    length_scale_ = std::max(length_scale_, beam.length);
+    element_length_.push_back(beam.length / beam.elements);
+  }
+  body_offset_ = n;
+  n += 3 * static_cast<int>(spec_.bodies.size());
+  reference_.resize(n);
+  for (size_t b = 0; b < spec_.beams.size(); ++b) {
+    const BeamSpec& beam = spec_.beams[b];
+    for (int node = 0; node <= beam.elements; ++node) {
+      const int v = RawIndex(b, node, 0);
+      reference_.segment<2>(v) = ReferencePosition(beam, node);
+      reference_.segment<2>(v + 2) = beam.direction;
+    }
+  }
+  for (size_t b = 0; b < spec_.bodies.size(); ++b) {
+    const int v = BodyRawIndex(static_cast<int>(b), 0);
+    reference_.segment<2>(v) = spec_.bodies[b].position;
+    reference_(v + 2) = spec_.bodies[b].angle;
+  }
+}
+
+void Model::Eliminate(const std::vector<LinearConstraint>& constraints) {
+  const int n = static_cast<int>(reference_.size());
   Eliminator eliminator(n);
-  for (const Constraint& c : constraints) eliminator.Apply(c, model.length_scale_);
+  for (const LinearConstraint& c : constraints) eliminator.Apply(c, length_scale_);
   std::vector<int> dof_of(n, -1);
   for (int v = 0; v < n; ++v) {
     if (eliminator.free(v)) {
-      dof_of[v] = model.num_dofs_++;
-      model.dof_raw_.push_back(v);
+      dof_of[v] = num_dofs_++;
+      dof_raw_.push_back(v);
     }
   }
-  model.raw_.resize(n);
+  raw_.resize(n);
   for (int v = 0; v < n; ++v) {
     const Linear& e = eliminator.expr(v);
-    CoordinateMap& map = model.raw_[v];
+    CoordinateMap& map = raw_[v];
     for (const auto& [f, coef] : e.terms) map.terms.emplace_back(dof_of[f], coef);
     map.offset = e.c0;
     map.offset_rate = e.c1;
   }
+}
 
-  for (size_t b = 0; b < spec.beams.size(); ++b) {
-    const BeamSpec& beam = spec.beams[b];
+void Model::MakeElements() {
+  for (size_t b = 0; b < spec_.beams.size(); ++b) {
+    const BeamSpec& beam = spec_.beams[b];
     ElementParameters section;
     static_cast<BeamSection&>(section) = beam.section;
-    section.length = model.element_length_[b];
+    section.length = element_length_[b];
     const BeamElement element = BeamElement::Create(section, beam.path);
     for (int k = 0; k < beam.elements; ++k) {
       std::vector<int> raw;
-      for (int c = 0; c < 8; ++c) raw.push_back(model.RawIndex(b, k + c / 4, c % 4));
-      model.elements_.push_back({static_cast<int>(b), element, model.MakeGather(raw)});
+      for (int c = 0; c < 8; ++c) raw.push_back(RawIndex(b, k + c / 4, c % 4));
+      elements_.push_back({static_cast<int>(b), element, MakeGather(raw)});
     }
   }
+}
 
-  for (size_t index = 0; index < spec.loads.size(); ++index) {
-    const LoadSpec& load = spec.loads[index];
-    switch (load.type) {
-      case LoadSpec::Type::kForce:
-      case LoadSpec::Type::kMoment:
-      case LoadSpec::Type::kFollower: {
-        const int v = model.RawIndex(load.node, 0);
-        model.nodal_loads_.push_back({load.type, static_cast<int>(index), v, load.value, load.moment,
-                                      model.MakeGather({v, v + 1, v + 2, v + 3}), load.path});
-        break;
-      }
-      case LoadSpec::Type::kDistributed:
-      case LoadSpec::Type::kGravity: {
-        Eigen::VectorXd Q_load = Eigen::VectorXd::Zero(n);
-        for (const ModelElement& e : model.elements_) {
-          if (load.type == LoadSpec::Type::kDistributed && e.beam != load.beam) continue;
-          const Eigen::Vector2d q = load.type == LoadSpec::Type::kGravity
-                                        ? Eigen::Vector2d(e.element.parameters().rhoA * load.value)
-                                        : load.value;
-          const Vector8 Q = e.element.DistributedLoad(q);
-          for (int c = 0; c < 8; ++c) Q_load(e.gather.raw[c]) += Q(c);
-        }
-        if (load.type == LoadSpec::Type::kGravity) {
-          for (size_t b = 0; b < spec.bodies.size(); ++b) {
-            Q_load.segment<2>(model.BodyRawIndex(static_cast<int>(b), 0)) += spec.bodies[b].mass * load.value;
-          }
-        }
-        if (model.distributed_load_.size() == 0) model.distributed_load_ = Eigen::VectorXd::Zero(n);
-        model.distributed_load_ += Q_load;
-        model.distributed_loads_.push_back({static_cast<int>(index), std::move(Q_load)});
-        break;
+// Nodal loads keep their node's gather; distributed loads and gravity become constant
+// consistent vectors, one per load (for time functions) and their sum.
+void Model::MakeLoads() {
+  const int n = num_raw();
+  for (size_t index = 0; index < spec_.loads.size(); ++index) {
+    const LoadSpec& load = spec_.loads[index];
+    if (load.type == LoadSpec::Type::kForce || load.type == LoadSpec::Type::kMoment ||
+        load.type == LoadSpec::Type::kFollower) {
+      const int v = RawIndex(load.node, 0);
+      nodal_loads_.push_back({load.type, static_cast<int>(index), v, load.value, load.moment,
+                              MakeGather({v, v + 1, v + 2, v + 3}), load.path});
+      continue;
+    }
+    Eigen::VectorXd Q_load = Eigen::VectorXd::Zero(n);
+    for (const ModelElement& e : elements_) {
+      if (load.type == LoadSpec::Type::kDistributed && e.beam != load.beam) continue;
+      const Eigen::Vector2d q = load.type == LoadSpec::Type::kGravity
+                                    ? Eigen::Vector2d(e.element.parameters().rhoA * load.value)
+                                    : load.value;
+      const Vector8 Q = e.element.DistributedLoad(q);
+      for (int c = 0; c < 8; ++c) Q_load(e.gather.raw[c]) += Q(c);
+    }
+    if (load.type == LoadSpec::Type::kGravity) {
+      for (size_t b = 0; b < spec_.bodies.size(); ++b) {
+        Q_load.segment<2>(BodyRawIndex(static_cast<int>(b), 0)) += spec_.bodies[b].mass * load.value;
       }
     }
+    if (distributed_load_.size() == 0) distributed_load_ = Eigen::VectorXd::Zero(n);
+    distributed_load_ += Q_load;
+    distributed_loads_.push_back({static_cast<int>(index), std::move(Q_load)});
   }
-  return model;
 }
 
 Gather Model::MakeGather(const std::vector<int>& raw) const {

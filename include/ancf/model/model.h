@@ -75,6 +75,8 @@ inline double TurnAngle(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
 }
 
+struct LinearConstraint;  // model.cc: one equation of the elimination
+
 class Model {
  public:
   // @pre every item was checked (ModelBuilder does). @throws InputError when the
@@ -138,6 +140,12 @@ class Model {
   Gather MakeGather(const std::vector<int>& raw) const;
 
  private:
+  // The steps of Build.
+  void LayOut();
+  void Eliminate(const std::vector<LinearConstraint>& constraints);
+  void MakeElements();
+  void MakeLoads();
+
   ModelSpec spec_;
   std::vector<double> element_length_;
   std::vector<int> beam_offset_;
