@@ -187,6 +187,7 @@ Model Model::Build(const ModelSpec& spec) {
 
 void Model::LayOut() {
   int n = 0;
+  length_scale_ = 0;
   for (const BeamSpec& beam : spec_.beams) {
     beam_offset_.push_back(n);
     n += 4 * (beam.elements + 1);
