@@ -18,6 +18,9 @@ option(ANCF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ANCF_BUILD_BENCHMARKS "Build the Google Benchmark executable" ON)
 # Whole build, so every translation unit agrees on Eigen's vector alignment; binaries then run
 # only on CPUs like the build machine's (benchmarks/README.md gives the measured gain).
+# The Python package (python/, docs/python.md), when pybind11 and Debian's Python with NumPy
+# are found; -DANCF_BUILD_PYTHON=OFF leaves it out.
+option(ANCF_BUILD_PYTHON "Build the Python package ancf (pybind11)" ON)
 option(ANCF_NATIVE "Compile for the build machine's CPU (-march=native): not portable" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -40,6 +43,22 @@ find_package(OpenMP COMPONENTS CXX)
 
 include(cmake/FindSympyPython.cmake)
 
+if(ANCF_BUILD_PYTHON)
+  # Debian's interpreter, where python3-numpy lives, even when another python3 is first on PATH.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    # The libraries go into a shared Python module.
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "pybind11 not found (Debian: pybind11-dev): the Python package is not built")
+    set(ANCF_BUILD_PYTHON OFF)
+  endif()
+endif()
+
 # Public headers live in include/ancf/ (the installed API); the generated kernels' public
 # headers reach users as <ancf/generated/...> through a link in the build tree and a copy in
 # the install tree (install(FILES) in src/CMakeLists.txt); ancf/version.h is configured.
@@ -58,6 +77,9 @@ endif()
 include(GNUInstallDirs)  # before src/: the targets' install include path uses it
 add_subdirectory(src)
 include(cmake/Install.cmake)
+if(ANCF_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ANCF_BUILD_TESTS)
   enable_testing()

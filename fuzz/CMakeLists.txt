@@ -31,6 +31,7 @@ add_link_options(-fsanitize=address,undefined)
 set(CMAKE_DISABLE_FIND_PACKAGE_OpenMP TRUE)
 set(ANCF_BUILD_TESTS OFF CACHE BOOL "" FORCE)
 set(ANCF_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+set(ANCF_BUILD_PYTHON OFF CACHE BOOL "" FORCE)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. ancf)
 
 add_executable(scene_fuzzer scene_fuzzer.cc)

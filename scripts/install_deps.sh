@@ -11,7 +11,11 @@ packages=(
   libgtest-dev                    # tests
   libbenchmark-dev                # benchmarks
   python3 python3-sympy           # code generator (generated/ comes from Debian's SymPy)
-  python3-matplotlib              # plots of the error-against-run-time studies
+  python3-matplotlib              # plots (ancf.plot, the studies)
+  pybind11-dev python3-pybind11   # the Python package's compiled module
+  python3-numpy python3-pytest    # the Python package and its tests
+  python3-mpi4py openmpi-bin      # parameter sweeps on MPI (ancf.sweep)
+  python3-distributed             # parameter sweeps on Dask
   clang libclang-rt-14-dev        # the scene fuzzer (libFuzzer, ASan, UBSan: fuzz/README.md)
 )
 

@@ -139,3 +139,12 @@ set_tests_properties(cli_version_and_command_help PROPERTIES
 add_test(NAME installed_example_matches_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_example_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_example)
 set_tests_properties(installed_example_matches_cli PROPERTIES PASS_REGULAR_EXPRESSION "installed example agrees with the CLI" TIMEOUT 600)
+
+# The Python package's pytest suites (tests/python, docs/python.md), on the build tree's
+# package; pytest's own summary line closes the output.
+if(ANCF_BUILD_PYTHON)
+  add_test(NAME python_package
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_package PROPERTIES TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ANCF_SOURCE_DIR=${PROJECT_SOURCE_DIR};ANCF_TOOL=$<TARGET_FILE:ancf>;MPLBACKEND=Agg")
+endif()

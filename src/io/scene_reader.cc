@@ -148,6 +148,8 @@ TimeFunction ReadFunction(const Json& json, const std::string& path) {
       for (size_t k = 0; k < list.size(); ++k) fn.points.push_back(AsVector(list[k], ElementPath(list_path, k)));
       break;
     }
+    case TimeFunction::Type::kCustom:  // a C++ or Python callable: no scene file name
+      break;
   }
   return fn;
 }

@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <ancf/io/scene.h>
+#include <ancf/model/model_spec.h>
 
 namespace ancf {
 
@@ -30,6 +30,7 @@ Eigen::Vector3d TimeFunction::operator()(double t) const {
       const double slope = (b.y() - a.y()) / (b.x() - a.x());
       return {a.y() + slope * (t - a.x()), slope, 0};
     }
+    case Type::kCustom: return custom(t);
   }
   return {0, 0, 0};
 }

@@ -7,6 +7,7 @@
 // "loads[0]"; ModelBuilder fills it in when it is empty), so a problem found at any later
 // stage names the item and field it comes from.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,13 +70,16 @@ struct SupportSpec {
 // speed (t - T/2). Harmonic: amplitude sin(frequency t + phase). Table: piecewise linear
 // through `points` (t ascending), constant outside; its f'' is 0 (kinks are not smoothed).
 struct TimeFunction {
-  enum class Type { kConstant, kRamp, kSpinUp, kHarmonic, kTable };
+  // kCustom: a caller's function returning (f, f', f'') at t (no scene file name; e.g. a
+  // Python callable through the Python package). Called once or twice per force evaluation.
+  enum class Type { kConstant, kRamp, kSpinUp, kHarmonic, kTable, kCustom };
   Type type = Type::kConstant;
   double value = 1;                                // constant
   double rate = 0;                                 // ramp
   double speed = 0, time = 0;                      // spin-up
   double amplitude = 0, frequency = 0, phase = 0;  // harmonic
   std::vector<Eigen::Vector2d> points;             // table: (t, f)
+  std::function<Eigen::Vector3d(double)> custom;   // custom
   // f(t), f'(t), f''(t).
   Eigen::Vector3d operator()(double t) const;
 };

@@ -1,0 +1,203 @@
+// The solvers: options as attribute classes, and solves that release the GIL and return
+// their summary fields with NumPy arrays (the Python wrappers in ancf/__init__.py make result
+// objects of them). A dynamic run checks for Ctrl-C a few times a second and stops, keeping
+// what it computed.
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <ancf/io/dynamic_output.h>
+#include <ancf/io/scene.h>
+#include <ancf/solvers/modes.h>
+#include <ancf/solvers/static_solver.h>
+#include <ancf/solvers/time_integration.h>
+
+#include "bindings.h"
+
+namespace py = pybind11;
+
+namespace ancf::python {
+namespace {
+
+constexpr const char* kSolvers[] = {"newton", "ceres"};
+
+void BindOptions(py::module_& m) {
+  py::class_<StaticOptions>(m, "StaticOptions", "Load path and equilibrium iteration (docs/static-solver.md).")
+      .def(py::init<>())
+      .def_property(
+          "solver", [](const StaticOptions& o) { return kSolvers[static_cast<int>(o.solver)]; },
+          [](StaticOptions& o, const std::string& name) {
+            o.solver = static_cast<StaticOptions::Solver>(Choice(name, kSolvers, "static_options.solver"));
+          })
+      .def_readwrite("load_factors", &StaticOptions::load_factors)
+      .def_readwrite("load_steps", &StaticOptions::load_steps)
+      .def_readwrite("min_step", &StaticOptions::min_step)
+      .def_readwrite("max_iterations", &StaticOptions::max_iterations)
+      .def_readwrite("tolerance", &StaticOptions::tolerance)
+      .def("validate", [](const StaticOptions& o) { o.Validate(); });
+  py::class_<DampingOptions>(m, "DampingOptions")
+      .def(py::init<>())
+      .def_readwrite("strain_rate", &DampingOptions::strain_rate)
+      .def_readwrite("mass_proportional", &DampingOptions::mass_proportional);
+  py::class_<DynamicOptions>(m, "DynamicOptions", "Time integration (docs/dynamics.md).")
+      .def(py::init<>())
+      .def_property(
+          "integrator", [](const DynamicOptions& o) { return std::string(IntegratorName(o.integrator)); },
+          [](DynamicOptions& o, const std::string& name) {
+            o.integrator =
+                static_cast<DynamicOptions::Integrator>(Choice(name, kIntegratorNames, "dynamic_options.integrator"));
+          })
+      .def_readwrite("end_time", &DynamicOptions::end_time)
+      .def_readwrite("time_step", &DynamicOptions::time_step)
+      .def_readwrite("min_time_step", &DynamicOptions::min_time_step)
+      .def_readwrite("rho_infinity", &DynamicOptions::rho_infinity)
+      .def_readwrite("max_iterations", &DynamicOptions::max_iterations)
+      .def_readwrite("tolerance", &DynamicOptions::tolerance)
+      .def_readwrite("relative_tolerance", &DynamicOptions::relative_tolerance)
+      .def_readwrite("absolute_tolerance", &DynamicOptions::absolute_tolerance)
+      .def_readwrite("max_steps", &DynamicOptions::max_steps)
+      .def_readwrite("modified_newton", &DynamicOptions::modified_newton)
+      .def_readwrite("output_interval", &DynamicOptions::output_interval)
+      .def_readwrite("damping", &DynamicOptions::damping)
+      .def("validate", [](const DynamicOptions& o) { o.Validate(); });
+  py::class_<InitialMotion>(m, "InitialMotion", "A rigid initial velocity field: velocity + angular velocity.")
+      .def(py::init<>())
+      .def_readwrite("velocity", &InitialMotion::velocity)
+      .def_readwrite("angular_velocity", &InitialMotion::angular_velocity)
+      .def_readwrite("center", &InitialMotion::center);
+}
+
+// The path as NumPy: load factors, dofs and raw coordinates per point, reactions.
+py::dict StaticResult(const Model& model, const StaticSummary& s) {
+  const Eigen::Index points = static_cast<Eigen::Index>(s.path.size());
+  Eigen::VectorXd factors(points), reactions(points);
+  Eigen::MatrixXd q(points, model.num_dofs()), x(points, model.num_raw());
+  Eigen::VectorXi iterations(points);
+  for (Eigen::Index k = 0; k < points; ++k) {
+    const PathPoint& p = s.path[k];
+    factors(k) = p.load_factor;
+    reactions(k) = p.reaction;
+    iterations(k) = p.iterations;
+    q.row(k) = p.q.transpose();
+    x.row(k) = model.Expand(p.q, p.load_factor).transpose();
+  }
+  py::dict d;
+  d["status"] = StatusName(s.status);
+  d["usable"] = s.usable();
+  d["message"] = s.message;
+  d["solver"] = s.solver;
+  d["load_factor"] = s.load_factor;
+  d["steps"] = s.steps;
+  d["rejected_steps"] = s.rejected_steps;
+  d["iterations"] = s.iterations;
+  d["residual_norm"] = s.residual_norm;
+  d["force_scale"] = s.force_scale;
+  d["wall_time"] = s.wall_time_seconds;
+  d["load_factors"] = factors;
+  d["step_iterations"] = iterations;
+  d["q"] = q;
+  d["x"] = x;
+  if (model.driven()) d["reactions"] = reactions;
+  return d;
+}
+
+py::dict SolveStaticPy(const Model& model, const StaticOptions& options) {
+  StaticSummary summary;
+  {
+    py::gil_scoped_release release;
+    summary = SolveStatic(model, options);
+  }
+  return StaticResult(model, summary);
+}
+
+py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_factor) {
+  Modes modes;
+  {
+    py::gil_scoped_release release;
+    modes = ComputeModes(model, q, load_factor);
+  }
+  // Shapes in raw coordinates, one column per mode: what plots and users read.
+  Eigen::MatrixXd raw(model.num_raw(), modes.shapes.cols());
+  for (Eigen::Index k = 0; k < modes.shapes.cols(); ++k) {
+    raw.col(k) = model.Expand(modes.shapes.col(k), 0.0) - model.Expand(Eigen::VectorXd::Zero(model.num_dofs()), 0.0);
+  }
+  py::dict d;
+  d["omega"] = modes.omega;
+  d["shapes"] = modes.shapes;
+  d["raw_shapes"] = raw;
+  return d;
+}
+
+// A dynamic run recorded in memory (the CLI's columns), interruptible by Ctrl-C.
+py::dict SimulatePy(const Model& model, const DynamicOptions& options, const InitialMotion& initial,
+                    const std::vector<NodeRef>& nodes) {
+  OutputSpec output;
+  output.nodes = nodes;
+  DynamicRecorder recorder(model, output);
+  DynamicSummary summary;
+  Eigen::VectorXd q_last;
+  bool interrupted = false;
+  {
+    py::gil_scoped_release release;
+    auto last_check = std::chrono::steady_clock::now();
+    summary = Integrate(model, options, initial, [&](const DynamicState& state) {
+      recorder.Observe(state);
+      q_last = state.q;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_check < std::chrono::milliseconds(100)) return;
+      last_check = now;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {
+        PyErr_Clear();
+        interrupted = true;
+        throw StopRun{"interrupted (Ctrl-C)"};
+      }
+    });
+  }
+  const std::vector<std::vector<double>>& rows = recorder.rows();
+  Eigen::MatrixXd table(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(recorder.columns().size()));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t c = 0; c < rows[r].size(); ++c) table(r, c) = rows[r][c];
+  }
+  py::dict d;
+  d["status"] = StatusName(summary.status);
+  d["usable"] = summary.usable();
+  d["message"] = summary.message;
+  d["warning"] = summary.warning;
+  d["interrupted"] = interrupted;
+  d["integrator"] = IntegratorName(options.integrator);
+  d["steps"] = summary.steps;
+  d["rejected_steps"] = summary.rejected_steps;
+  d["iterations"] = summary.iterations;
+  d["factorizations"] = summary.factorizations;
+  d["time_reached"] = summary.time_reached;
+  d["wall_time"] = summary.wall_time_seconds;
+  d["energy_drift"] = summary.energy_drift;
+  d["linear_momentum_drift"] = summary.linear_momentum_drift;
+  d["angular_momentum_drift"] = summary.angular_momentum_drift;
+  d["columns"] = recorder.columns();
+  d["table"] = table;
+  d["q"] = q_last;
+  return d;
+}
+
+}  // namespace
+
+void BindSolvers(py::module_& m) {
+  BindOptions(m);
+  m.def("solve_static", &SolveStaticPy, py::arg("model"), py::arg("options") = StaticOptions(),
+        "The static load path (releases the GIL).");
+  m.def("compute_modes", &ModesPy, py::arg("model"), py::arg("q"), py::arg("load_factor") = 0.0,
+        "Vibration modes about the state (q, load factor).");
+  m.def("simulate", &SimulatePy, py::arg("model"), py::arg("options") = DynamicOptions(),
+        py::arg("initial") = InitialMotion(), py::arg("nodes") = std::vector<NodeRef>(),
+        "Time integration (releases the GIL; Ctrl-C stops it and keeps what was computed).");
+}
+
+}  // namespace ancf::python

@@ -1,0 +1,148 @@
+"""The Python API against the C++ library and the command line: the same numbers, the same
+messages, results as NumPy arrays."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ancf
+from conftest import SOURCE, cantilever
+
+ANCF_TOOL = os.environ.get("ANCF_TOOL", str(SOURCE / "build" / "src" / "ancf"))
+
+S1_TIP_ALPHA3 = (-0.2544201846, -0.6032534411)  # elastica u/L, w/L at alpha = 3 (Mattiasson)
+
+
+def test_builder_solve_matches_the_elastica():
+    model, tip = cantilever(elements=16)
+    result = ancf.solve_static(model, load_steps=10)
+    assert result.status == "converged" and result.usable
+    assert result.load_factors.shape == (11,)
+    assert result.q.shape == (11, model.num_dofs)
+    ux, uy = result.displacement(tip)[-1]
+    # 16 gerstmayr_irschik elements against the inextensible elastica: discretization and
+    # axial strain (P/EA = 3e-7) leave ~4e-4 (docs/static-study.md).
+    assert abs(ux - S1_TIP_ALPHA3[0]) < 1e-3 and abs(uy - S1_TIP_ALPHA3[1]) < 1e-3
+    assert result.shape().shape == (17, 4)
+
+
+def test_dict_json_and_file_give_the_cli_answer(tmp_path):
+    path = SOURCE / "examples" / "cantilever_tip_load" / "cantilever_tip_load.json"
+    scene_dict = json.loads(path.read_text())
+    results = [ancf.run(ancf.load(source)) for source in (scene_dict, path.read_text(), str(path))]
+    cli = tmp_path / "cli"
+    subprocess.run([ANCF_TOOL, "run", str(path), "-o", str(cli)], check=True, capture_output=True)
+    summary = json.loads((cli / "summary.json").read_text())
+    expected = summary["nodes"][0]["displacement"]
+    for result in results:
+        model = result.model  # the tip is the last node of beam 0
+        v = model.raw_index(0, model.beam_elements(0))
+        u = result.x[-1, v:v + 2] - model.reference[v:v + 2]
+        # Same library, same options: equal to the 17 digits the CLI prints.
+        assert u == pytest.approx(expected, rel=1e-15, abs=1e-15)
+        assert result.iterations == summary["iterations"]
+
+
+def test_bad_input_raises_input_error_with_the_cli_message():
+    b = ancf.ModelBuilder()
+    with pytest.raises(ancf.InputError) as error:
+        b.add_beam("c", direction=(1, 0), length=1, EA=1e7, EI=-1)
+    assert str(error.value) == "beams[0].EI: must be >= 0, got -1"
+    assert isinstance(error.value, ValueError)
+    with pytest.raises(ancf.InputError, match=r"^beams\[0\]\.EA: must be a number"):
+        ancf.load({"beams": [{"name": "c", "start": [0, 0], "direction": [1, 0], "length": 1,
+                              "elements": 2, "EA": "abc", "EI": 1}], "analysis": {"type": "static"}})
+    with pytest.raises(ancf.InputError, match=r"StaticOptions\.tolerence: unknown option"):
+        ancf.solve_static(cantilever()[0], tolerence=1e-8)
+
+
+def test_a_stopped_solve_raises_nothing_and_says_why():
+    # alpha = 1e5 with one load step and a tiny step budget: Newton cannot get there.
+    model, _ = cantilever(tip=(0.0, -1e5))
+    result = ancf.solve_static(model, load_steps=1, max_iterations=3, min_step=0.5)
+    assert result.status != "converged" and not result.usable
+    assert result.message
+    assert result.load_factors[0] == 0  # the converged part (the reference) is kept
+
+
+def test_element_level_access_agrees_with_finite_differences():
+    element = ancf.Element(0.5, 1e4, 10, rhoA=2, formulation="gerstmayr_irschik")
+    e = ancf.rigid_placement(0.1, -0.2, 0.3, 0.5) + np.array([0, 0, -0.05, 0.22, 0.015, 0.004, 0.07, -0.25])
+    U, force, stiffness = element.energy_force_stiffness(e)
+    assert U == pytest.approx(element.energy(e), rel=1e-15)
+    h = 1e-6
+    for k in range(8):
+        d = np.zeros(8)
+        d[k] = h
+        # Central differences: error ~ h^2 U''' ~ 1e-8 relative to the force scale.
+        assert (element.energy(e + d) - element.energy(e - d)) / (2 * h) == pytest.approx(force[k], abs=1e-5 * np.abs(force).max())
+        assert (element.force(e + d) - element.force(e - d)) / (2 * h) == pytest.approx(stiffness[:, k], abs=1e-5 * np.abs(stiffness).max())
+    M = element.mass_matrix()
+    # The mass matrix integrates rhoA over the length: a rigid x-translation has mass rhoA l.
+    tx = np.array([1, 0, 0, 0, 1, 0, 0, 0.0])
+    assert tx @ M @ tx == pytest.approx(2 * 0.5, rel=1e-14)
+    assert ("gerstmayr_irschik", "gauss_5_3") in ancf.formulations()
+
+
+def test_modes_of_the_clamped_free_beam(scenes):
+    result = ancf.run(str(scenes / "s3_clamped_free_modes.json"))
+    # Euler-Bernoulli: omega_n = (beta_n L)^2 sqrt(EI / (rhoA L^4)), beta_1 L = 1.875104069.
+    scene = json.loads((scenes / "s3_clamped_free_modes.json").read_text())
+    beam = scene["beams"][0]
+    exact = 1.875104069 ** 2 * math.sqrt(beam["EI"] / (beam["rhoA"] * beam["length"] ** 4))
+    assert result.omega[0] == pytest.approx(exact, rel=1e-6)
+    assert result.frequency[0] == pytest.approx(exact / (2 * math.pi), rel=1e-6)
+    assert result.shape(0).shape[1] == 4
+
+
+def test_simulate_series_by_column_and_energy_balance(scenes):
+    result = ancf.run(str(scenes / "d1_flexible_pendulum.json"))
+    assert result.status == "converged"
+    t, total = result["t"], result["total"]
+    assert t[0] == 0 and t[-1] == pytest.approx(1.0)
+    # The balance drift is the summary's (docs/dynamics.md: 4.6e-5 for D1).
+    drift = np.abs(total - total[0]).max() / result["kinetic"].max()
+    assert drift == pytest.approx(result.energy_drift, rel=1e-12)
+    assert drift < 1e-4
+
+
+def test_python_time_function_is_called_and_matches_the_builtin():
+    def run(function):
+        b = ancf.ModelBuilder()
+        c = b.add_beam("c", direction=(1, 0), length=1, elements=4, EA=1e5, EI=1, rhoA=1,
+                       formulation="gerstmayr_irschik")
+        b.add_support("clamp", b.start(c))
+        b.add_load("force", node=b.end(c), value=(0, -1), time_function=function)
+        return ancf.simulate(b.build(), end_time=0.05, time_step=1e-3)
+
+    calls = []
+
+    def ramp(t):
+        calls.append(t)
+        return (2 * t, 2.0, 0.0)
+
+    python = run(ramp)
+    builtin = run(ancf.ramp(2.0))
+    assert calls, "the callable was never called"
+    assert python["strain"] == pytest.approx(builtin["strain"], rel=1e-14, abs=1e-300)
+
+
+def test_ctrl_c_stops_a_long_run_and_keeps_what_was_computed(tmp_path):
+    script = tmp_path / "interrupt.py"
+    script.write_text(
+        "import os, signal, threading, ancf\n"
+        "from conftest import cantilever\n"
+        "model, tip = cantilever(rhoA=1, tip=(0, -1))\n"
+        "threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()\n"
+        "r = ancf.simulate(model, end_time=1e3, time_step=1e-4)\n"
+        "print(r.status, r.interrupted, r.time_reached > 0, len(r['t']) > 1, r.message)\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env, timeout=120,
+                         cwd=str(SOURCE / "tests" / "python"))
+    assert out.stdout.split()[:4] == ["not_converged", "True", "True", "True"], out.stdout + out.stderr
+    assert "interrupted (Ctrl-C)" in out.stdout
