@@ -75,6 +75,11 @@ if(ANCF_SYMPY_PYTHON)
 endif()
 
 include(GNUInstallDirs)  # before src/: the targets' install include path uses it
+if(ANCF_BUILD_PYTHON)
+  set(ANCF_PYTHON_INSTALL_DIR
+      ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages
+      CACHE STRING "Where cmake --install puts the Python package, relative to the prefix")
+endif()
 add_subdirectory(src)
 include(cmake/Install.cmake)
 if(ANCF_BUILD_PYTHON)

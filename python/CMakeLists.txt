@@ -19,8 +19,5 @@ foreach(source ${ANCF_PYTHON_SOURCES})
 endforeach()
 add_custom_target(ancf_python ALL DEPENDS ${_copied} _ancf)
 
-set(ANCF_PYTHON_INSTALL_DIR
-    ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages
-    CACHE STRING "Where cmake --install puts the Python package, relative to the prefix")
 install(TARGETS _ancf LIBRARY DESTINATION ${ANCF_PYTHON_INSTALL_DIR}/ancf)
 install(FILES ${ANCF_PYTHON_SOURCES} DESTINATION ${ANCF_PYTHON_INSTALL_DIR}/ancf)

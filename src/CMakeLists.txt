@@ -60,3 +60,10 @@ target_link_libraries(ancf_library INTERFACE ancf_io)
 
 add_executable(ancf cli/ancf_main.cc)
 target_link_libraries(ancf PRIVATE ancf::ancf)
+# `ancf plot` hands over to the Python package: the build tree's, or the one installed beside
+# the tool (bin/../<ANCF_PYTHON_INSTALL_DIR>).
+if(ANCF_BUILD_PYTHON)
+  target_compile_definitions(ancf PRIVATE ANCF_PYTHON_EXECUTABLE="${Python_EXECUTABLE}"
+                                          ANCF_PYTHON_BUILD_DIR="${PROJECT_BINARY_DIR}/python"
+                                          ANCF_PYTHON_INSTALL_DIR="${ANCF_PYTHON_INSTALL_DIR}")
+endif()

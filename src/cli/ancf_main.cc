@@ -13,13 +13,16 @@
 // 2 bad input: "error: <path>: <problem>".
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,6 +45,8 @@ constexpr const char* kUsage =
     "  static SCENE.json [-o DIR]   the same, for a scene whose analysis is \"static\"\n"
     "  modes SCENE.json [-o DIR]    ... \"modes\"\n"
     "  dynamic SCENE.json [-o DIR]  ... \"dynamic\"\n"
+    "  plot DIR                     PNGs of a run's output folder, written into it (the\n"
+    "                               Python package: ancf.plot)\n"
     "  demo                         mass matrix and energy / force / stiffness of a deformed\n"
     "                               element, for every formulation\n"
     "  --version                    the version\n"
@@ -241,6 +246,31 @@ int RunScene(const std::string& command, const std::vector<std::string>& args) {
   return RunDynamic(scene, parsed.scene_file, parsed.directory);
 }
 
+// "ancf plot DIR": runs `python3 -m ancf.plot DIR` with the package found beside this tool
+// (installed) or in the build tree. Returns only when it cannot be started.
+int Plot(const std::vector<std::string>& args) {
+#ifdef ANCF_PYTHON_EXECUTABLE
+  char self[4096];
+  const ssize_t length = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  std::string path = ANCF_PYTHON_BUILD_DIR;
+  if (length > 0) {
+    const std::string exe(self, static_cast<size_t>(length));
+    path = exe.substr(0, exe.rfind('/')) + "/../" + ANCF_PYTHON_INSTALL_DIR + ":" + path;
+  }
+  if (const char* existing = std::getenv("PYTHONPATH")) path += std::string(":") + existing;
+  ::setenv("PYTHONPATH", path.c_str(), 1);
+  std::vector<const char*> argv = {ANCF_PYTHON_EXECUTABLE, "-m", "ancf.plot"};
+  for (const std::string& arg : args) argv.push_back(arg.c_str());
+  argv.push_back(nullptr);
+  ::execv(ANCF_PYTHON_EXECUTABLE, const_cast<char* const*>(argv.data()));
+  std::fprintf(stderr, "error: cannot start %s: %s\n", ANCF_PYTHON_EXECUTABLE, std::strerror(errno));
+#else
+  (void)args;
+  std::fputs("error: this ancf was built without the Python package (ANCF_BUILD_PYTHON)\n", stderr);
+#endif
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -261,6 +291,7 @@ int main(int argc, char** argv) {
   try {
     if (command == "demo") return Demo();
     const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (command == "plot") return Plot(rest);
     if (command == "run" || command == "static" || command == "modes" || command == "dynamic") {
       return RunScene(command, rest);
     }
