@@ -147,3 +147,6 @@ def run(scene):
     if state is not None and not state.usable:
         return state
     return modes(model, analysis.modes, state)
+
+
+from .sweeps import sweep, SerialExecutor  # noqa: E402,F401  (needs the names above)
