@@ -11,6 +11,11 @@ function(ancf_layer target export_name)
            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_features(${target} PUBLIC cxx_std_17)
+  # A sanitized library needs the sanitizers' runtimes wherever it is linked, an installed
+  # package's users included.
+  if(ANCF_SANITIZE)
+    target_link_options(${target} INTERFACE -fsanitize=address,undefined)
+  endif()
 endfunction()
 
 # Element: the generated kernels (one translation unit per formulation family, so they compile
