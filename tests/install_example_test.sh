@@ -91,4 +91,24 @@ for name, a, b in zip(("ux", "uy"), ex, cli):
                  % (name, a, b, abs(a - b), 1e-12 * scale))
 ' "$example_ux" "$example_uy" "$cli_ux" "$cli_uy" || exit 1
 
+# The installed Python package, when the build has one: importable from the prefix alone, the
+# same tip as the CLI, and `ancf plot` of the installed tool finds it.
+site=$(ls -d "$PREFIX"/lib/python3*/dist-packages 2>/dev/null | head -n1 || true)
+if [ -n "$site" ] && [ -d "$site/ancf" ]; then
+  echo "== the installed Python package ($site)"
+  env -u PYTHONPATH PYTHONPATH="$site" /usr/bin/python3 -c '
+import sys, ancf
+u = ancf.run(sys.argv[1]).x[-1]
+scene = ancf.load(sys.argv[1])
+v = scene.model.raw_index(0, scene.model.beam_elements(0))
+tip = u[v:v + 2] - scene.model.reference[v:v + 2]
+cli = [float(sys.argv[2]), float(sys.argv[3])]
+assert max(abs(tip[0] - cli[0]), abs(tip[1] - cli[1])) <= 1e-12 * max(map(abs, cli)), (tip, cli)
+print("python tip displacement:", repr(tip[0]), repr(tip[1]))
+' "$SCENE" "$cli_ux" "$cli_uy" || fail "the installed Python package disagrees or does not import"
+  env -u PYTHONPATH "$PREFIX/bin/ancf" plot "$WORK_DIR/cli" > "$WORK_DIR/plot.log" 2>&1 \
+    || { cat "$WORK_DIR/plot.log" >&2; fail "the installed ancf plot failed"; }
+  [ -s "$WORK_DIR/cli/shape.png" ] || fail "the installed ancf plot wrote no shape.png"
+fi
+
 echo "installed example agrees with the CLI"
