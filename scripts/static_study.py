@@ -1,35 +1,38 @@
 #!/usr/bin/python3
 """Error against run time of the static solver on the S1 and S2 cantilevers.
 
-Runs `ancf static` on generated scenes for every combination of problem, formulation
-(+ quadrature rule), solver and element count, compares the tip with the closed-form
-answers of docs/reference-problems.md and writes, into --out (default docs/):
+Run from the repository root: PYTHONPATH=build/python /usr/bin/python3 scripts/static_study.py
+
+Solves (in-process, with the `ancf` Python package) every combination of problem, formulation
+(+ quadrature rule), solver and element count, compares the tip with the closed-form answers
+of docs/reference-problems.md and writes, into --out (default docs/):
 
   static-study.csv   one row per run
   static-study.md    how it was run, one table per problem, observed convergence orders
   static-study.png   error against wall time, log-log, one panel per problem
 
-Usage (from the repository root; Debian's Python, matplotlib from python3-matplotlib):
+Usage (Debian's Python, matplotlib from python3-matplotlib):
 
-  /usr/bin/python3 scripts/static_study.py [--ancf build/src/ancf] [--out docs] [--quick]
+  PYTHONPATH=build/python /usr/bin/python3 scripts/static_study.py [--out docs] [--quick]
 
 --quick runs element counts up to 32 only and each run once (for trying it out).
+
+There is no per-run time limit (an in-process solve cannot be cut off): every run is simply
+run. The slowest, S2 with Ceres at 256 elements, takes 1-2.5 s; the whole study ~50 s.
 """
 
 import argparse
 import csv
 import datetime
-import json
 import math
 import os
 import shlex
-import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 
+import ancf
 import matplotlib
 
 matplotlib.use("Agg")
@@ -43,10 +46,9 @@ L, EI, EA = 1.0, 1.0, 1e7
 ELEMENTS = [1, 2, 4, 8, 16, 32, 64, 128, 256]
 QUICK_MAX_ELEMENTS = 32
 REPETITIONS = 3
-TIMEOUT_S = 120
 MAX_ITERATIONS = 50
 
-# (formulation, quadrature); None = the field is omitted (the formulation's default rule).
+# (formulation, quadrature); None = no rule given (the formulation's default rule).
 FORMULATIONS = [
     ("chord_frame", None),
     ("gerstmayr_irschik", "gauss_5_3"),
@@ -74,14 +76,14 @@ S2_EXACT_TIP = (L * math.sin(2 * math.pi * S2_K) / (2 * math.pi * S2_K),
 PROBLEMS = {
     "S1": {
         "title": "S1: cantilever, dead tip force [0, -3] (alpha = P L^2/EI = 3), 3 load steps",
-        "load": {"type": "force", "value": [0, -S1_ALPHA * EI / L ** 2]},
+        "load": ("force", (0, -S1_ALPHA * EI / L ** 2)),
         "load_steps": 3,
         "error_doc": "max(|u/L - 0.2544201846|, |w/L - 0.6032534411|), u = -ux, w = -uy of the tip",
         "error_label": "tip error max(|Δu|, |Δw|)/L [–]",
     },
     "S2": {
         "title": "S2: cantilever, tip moment 2π EI/L (k = 1, a full circle), 8 load steps",
-        "load": {"type": "moment", "value": 2 * math.pi * S2_K * EI / L},
+        "load": ("moment", 2 * math.pi * S2_K * EI / L),
         "load_steps": 8,
         "error_doc": "|r_tip - r_exact|, r_exact = (L sin 2πk/(2πk), L(1 - cos 2πk)/(2πk)) = (0, 0)",
         "error_label": "tip position error |r − r_exact| [length, L = 1]",
@@ -89,86 +91,48 @@ PROBLEMS = {
 }
 
 
-def scene(problem, formulation, rule, solver, elements):
-    """The scene of one run (docs/scene-format.md)."""
-    beam = {"name": "cantilever", "start": [0, 0], "direction": [1, 0], "length": L,
-            "elements": elements, "EA": EA, "EI": EI, "formulation": formulation}
-    if rule is not None:
-        beam["quadrature"] = rule
-    load = dict(PROBLEMS[problem]["load"], beam="cantilever", node="end")
-    return {
-        "beams": [beam],
-        "supports": [{"type": "clamp", "beam": "cantilever", "node": "start"}],
-        "loads": [load],
-        "analysis": {"type": "static", "solver": solver,
-                     "load_steps": PROBLEMS[problem]["load_steps"],
-                     "max_iterations": MAX_ITERATIONS},
-        "output": {"nodes": [{"beam": "cantilever", "node": "end"}],
-                   "shape": False, "load_path": False},
-    }
+def cantilever(problem, formulation, rule, elements):
+    """The model of one run, and its tip node."""
+    b = ancf.ModelBuilder()
+    c = b.add_beam("cantilever", direction=(1, 0), length=L, elements=elements, EA=EA, EI=EI,
+                   formulation=formulation, quadrature=rule or "")
+    b.add_support("clamp", b.start(c))
+    kind, value = PROBLEMS[problem]["load"]
+    b.add_load(kind, node=b.end(c), value=value)
+    return b.build(), b.end(c)
 
 
-def tip_error(problem, tip):
-    """Error of the tracked tip node (an entry of summary.json "nodes")."""
+def tip_error(problem, result, tip):
+    """Error of the tip node at the end of the load path."""
     if problem == "S1":
-        u = -tip["displacement"][0]
-        w = -tip["displacement"][1]
-        return max(abs(u / L - S1_U_OVER_L), abs(w / L - S1_W_OVER_L))
-    x, y = tip["position"]
+        ux, uy = result.displacement(tip)[-1]
+        return max(abs(-ux / L - S1_U_OVER_L), abs(-uy / L - S1_W_OVER_L))
+    v = result.model.raw_index(tip.beam, tip.node)
+    x, y = result.x[-1, v:v + 2]
     return math.hypot(x - S2_EXACT_TIP[0], y - S2_EXACT_TIP[1])
 
 
-# --- 2. Running ---------------------------------------------------------------------------
-
-def run_once(ancf, scene_path, out_dir):
-    """One `ancf static` run. Returns (summary dict or None, status, message)."""
-    try:
-        proc = subprocess.run([ancf, "static", scene_path, "-o", out_dir],
-                              capture_output=True, text=True, timeout=TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        return None, "timeout", f"no result within {TIMEOUT_S} s"
-    except OSError as e:
-        return None, "error", f"could not run {ancf}: {e}"
-    summary_path = os.path.join(out_dir, "summary.json")
-    if os.path.exists(summary_path):
-        with open(summary_path) as f:
-            summary = json.load(f)
-        return summary, summary["status"], summary.get("message", "")
-    text = (proc.stderr.strip() or proc.stdout.strip()).splitlines()
-    status = "bad_input" if proc.returncode == 2 else "error"
-    return None, status, f"exit {proc.returncode}: " + (text[-1] if text else "no output")
-
-
-def run_case(ancf, work, problem, formulation, rule, solver, elements, repetitions):
-    name = f"{problem}_{formulation}_{rule or 'default'}_{solver}_{elements}"
-    scene_path = os.path.join(work, name + ".json")
-    with open(scene_path, "w") as f:
-        json.dump(scene(problem, formulation, rule, solver, elements), f, indent=1)
+def run_case(problem, formulation, rule, solver, elements, repetitions):
+    model, tip = cantilever(problem, formulation, rule, elements)
+    options = ancf.StaticOptions()
+    options.solver, options.max_iterations = solver, MAX_ITERATIONS
+    options.load_steps = PROBLEMS[problem]["load_steps"]
+    r = ancf.solve_static(model, options)
     row = {"problem": problem, "formulation": formulation,
            "rule": rule if rule is not None else DEFAULT_RULE[formulation],
-           "solver": solver, "elements": elements, "dofs": "", "status": "", "error": "",
-           "wall_time_s": "", "iterations": "", "steps": "", "rejected_steps": "",
-           "residual_norm": "", "message": "", "repetitions": 0}
-    summary, status, message = run_once(ancf, scene_path, os.path.join(work, name + ".out0"))
-    row["status"], row["message"] = status, message
-    if summary is not None:
-        for key in ("dofs", "iterations", "steps", "rejected_steps", "residual_norm"):
-            row[key] = summary[key]
-        row["wall_time_s"] = summary["wall_time_s"]
-    if status != "converged":
-        return row
-    row["error"] = tip_error(problem, summary["nodes"][0])
-    times = [summary["wall_time_s"]]
-    for i in range(1, repetitions):
-        s, st, _ = run_once(ancf, scene_path, os.path.join(work, f"{name}.out{i}"))
-        if st == "converged":
-            times.append(s["wall_time_s"])
-    row["wall_time_s"] = statistics.median(times)
-    row["repetitions"] = len(times)
+           "solver": solver, "elements": elements, "dofs": model.num_dofs, "status": r.status,
+           "error": "", "wall_time_s": r.wall_time, "message": r.message}
+    row.update({k: getattr(r, k) for k in ("iterations", "steps", "rejected_steps", "residual_norm")})
+    if r.status == "converged":
+        row["error"] = float(tip_error(problem, r, tip))
+        times = [r.wall_time] + [s.wall_time for s in (ancf.solve_static(model, options)
+                                                       for _ in range(1, repetitions))
+                                 if s.status == "converged"]
+        row["wall_time_s"] = statistics.median(times)
     return row
 
 
-# --- 3. Writing ---------------------------------------------------------------------------
+# --- 2. Writing ---------------------------------------------------------------------------
 
 CSV_FIELDS = ["problem", "formulation", "rule", "solver", "elements", "dofs", "status",
               "error", "wall_time_s", "iterations", "steps", "rejected_steps", "residual_norm"]
@@ -176,16 +140,9 @@ CSV_FIELDS = ["problem", "formulation", "rule", "solver", "elements", "dofs", "s
 
 def write_csv(path, rows):
     with open(path, "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(CSV_FIELDS)
-        for r in rows:
-            out = []
-            for k in CSV_FIELDS:
-                v = r[k]
-                if isinstance(v, float):
-                    v = repr(v)
-                out.append(v)
-            w.writerow(out)
+        w = csv.DictWriter(f, CSV_FIELDS, extrasaction="ignore", lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
 
 
 def machine():
@@ -224,33 +181,27 @@ def fmt_ms(seconds):
     return f"{ms:.3g}" if ms < 100 else f"{ms:.0f}"
 
 
-def group_label(formulation, rule, solver):
-    return f"{SHORT[(formulation, rule)]} {solver}"
-
-
 def problem_table(rows, problem, elements):
     groups = [(f, q, s) for (f, q) in FORMULATIONS for s in SOLVERS]
     by_key = {(r["formulation"], r["rule"], r["solver"], r["elements"]): r
               for r in rows if r["problem"] == problem}
     head = ["elements", "dofs"]
     for f, q, s in groups:
-        g = group_label(f, q, s)
+        g = f"{SHORT[(f, q)]} {s}"
         head += [f"{g}<br>error", f"{g}<br>time [ms]", f"{g}<br>iter."]
-    lines = ["| " + " | ".join(head) + " |",
-             "|" + "---:|" * len(head)]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
     for n in elements:
         cells = [str(n), ""]
         for f, q, s in groups:
-            r = by_key.get((f, q if q is not None else DEFAULT_RULE[f], s, n))
+            r = by_key.get((f, q or DEFAULT_RULE[f], s, n))
             if r is None:
                 cells += ["", "", ""]
                 continue
-            if r["dofs"] != "":
-                cells[1] = str(r["dofs"])
+            cells[1] = str(r["dofs"])
             if r["status"] == "converged":
                 cells += [fmt_err(r["error"]), fmt_ms(r["wall_time_s"]), str(r["iterations"])]
             else:
-                cells += [f"*{r['status']}*", "—", str(r["iterations"]) if r["iterations"] != "" else "—"]
+                cells += [f"*{r['status']}*", "—", str(r["iterations"])]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -260,7 +211,7 @@ def order_table(rows, problem, elements):
     head = ["formulation (newton)"] + [f"{a}→{b}" for a, b in pairs]
     lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * len(pairs)]
     for f, q in FORMULATIONS:
-        rule = q if q is not None else DEFAULT_RULE[f]
+        rule = q or DEFAULT_RULE[f]
         err = {r["elements"]: r["error"] for r in rows
                if r["problem"] == problem and r["formulation"] == f and r["rule"] == rule
                and r["solver"] == "newton" and r["status"] == "converged"}
@@ -274,55 +225,50 @@ def order_table(rows, problem, elements):
     return "\n".join(lines)
 
 
-def write_md(path, rows, elements, repetitions, command, study_seconds, ancf, built):
+def write_md(path, rows, elements, repetitions, command, study_seconds):
     model, cpus = machine()
-    today = datetime.date.today().isoformat()
-    out = []
-    out.append("# Static solver: error against run time\n")
-    out.append(
-        "Written by `scripts/static_study.py`; do not edit by hand. Rerun with\n\n"
-        f"```sh\n{command}\n```\n")
+    module = ancf._ancf.__file__
+    built = datetime.datetime.fromtimestamp(os.path.getmtime(module)).strftime("%Y-%m-%d %H:%M")
     if repetitions == 1:
         timing = "Each converged run was run once; time is the solver's `wall_time_s`"
     else:
         timing = (f"Each converged run was run {repetitions} times in all; time is the median "
                   "of the solver's `wall_time_s`")
-    out.append(
+    out = [
+        "# Static solver: error against run time\n",
+        "Written by `scripts/static_study.py`; do not edit by hand. Rerun with\n\n"
+        f"```sh\n{command}\n```\n",
         f"Cantilever L = {L:g}, EI = {EI:g}, EA = {EA:g}, clamped at the start, the tip tracked; "
         f"element counts {', '.join(map(str, elements))}; solvers newton and ceres; "
-        f"`max_iterations` {MAX_ITERATIONS}; subprocess timeout {TIMEOUT_S} s. "
+        f"`max_iterations` {MAX_ITERATIONS}; no time limit (every run solved in-process by the "
+        "`ancf` Python package). "
         "References from `docs/reference-problems.md`; S1's is the inextensible elastica, "
         "so its error also holds the axial-strain effect, of order P/EA = 3e-7 (see there). "
-        f"{timing} (the solve only, not process start-up). `chord_frame` runs omit "
-        "`quadrature` (its default, `exact`).\n")
-    out.append(
-        f"Machine: {model}, {cpus} CPUs (shared, noisy), `{os.path.relpath(ancf, REPO)}` "
-        f"(CMake Release build, file dated {built}), git {git_revision()}; date {today}; "
-        f"the whole study took {study_seconds:.0f} s.\n")
-    out.append("Column groups: cf = chord_frame exact, gi53 = gerstmayr_irschik gauss_5_3, "
-               "gi42 = gerstmayr_irschik gauss_4_2, bs53 = berzeri_shabana gauss_5_3; "
-               "iter. = total solver iterations over all load steps. A status in italics "
-               "means the run did not converge (no error, no time).\n")
+        f"{timing} (the solve only, not model building). `chord_frame` runs omit "
+        "`quadrature` (its default, `exact`).\n",
+        f"Machine: {model}, {cpus} CPUs (shared, noisy), `{os.path.relpath(module, REPO)}` "
+        f"(CMake Release build, file dated {built}), git {git_revision()}; "
+        f"date {datetime.date.today().isoformat()}; the whole study took {study_seconds:.0f} s.\n",
+        "Column groups: cf = chord_frame exact, gi53 = gerstmayr_irschik gauss_5_3, "
+        "gi42 = gerstmayr_irschik gauss_4_2, bs53 = berzeri_shabana gauss_5_3; "
+        "iter. = total solver iterations over all load steps. A status in italics "
+        "means the run did not converge (no error, no time).\n",
+    ]
     for p, spec in PROBLEMS.items():
-        out.append(f"## {spec['title']}\n")
-        out.append(f"Error = {spec['error_doc']}.\n")
-        out.append(problem_table(rows, p, elements) + "\n")
-    out.append("## Observed convergence order\n")
-    out.append("log2(err_n / err_2n) of the newton runs, over consecutive element counts "
-               "from 8 up where both runs converged.\n")
+        out += [f"## {spec['title']}\n", f"Error = {spec['error_doc']}.\n",
+                problem_table(rows, p, elements) + "\n"]
+    out += ["## Observed convergence order\n",
+            "log2(err_n / err_2n) of the newton runs, over consecutive element counts "
+            "from 8 up where both runs converged.\n"]
     for p in PROBLEMS:
-        out.append(f"### {p}\n")
-        out.append(order_table(rows, p, elements) + "\n")
+        out += [f"### {p}\n", order_table(rows, p, elements) + "\n"]
     failed = [r for r in rows if r["status"] != "converged"]
     out.append("## Runs that did not converge\n")
-    if failed:
-        for r in failed:
-            out.append(f"- {r['problem']} {r['formulation']} {r['rule']} {r['solver']} "
-                       f"{r['elements']} elements: {r['status']}"
-                       + (f" — {r['message']}" if r["message"] else ""))
-        out.append("")
-    else:
-        out.append("None.\n")
+    for r in failed:
+        out.append(f"- {r['problem']} {r['formulation']} {r['rule']} {r['solver']} "
+                   f"{r['elements']} elements: {r['status']}"
+                   + (f" — {r['message']}" if r["message"] else ""))
+    out.append("" if failed else "None.\n")
     with open(path, "w") as f:
         f.write("\n".join(out))
 
@@ -336,7 +282,7 @@ def write_png(path, rows):
     style = {"newton": ("-", "o"), "ceres": ("--", "s")}
     for ax, (p, spec) in zip(axes, PROBLEMS.items()):
         for f, q in FORMULATIONS:
-            rule = q if q is not None else DEFAULT_RULE[f]
+            rule = q or DEFAULT_RULE[f]
             for s in SOLVERS:
                 pts = sorted((r["elements"], r["wall_time_s"], r["error"]) for r in rows
                              if r["problem"] == p and r["formulation"] == f
@@ -359,49 +305,38 @@ def write_png(path, rows):
     plt.close(fig)
 
 
-# --- 4. Main ------------------------------------------------------------------------------
+# --- 3. Main ------------------------------------------------------------------------------
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--ancf", default=os.path.join(REPO, "build", "src", "ancf"),
-                    help="the ancf executable (default: build/src/ancf)")
     ap.add_argument("--out", default=os.path.join(REPO, "docs"),
                     help="folder for static-study.{csv,md,png} (default: docs)")
     ap.add_argument("--quick", action="store_true",
                     help=f"element counts up to {QUICK_MAX_ELEMENTS}, one repetition")
     args = ap.parse_args()
-    ancf = os.path.abspath(args.ancf)
-    if not os.access(ancf, os.X_OK):
-        sys.exit(f"static_study.py: {args.ancf} is not an executable; build it with "
-                 "`cmake --build build -j2 --target ancf`")
     os.makedirs(args.out, exist_ok=True)
     elements = [n for n in ELEMENTS if not args.quick or n <= QUICK_MAX_ELEMENTS]
     repetitions = 1 if args.quick else REPETITIONS
-    command = shlex.join(["/usr/bin/python3", "scripts/static_study.py"] + sys.argv[1:])
+    command = "PYTHONPATH=build/python " + shlex.join(
+        ["/usr/bin/python3", "scripts/static_study.py"] + sys.argv[1:])
 
-    built = datetime.datetime.fromtimestamp(os.path.getmtime(ancf)).strftime("%Y-%m-%d %H:%M")
     start = time.monotonic()
     rows = []
-    with tempfile.TemporaryDirectory(prefix="ancf-static-study-") as work:
-        # Run a private copy, so that a rebuild during the study cannot change the binary.
-        binary = os.path.join(work, "ancf")
-        shutil.copy2(ancf, binary)
-        for p in PROBLEMS:
-            for f, q in FORMULATIONS:
-                for s in SOLVERS:
-                    for n in elements:
-                        r = run_case(binary, work, p, f, q, s, n, repetitions)
-                        rows.append(r)
-                        err = fmt_err(r["error"]) if r["error"] != "" else "-"
-                        t = fmt_ms(r["wall_time_s"]) if r["wall_time_s"] != "" else "-"
-                        print(f"{p} {f:17s} {r['rule']:9s} {s:6s} {n:4d}  {r['status']:13s} "
-                              f"error {err:>9s}  {t:>7s} ms  {r['message']}",
-                              file=sys.stderr, flush=True)
+    for p in PROBLEMS:
+        for f, q in FORMULATIONS:
+            for s in SOLVERS:
+                for n in elements:
+                    r = run_case(p, f, q, s, n, repetitions)
+                    rows.append(r)
+                    err = fmt_err(r["error"]) if r["error"] != "" else "-"
+                    print(f"{p} {f:17s} {r['rule']:9s} {s:6s} {n:4d}  {r['status']:13s} "
+                          f"error {err:>9s}  {fmt_ms(r['wall_time_s']):>7s} ms  {r['message']}",
+                          file=sys.stderr, flush=True)
     study_seconds = time.monotonic() - start
 
     write_csv(os.path.join(args.out, "static-study.csv"), rows)
     write_md(os.path.join(args.out, "static-study.md"), rows, elements, repetitions, command,
-             study_seconds, ancf, built)
+             study_seconds)
     write_png(os.path.join(args.out, "static-study.png"), rows)
     print(f"study took {study_seconds:.0f} s; wrote static-study.csv, .md, .png in {args.out}",
           file=sys.stderr)

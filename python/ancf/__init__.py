@@ -27,8 +27,9 @@ from . import _ancf
 
 
 def _options(cls, options, overrides):
-    """`options` (an options object, or None for the defaults) with keyword overrides."""
-    result = cls() if options is None else options
+    """A copy of `options` (None: the defaults) with keyword overrides; `options` itself, a
+    Scene's included, is left as it was."""
+    result = cls() if options is None else cls(options)
     for key, value in overrides.items():
         if not hasattr(result, key):
             raise InputError(f"{cls.__name__}.{key}: unknown option")

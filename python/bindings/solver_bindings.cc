@@ -30,6 +30,7 @@ constexpr const char* kSolvers[] = {"newton", "ceres"};
 void BindOptions(py::module_& m) {
   py::class_<StaticOptions>(m, "StaticOptions", "Load path and equilibrium iteration (docs/static-solver.md).")
       .def(py::init<>())
+      .def(py::init<const StaticOptions&>(), py::arg("other"), "A copy.")
       .def_property(
           "solver", [](const StaticOptions& o) { return kSolvers[static_cast<int>(o.solver)]; },
           [](StaticOptions& o, const std::string& name) {
@@ -47,6 +48,7 @@ void BindOptions(py::module_& m) {
       .def_readwrite("mass_proportional", &DampingOptions::mass_proportional);
   py::class_<DynamicOptions>(m, "DynamicOptions", "Time integration (docs/dynamics.md).")
       .def(py::init<>())
+      .def(py::init<const DynamicOptions&>(), py::arg("other"), "A copy.")
       .def_property(
           "integrator", [](const DynamicOptions& o) { return std::string(IntegratorName(o.integrator)); },
           [](DynamicOptions& o, const std::string& name) {

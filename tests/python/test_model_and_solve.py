@@ -146,3 +146,11 @@ def test_ctrl_c_stops_a_long_run_and_keeps_what_was_computed(tmp_path):
                          cwd=str(SOURCE / "tests" / "python"))
     assert out.stdout.split()[:4] == ["not_converged", "True", "True", "True"], out.stdout + out.stderr
     assert "interrupted (Ctrl-C)" in out.stdout
+
+
+def test_keyword_overrides_leave_the_options_object_alone(scenes):
+    scene = ancf.load(str(scenes / "d1_flexible_pendulum.json"))
+    before = scene.analysis.dynamic.end_time
+    result = ancf.simulate(scene.model, scene.analysis.dynamic, end_time=0.01)
+    assert result.time_reached == pytest.approx(0.01)
+    assert scene.analysis.dynamic.end_time == before
