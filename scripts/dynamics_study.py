@@ -1,8 +1,9 @@
 #!/usr/bin/python3
+# Run: PYTHONPATH=build/python /usr/bin/python3 scripts/dynamics_study.py [--out docs] [--quick]
 """Error against run time of the time integrators (issue 4, item 8).
 
-Runs `ancf dynamic` (and `ancf modes`) on scenes generated into a temporary directory and
-writes, into --out (default docs/):
+Runs the scenes as Python dicts (the committed scenes with a few fields changed) through the
+`ancf` package, `ancf.run(ancf.load(dict))`, in this process, and writes into --out (docs/):
 
   dynamics-study.csv   one row per run
   dynamics-study.md    how it was run, the tables, what they show
@@ -17,13 +18,19 @@ Problems (docs/reference-problems.md):
       against the same-mesh reference; mesh error = same-mesh reference against 64 elements.
   D2  spin-up (omega_s = 6 over h x elements; 4 and 10 at two settings): extreme tip
       deflection in the hub frame, its value at t = 30, the steady-spin root axial force.
+      `ancf.run` tracks a scene's output nodes only, so the scenes track the tip, and the
+      hub-frame deflection and hub angle are computed from it and the drive's spin-up law
+      (the hub is pinned at the origin and driven through multipliers: both agree with the
+      CLI's `hub_angle` and `blade_N_in_hub_uy` to rounding, 2e-15 m on a check run).
   S3  clamped-free beam in free vibration after a short smooth tip pulse: first frequency
       from the tip time series (matrix pencil; zero crossings as a cross-check) against the
-      closed form and against `ancf modes` on the same mesh.
+      closed form and against the modes analysis (`ancf modes`) on the same mesh.
 
-Usage (from the repository root; Debian's Python, which has numpy and matplotlib):
-
-  /usr/bin/python3 scripts/dynamics_study.py [--ancf build-study/src/ancf] [--out docs] [--quick]
+Time limit: the runs are in this process, so none can be killed as the CLI subprocesses
+were. Instead a SIGALRM after TIMEOUT_S (120 s for D2 with rho_inf = 1) stops the run at the
+next accepted step through the package's Ctrl-C path, keeping what it computed, and the run
+is recorded with status "timeout"; a run stuck inside one step is not stopped. Ctrl-C stops
+the study.
 
 --quick runs a reduced set, each run once (for trying the script out; do not commit).
 """
@@ -35,11 +42,10 @@ import json
 import math
 import os
 import re
-import shutil
+import signal
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 
 import numpy as np
@@ -47,6 +53,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+try:
+    import ancf
+except ImportError as error:
+    sys.exit(f"import ancf: {error}; run with PYTHONPATH=build/python (the top of this file)")
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MACHINE = "AMD EPYC, 2 cores at 2.1 GHz, shared with other jobs (timings are noisy)"
@@ -58,10 +69,8 @@ TIMEOUT_S = 240
 
 # --- 1. The problems ----------------------------------------------------------------------
 
-D1_SCENE = os.path.join(REPO, "scenes", "d1_flexible_pendulum.json")
 D1_ELEMENTS = [4, 8, 16]
 D1_REF_ELEMENTS = [4, 8, 16, 32, 64]    # dopri5 rtol 1e-10 on each: same-mesh references
-D1_FINEST = 64
 D1_STEPS = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4]
 D1_RTOLS = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]
 D1_REF_RTOL, D1_REF_ATOL = 1e-10, 1e-12
@@ -82,7 +91,6 @@ COLOR = {"ga1": "tab:blue", "ga08": "tab:cyan", "mid": "tab:green", "rk4": "tab:
          "dp5": "tab:purple"}
 MARKER = {4: "o", 5: "v", 8: "s", 10: "D", 16: "^", 20: "P", 40: "X"}
 
-D2_SCENES = {w: os.path.join(REPO, "scenes", f"d2_spin_up_w{w}.json") for w in (4, 6, 10)}
 D2_STEPS = [0.02, 0.01, 0.005, 0.0025]
 D2_ELEMENTS = [5, 10, 20, 40]
 D2_RHO = 0.8                         # the scenes' value
@@ -92,7 +100,6 @@ D2_FORCE_WINDOW = (20.0, 30.0)
 D2_RHO1_END = 15.5                   # rho_inf = 1 at the scene's setting: see the notes
 D2_EA = 2.8e7
 
-S3_SCENE = os.path.join(REPO, "scenes", "s3_clamped_free_modes.json")
 S3_ELEMENTS = [4, 8, 16]
 S3_STEPS = [0.08, 0.04, 0.02, 0.01, 0.005, 0.0025]
 S3_RK4_PROBE = 1e-3                  # refused: the message names the largest stable step
@@ -112,198 +119,146 @@ S3_PENCIL_ORDER = 24                 # exponentials (12 modes), at most a third 
 S3_LS_MODES = 6                      # least-squares cross-check: 6 damped sinusoids
 
 
-def load_scene(path):
-    with open(path) as f:
-        return json.load(f)
-
-
-def d1_scene(scheme, elements, param):
-    s = load_scene(D1_SCENE)
+def committed(name, elements, **fields):
+    """scenes/<name>.json as a dict, its beam meshed into `elements`, `fields` replaced."""
+    with open(os.path.join(REPO, "scenes", name + ".json")) as f:
+        s = json.load(f)
     s["beams"][0]["elements"] = elements
-    _, _, integrator, rho = scheme
-    a = {"type": "dynamic", "integrator": integrator, "end_time": 1.0, "output_interval": 0.01}
-    if integrator == "dopri5":
-        rtol, atol = param
-        a["relative_tolerance"], a["absolute_tolerance"] = rtol, atol
-        a["time_step"] = 1e-4   # dopri5: the first step only
-    else:
-        a["time_step"] = param
-    if rho is not None:
-        a["rho_infinity"] = rho
-    s["analysis"] = a
+    s.update(fields)
     return s
 
 
+def dynamic(integrator, rho, end_time, output_interval, h, tol=None):
+    """A dynamic analysis; h is dopri5's first step, tol its (rtol, atol)."""
+    a = {"type": "dynamic", "integrator": integrator, "end_time": end_time,
+         "output_interval": output_interval, "time_step": h}
+    if tol:
+        a["relative_tolerance"], a["absolute_tolerance"] = tol
+    if rho is not None:
+        a["rho_infinity"] = rho
+    return a
+
+
+def d1_scene(scheme, elements, param):
+    _, _, integrator, rho = scheme
+    dp5 = integrator == "dopri5"
+    return committed("d1_flexible_pendulum", elements, analysis=dynamic(
+        integrator, rho, 1.0, 0.01, 1e-4 if dp5 else param, param if dp5 else None))
+
+
 def d2_scene(omega, elements, h, rho=D2_RHO, end_time=None):
-    s = load_scene(D2_SCENES[omega])
-    s["beams"][0]["elements"] = elements
-    s["analysis"]["time_step"] = h
-    s["analysis"]["rho_infinity"] = rho
-    s["analysis"]["output_interval"] = 0   # every step: the extremes are refined locally
+    s = committed(f"d2_spin_up_w{omega}", elements, output={"nodes": [{"beam": "blade", "node": "end"}]})
+    # output every step: the extremes are refined locally
+    s["analysis"].update(time_step=h, rho_infinity=rho, output_interval=0)
     if end_time is not None:
         s["analysis"]["end_time"] = end_time
     return s
 
 
-def s3_pulse():
-    pts = [[S3_PULSE_T * k / S3_PULSE_POINTS,
-            math.sin(math.pi * k / S3_PULSE_POINTS) ** 2] for k in range(S3_PULSE_POINTS + 1)]
+def s3_scene(integrator, rho, elements, h=None, rtol=None, force=S3_PULSE_F):
+    pts = [[S3_PULSE_T * k / S3_PULSE_POINTS, math.sin(math.pi * k / S3_PULSE_POINTS) ** 2]
+           for k in range(S3_PULSE_POINTS + 1)]
     pts[-1][1] = 0.0
-    return {"type": "table", "points": pts}
-
-
-def s3_base(elements):
-    s = load_scene(S3_SCENE)
-    s["beams"][0]["elements"] = elements
-    return s
-
-
-def s3_dynamic_scene(integrator, rho, elements, h=None, rtol=None, force=S3_PULSE_F):
-    s = s3_base(elements)
-    beam = s["beams"][0]["name"]
-    s["loads"] = [{"type": "force", "beam": beam, "node": "end", "value": [0, force],
-                   "time_function": s3_pulse()}]
-    a = {"type": "dynamic", "integrator": integrator, "end_time": S3_END,
-         "output_interval": S3_OUTPUT}
-    if integrator == "dopri5":
-        a["relative_tolerance"], a["absolute_tolerance"], a["time_step"] = rtol, 1e-9, 1e-5
-    else:
-        a["time_step"] = h
-    if rho is not None:
-        a["rho_infinity"] = rho
-    s["analysis"] = a
-    s["output"] = {"nodes": [{"beam": beam, "node": "end"}]}
-    return s
-
-
-def s3_constants():
-    b = s3_base(1)["beams"][0]
-    return b["length"], b["EI"], b["rhoA"]
+    tip = {"beam": "cantilever", "node": "end"}
+    return committed("s3_clamped_free_modes", elements, output={"nodes": [tip]},
+                     loads=[dict(tip, type="force", value=[0, force],
+                                 time_function={"type": "table", "points": pts})],
+                     analysis=dynamic(integrator, rho, S3_END, S3_OUTPUT, h or 1e-5,
+                                      (rtol, 1e-9) if rtol else None))
 
 
 # --- 2. Running ---------------------------------------------------------------------------
 
+class Timeout(Exception):
+    pass
+
+
 class Runner:
-    def __init__(self, ancf, work, repetitions):
-        self.ancf, self.work, self.repetitions = ancf, work, repetitions
-        self.count = 0
+    def __init__(self, repetitions):
+        self.repetitions, self.count = repetitions, 0
 
-    def run(self, scene, name, command="dynamic", timeout=TIMEOUT_S, repeat=True):
-        """Runs `ancf command scene -o dir`. Returns a dict: status, message, summary, dir,
-        wall (median over the repetitions of a fast run), reps, elapsed (process, s)."""
-        path = os.path.join(self.work, name + ".json")
-        out = os.path.join(self.work, name + ".out")
-        with open(path, "w") as f:
-            json.dump(scene, f, indent=1)
-        walls, result, last_rows = [], None, []
-        reps = self.repetitions if repeat else 1
-        for rep in range(reps):
-            shutil.rmtree(out, ignore_errors=True)
-            self.count += 1
-            t0 = time.perf_counter()
-            try:
-                proc = subprocess.run([self.ancf, command, path, "-o", out],
-                                      capture_output=True, text=True, timeout=timeout)
-                rc, stderr, stdout = proc.returncode, proc.stderr, proc.stdout
-            except subprocess.TimeoutExpired:
-                rc, stderr, stdout = None, "", ""
-            elapsed = time.perf_counter() - t0
-            summary = None
-            sp = os.path.join(out, "summary.json")
-            if os.path.exists(sp):
-                with open(sp) as f:
-                    summary = json.load(f)
-            if rc is None:
-                status, message = "timeout", f"killed after {timeout} s"
-            elif rc == 2:
-                lines = [ln for ln in (stderr + stdout).splitlines() if ln.strip()]
-                err = [ln for ln in lines if ln.startswith("error")]
-                status, message = "refused", (err[-1] if err else (lines[-1] if lines else "exit 2"))
-            elif summary is not None:
-                status, message = summary.get("status", "?"), summary.get("message", "")
-                if rc != 0 and status == "converged":
-                    status = f"exit {rc}"
-            else:
-                lines = [ln for ln in (stderr + stdout).splitlines() if ln.strip()]
-                status, message = f"exit {rc}", lines[-1] if lines else ""
-            result = {"status": status, "message": message, "summary": summary, "dir": out,
-                      "elapsed": elapsed, "stdout": stdout, "name": name}
-            if status != "converged" or summary is None:
+    def once(self, scene, timeout):
+        """(status, message, result) of one ancf.run, stopped after `timeout` s (docstring)."""
+        self.count += 1
+        fired = []
+
+        def alarm(*_):
+            fired.append(True)
+            raise Timeout()     # seen by the package's signal check between steps
+
+        previous = signal.signal(signal.SIGALRM, alarm)
+        try:
+            signal.setitimer(signal.ITIMER_REAL, timeout)
+            res = ancf.run(ancf.load(scene))
+            signal.setitimer(signal.ITIMER_REAL, 0)
+        except ancf.InputError as e:
+            return "refused", f"error: {e}", None
+        except Timeout:
+            return "timeout", f"stopped after {timeout} s", None
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
+        if res.interrupted and not fired:
+            raise KeyboardInterrupt
+        if res.interrupted:
+            return "timeout", f"stopped after {timeout} s at t = {res.time_reached:g}", res
+        return res.status, res.message, res
+
+    def run(self, scene, timeout=TIMEOUT_S, repeat=True):
+        """Runs a scene dict. Returns a dict: status, message, result (the DynamicResult, None
+        when refused), wall (median over the repetitions of a fast run), reps."""
+        walls = []
+        for _ in range(self.repetitions if repeat else 1):
+            status, message, res = self.once(scene, timeout)
+            if status != "converged":
                 break
-            walls.append(summary["wall_time_s"])
-            ts = os.path.join(out, "time_series.csv")
-            if os.path.exists(ts):
-                with open(ts) as f:
-                    last_rows.append(f.read().splitlines()[-1])
-            if summary["wall_time_s"] >= FAST_S:
+            walls.append(res.wall_time)
+            if res.wall_time >= FAST_S:
                 break
-        result["wall"] = statistics.median(walls) if walls else (
-            result["summary"]["wall_time_s"] if result["summary"] else "")
-        result["reps"] = len(walls)
-        result["reproducible"] = len(set(last_rows)) <= 1
-        return result
+        wall = statistics.median(walls) if walls else (res.wall_time if res else "")
+        return {"status": status, "message": message, "result": res, "wall": wall,
+                "reps": len(walls)}
 
 
-def read_series(directory):
-    with open(os.path.join(directory, "time_series.csv")) as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    data = np.array([[float(v) for v in r] for r in rows[1:] if len(r) == len(head)])
-    return {name: data[:, k] for k, name in enumerate(head)}
+SUMMARY = ("steps", "rejected_steps", "iterations", "force_evaluations", "omega_max",
+           "energy_drift", "time_reached")
 
 
-def base_row(problem, scheme_key, integrator, rho, elements, res):
-    s = res["summary"] or {}
-    return {
-        "problem": problem, "scheme": scheme_key, "integrator": integrator,
-        "rho_infinity": "" if rho is None else rho, "elements": elements,
-        "status": res["status"], "message": res["message"],
-        "wall_time_s": res["wall"], "wall_repetitions": res["reps"],
-        "steps": s.get("steps", ""), "rejected_steps": s.get("rejected_steps", ""),
-        "iterations": s.get("iterations", ""), "force_evaluations": s.get("force_evaluations", ""),
-        "omega_max": s.get("omega_max", ""), "energy_drift": s.get("energy_drift", ""),
-        "time_reached": s.get("time_reached", ""),
-    }
+def base_row(problem, scheme_key, integrator, rho, elements, res, **extra):
+    # force_evaluations and omega_max: not (yet) in ancf.DynamicResult, then blank
+    return dict({f: getattr(res["result"], f, "") for f in SUMMARY},
+                problem=problem, scheme=scheme_key, integrator=integrator,
+                rho_infinity="" if rho is None else rho, elements=elements,
+                status=res["status"], message=res["message"],
+                wall_time_s=res["wall"], wall_repetitions=res["reps"], **extra)
 
 
 # --- 3. D1 --------------------------------------------------------------------------------
 
-def d1_tip_at_end(res, elements):
-    ser = read_series(res["dir"])
-    ux = ser[f"pendulum_{elements}_ux"][-1]
-    uy = ser[f"pendulum_{elements}_uy"][-1]
-    t = ser["t"][-1]
-    return np.array([D1_L + ux, uy]), t
+def d1_tip(res, elements):
+    s = res["result"].series
+    return np.array([D1_L + s[f"pendulum_{elements}_ux"][-1], s[f"pendulum_{elements}_uy"][-1]])
 
 
 def run_d1(runner, rows, quick, log):
-    dp5 = SCHEMES[4]
-    ga1 = SCHEMES[0]
-    ref, refinfo = {}, {}
+    ref, refinfo, ga_tips, results = {}, {}, {}, {}
     for n in (D1_REF_ELEMENTS if not quick else [4, 8, 16, 32]):
-        res = runner.run(d1_scene(dp5, n, (D1_REF_RTOL, D1_REF_ATOL)), f"d1_ref_dp5_{n}",
-                         repeat=False)
-        tip, t = d1_tip_at_end(res, n)
-        ref[n] = tip
-        row = base_row("D1", "dp5", "dopri5", None, n, res)
-        row.update(role="reference", relative_tolerance=D1_REF_RTOL,
-                   absolute_tolerance=D1_REF_ATOL, tip_x=tip[0], tip_y=tip[1])
-        rows.append(row)
+        res = runner.run(d1_scene(SCHEMES[4], n, (D1_REF_RTOL, D1_REF_ATOL)), repeat=False)
+        ref[n] = tip = d1_tip(res, n)
+        rows.append(base_row("D1", "dp5", "dopri5", None, n, res, role="reference",
+                             relative_tolerance=D1_REF_RTOL, absolute_tolerance=D1_REF_ATOL,
+                             tip_x=tip[0], tip_y=tip[1]))
         log(f"D1 reference dopri5 {n} el: tip {tip}, {res['wall']:.3g} s")
     finest = max(ref)
     # generalized-alpha check of the reference, and Richardson extrapolation (second order)
-    ga_tips = {}
     for n in D1_GA_REF_ELEMENTS:
         for h in D1_GA_REF_STEPS:
-            res = runner.run(d1_scene(ga1, n, h), f"d1_ref_ga_{n}_{h}", repeat=False)
-            tip, _ = d1_tip_at_end(res, n)
-            ga_tips[(n, h)] = tip
-            row = base_row("D1", "ga1", "generalized_alpha", 1.0, n, res)
-            row.update(role="reference_check", time_step=h, tip_x=tip[0], tip_y=tip[1],
-                       error_time=float(np.linalg.norm(tip - ref[n])))
-            rows.append(row)
-            log(f"D1 check gen-alpha {n} el h {h}: |tip - dopri5| = {row['error_time']:.3g}")
-    for n in D1_GA_REF_ELEMENTS:
+            res = runner.run(d1_scene(SCHEMES[0], n, h), repeat=False)
+            ga_tips[(n, h)] = tip = d1_tip(res, n)
+            rows.append(base_row("D1", "ga1", "generalized_alpha", 1.0, n, res,
+                                 role="reference_check", time_step=h, tip_x=tip[0], tip_y=tip[1],
+                                 error_time=float(np.linalg.norm(tip - ref[n]))))
+            log(f"D1 check gen-alpha {n} el h {h}: |tip - dopri5| = {rows[-1]['error_time']:.3g}")
         h1, h2 = D1_GA_REF_STEPS
         rich = ga_tips[(n, h2)] + (ga_tips[(n, h2)] - ga_tips[(n, h1)]) / ((h1 / h2) ** 2 - 1)
         refinfo[n] = {"ga": float(np.linalg.norm(ga_tips[(n, h2)] - ref[n])),
@@ -311,24 +266,19 @@ def run_d1(runner, rows, quick, log):
     for n in ref:
         refinfo.setdefault(n, {})["mesh"] = float(np.linalg.norm(ref[n] - ref[finest]))
 
-    results = {}
     for scheme in SCHEMES:
         key, _, integrator, rho = scheme
         params = [(r, r) for r in D1_RTOLS] if integrator == "dopri5" else D1_STEPS
-        if quick:
-            params = params[::2]
         for n in D1_ELEMENTS:
-            for p in params:
-                name = f"d1_{key}_{n}_{p[0] if isinstance(p, tuple) else p}"
-                res = runner.run(d1_scene(scheme, n, p), name)
-                row = base_row("D1", key, integrator, rho, n, res)
-                row["role"] = "study"
+            for p in (params[::2] if quick else params):
+                res = runner.run(d1_scene(scheme, n, p))
+                row = base_row("D1", key, integrator, rho, n, res, role="study")
                 if integrator == "dopri5":
                     row["relative_tolerance"], row["absolute_tolerance"] = p
                 else:
                     row["time_step"] = p
                 if res["status"] == "converged":
-                    tip, t = d1_tip_at_end(res, n)
+                    tip = d1_tip(res, n)
                     row.update(tip_x=tip[0], tip_y=tip[1],
                                error=float(np.linalg.norm(tip - ref[finest])),
                                error_time=float(np.linalg.norm(tip - ref[n])),
@@ -354,24 +304,28 @@ def refine_extreme(t, u, i):
     c = (d2 - d1) / (t2 - t0)          # second divided difference = a of a t^2 + ...
     if c == 0:
         return t1, u1
-    b = d1 - c * (t0 + t1)
-    tv = -b / (2 * c)
+    tv = -(d1 - c * (t0 + t1)) / (2 * c)
     if not (t0 <= tv <= t2):
         return t1, u1
     return tv, u0 + d1 * (tv - t0) + c * (tv - t0) * (tv - t1)
 
 
 def d2_measure(res, elements, omega):
-    ser = read_series(res["dir"])
+    ser = res["result"].series
     t = ser["t"]
-    u = ser[f"blade_{elements}_in_hub_uy"]
+    # the hub angle is the drive's law, the hub at the origin: the tip in the hub frame
+    law = committed(f"d2_spin_up_w{omega}", 1)["drives"][0]["function"]
+    spin = ancf.spin_up(law["speed"], law["time"])
+    ang = np.array([spin(x)[0] for x in t])
+    ux, uy = ser[f"blade_{elements}_ux"], ser[f"blade_{elements}_uy"]
+    u = -np.sin(ang) * (D2_L + ux) + np.cos(ang) * uy
     imin, imax = int(np.argmin(u)), int(np.argmax(u))
     tmin, umin = refine_extreme(t, u, imin)
     tmax, umax = refine_extreme(t, u, imax)
     out = {"d2_min_uy": umin, "d2_t_min": tmin, "d2_max_uy": umax, "d2_t_max": tmax,
            "d2_uy_end": u[-1], "d2_t_end": t[-1], "d2_max_kinetic": float(np.max(ser["kinetic"]))}
-    lx, ly, ang = ser["lambda_joints[1]_0"], ser["lambda_joints[1]_1"], ser["hub_angle"]
-    axial = lx * np.cos(ang) + ly * np.sin(ang)
+    axial = ser["lambda_joints[1]_0"] * np.cos(ang) + ser["lambda_joints[1]_1"] * np.sin(ang)
+
     def mean(t0, t1):
         w = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
         if np.count_nonzero(w) <= 2:
@@ -382,9 +336,8 @@ def d2_measure(res, elements, omega):
     a, b = D2_FORCE_WINDOW
     value, fw = mean(a, b)
     if value is not None:
-        out["d2_root_force"] = value
-        out["d2_root_force_min"] = float(fw.min())
-        out["d2_root_force_max"] = float(fw.max())
+        out.update(d2_root_force=value, d2_root_force_min=float(fw.min()),
+                   d2_root_force_max=float(fw.max()))
         # how much the mean depends on the window (the residual vibration is not averaged
         # over whole periods): the windows shortened by 2 s at either end
         others = [mean(a + 2, b)[0], mean(a, b - 2)[0]]
@@ -395,77 +348,59 @@ def d2_measure(res, elements, omega):
 def run_d2(runner, rows, quick, log):
     steps = D2_STEPS if not quick else [0.02, 0.01, 0.005]
     elements = D2_ELEMENTS if not quick else [5, 10]
+    others = D2_OTHER if not quick else [(10, 0.01)]
     meas = {}
-    for n in elements:
-        for h in steps:
-            res = runner.run(d2_scene(6, n, h), f"d2_w6_{n}_{h}")
-            row = base_row("D2", "ga08", "generalized_alpha", D2_RHO, n, res)
-            row.update(role="study", omega_s=6, time_step=h)
-            if res["status"] == "converged":
-                row.update(d2_measure(res, n, 6))
-            meas[(6, n, h)] = row
-            rows.append(row)
-            log(f"D2 w6 {n} el h {h}: {res['status']} min {row.get('d2_min_uy')} wall {row['wall_time_s']}")
+    for w, n, h in ([(6, n, h) for n in elements for h in steps]
+                    + [(w, n, h) for w in (4, 10) for n, h in others]):
+        res = runner.run(d2_scene(w, n, h))
+        row = base_row("D2", "ga08", "generalized_alpha", D2_RHO, n, res, role="study",
+                       omega_s=w, time_step=h)
+        if res["status"] == "converged":
+            row.update(d2_measure(res, n, w))
+        meas[(w, n, h)] = row
+        rows.append(row)
+        log(f"D2 w{w} {n} el h {h}: {res['status']} min {row.get('d2_min_uy')} wall {row['wall_time_s']}")
     nf, hf = max(elements), min(steps)
     fin = meas[(6, nf, hf)]
     for (w, n, h), row in meas.items():
-        if "d2_min_uy" not in row or "d2_min_uy" not in fin:
+        if w != 6 or "d2_min_uy" not in row or "d2_min_uy" not in fin:
             continue
         row["error"] = abs(row["d2_min_uy"] - fin["d2_min_uy"])
-        same_mesh = meas.get((6, n, hf), {})
-        same_h = meas.get((6, nf, h), {})
+        same_mesh, same_h = meas.get((6, n, hf), {}), meas.get((6, nf, h), {})
         if "d2_min_uy" in same_mesh:
             row["error_time"] = abs(row["d2_min_uy"] - same_mesh["d2_min_uy"])
         if "d2_min_uy" in same_h:
             row["error_mesh"] = abs(same_h["d2_min_uy"] - fin["d2_min_uy"])
-    others = D2_OTHER if not quick else [(10, 0.01)]
-    for w in (4, 10):
-        for n, h in others:
-            res = runner.run(d2_scene(w, n, h), f"d2_w{w}_{n}_{h}")
-            row = base_row("D2", "ga08", "generalized_alpha", D2_RHO, n, res)
-            row.update(role="study", omega_s=w, time_step=h)
-            if res["status"] == "converged":
-                row.update(d2_measure(res, n, w))
-            meas[(w, n, h)] = row
-            rows.append(row)
-            log(f"D2 w{w} {n} el h {h}: {res['status']} min {row.get('d2_min_uy')}")
     # The other integrators: D2 has a drive and multiplier joints.
     refused = {}
     for key, _, integrator, rho in SCHEMES[2:]:
         s = d2_scene(6, 10, 0.01)
-        a = s["analysis"]
-        a["integrator"] = integrator
-        del a["rho_infinity"]
+        del s["analysis"]["rho_infinity"]
+        s["analysis"]["integrator"] = integrator
         if integrator == "dopri5":
-            a["relative_tolerance"] = 1e-6
-        res = runner.run(s, f"d2_w6_{key}", repeat=False)
-        row = base_row("D2", key, integrator, None, 10, res)
-        row.update(role="other_integrator", omega_s=6, time_step=0.01)
-        rows.append(row)
-        refused[key] = row
+            s["analysis"]["relative_tolerance"] = 1e-6
+        res = runner.run(s, repeat=False)
+        refused[key] = base_row("D2", key, integrator, None, 10, res, role="other_integrator",
+                                omega_s=6, time_step=0.01)
+        rows.append(refused[key])
         log(f"D2 {key}: {res['status']} {res['message']}")
     # rho_inf = 1 at the scene's own setting (10 elements, h = 0.01).
-    res = runner.run(d2_scene(6, 10, 0.01, rho=1.0, end_time=D2_RHO1_END), "d2_w6_rho1",
-                     repeat=False, timeout=120)
-    row = base_row("D2", "ga1", "generalized_alpha", 1.0, 10, res)
-    row.update(role="extra_rho1", omega_s=6, time_step=0.01)
+    res = runner.run(d2_scene(6, 10, 0.01, rho=1.0, end_time=D2_RHO1_END), repeat=False, timeout=120)
+    row = base_row("D2", "ga1", "generalized_alpha", 1.0, 10, res, role="extra_rho1", omega_s=6,
+                   time_step=0.01)
     if res["status"] == "converged":
         row.update(d2_measure(res, 10, 6))
-        ser = read_series(res["dir"])
+        ser = res["result"].series
         ke = ser["kinetic"]
         late = np.flatnonzero(ser["t"] >= 1.0)          # past the start, where T = 0
         jump = int(late[np.argmax(ke[late] / np.maximum(ke[late - 1], 1e-300))])
         # a blow-up: one step multiplies the kinetic energy by 10 or more, beyond anything before
         row["d2_blew_up"] = bool(ke[jump] > 10 * ke[jump - 1] and ke[jump] > 10 * ke[:jump].max())
-        row["d2_jump_t"] = float(ser["t"][jump])
-        row["d2_jump_from"] = float(ke[jump - 1])
-        row["d2_jump_to"] = float(ke[jump])
-        row["d2_total_before"] = float(ser["total"][jump - 1])
-        row["d2_total_after"] = float(ser["total"][jump])
-        row["d2_strain_before"] = float(ser["strain"][jump - 1])
-        row["d2_strain_after"] = float(ser["strain"][jump])
-        row["d2_jump_h"] = float(ser["t"][jump] - ser["t"][jump - 1])
-        row["d2_violation_after"] = float(ser["constraint_violation"][jump])
+        row.update({f"d2_{c}_{w}": float(ser[c][jump - 1 if w == "before" else jump])
+                    for c in ("total", "strain") for w in ("before", "after")})
+        row.update(d2_jump_t=float(ser["t"][jump]), d2_jump_from=float(ke[jump - 1]),
+                   d2_jump_to=float(ke[jump]), d2_jump_h=float(ser["t"][jump] - ser["t"][jump - 1]),
+                   d2_violation_after=float(ser["constraint_violation"][jump]))
     rows.append(row)
     log(f"D2 rho 1: {res['status']} drift {row['energy_drift']}")
     return {"meas": meas, "finest": (nf, hf), "steps": steps, "elements": elements,
@@ -476,26 +411,19 @@ def run_d2(runner, rows, quick, log):
 
 def interpolate(t, y, grid):
     """Cubic Lagrange interpolation of (t, y) at grid points; exact at sample times."""
-    out = np.empty(len(grid))
-    for k, g in enumerate(grid):
-        i = int(np.searchsorted(t, g))
-        tol = 1e-9 * max(1.0, abs(g))
-        if i < len(t) and abs(t[i] - g) < tol:
-            out[k] = y[i]
-            continue
-        if i > 0 and abs(t[i - 1] - g) < tol:
-            out[k] = y[i - 1]
-            continue
-        j = min(max(i - 2, 0), len(t) - 4)
-        ts, ys = t[j:j + 4], y[j:j + 4]
-        v = 0.0
-        for a in range(4):
-            w = 1.0
-            for b in range(4):
-                if b != a:
-                    w *= (g - ts[b]) / (ts[a] - ts[b])
-            v += w * ys[a]
-        out[k] = v
+    i = np.searchsorted(t, grid)
+    j = np.clip(i - 2, 0, len(t) - 4)
+    out = np.zeros(len(grid))
+    for a in range(4):
+        w = np.ones(len(grid))
+        for b in range(4):
+            if b != a:
+                w *= (grid - t[j + b]) / (t[j + a] - t[j + b])
+        out += w * y[j + a]
+    tol = 1e-9 * np.maximum(1.0, np.abs(grid))
+    for k in (np.maximum(i - 1, 0), np.minimum(i, len(t) - 1)):
+        hit = np.abs(t[k] - grid) < tol
+        out[hit] = y[k][hit]
     return out
 
 
@@ -528,8 +456,7 @@ def ls_fit(t, y, omegas):
             e = np.exp(sg * t)
             cols += [e * np.cos(w * t), e * np.sin(w * t)]
         b = np.array(cols).T
-        c = np.linalg.lstsq(b, y, rcond=None)[0]
-        return y - b @ c
+        return y - b @ np.linalg.lstsq(b, y, rcond=None)[0]
 
     r = resid(theta)
     mu = 1e-3
@@ -541,15 +468,13 @@ def ls_fit(t, y, omegas):
             tp[j] += d
             tm[j] -= d
             jac[:, j] = (resid(tp) - resid(tm)) / (2 * d)
-        a = jac.T @ jac
-        g = jac.T @ r
+        a, g = jac.T @ jac, jac.T @ r
         improved = False
         for _ in range(20):
             step = np.linalg.solve(a + mu * np.diag(np.diag(a)), -g)
-            tn = theta + step
-            rn = resid(tn)
+            rn = resid(theta + step)
             if rn @ rn < r @ r:
-                theta, r, mu, improved = tn, rn, mu / 3, True
+                theta, r, mu, improved = theta + step, rn, mu / 3, True
                 break
             mu *= 10
         if not improved or np.max(np.abs(step) / np.maximum(1.0, np.abs(theta))) < 1e-14:
@@ -558,7 +483,7 @@ def ls_fit(t, y, omegas):
 
 
 def first_frequency(res, elements, h, guesses):
-    ser = read_series(res["dir"])
+    ser = res["result"].series
     t, u = ser["t"], ser[f"cantilever_{elements}_uy"]
     ds = max(S3_SAMPLE, h or 0)
     t0 = math.ceil(S3_FIT_START / ds - 1e-9) * ds
@@ -594,68 +519,57 @@ def predicted_omega(integrator, rho, omega, h):
     if integrator == "rk4":
         z = 1j * omega * h
         return float(np.angle(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)) / h
-    if integrator == "generalized_alpha":
-        am = (2 * rho - 1) / (rho + 1)
-        af = rho / (rho + 1)
-        g = 0.5 + af - am
-        b = (g + 0.5) ** 2 / 4
-        w2 = omega ** 2
-        amp = np.zeros((3, 3))
-        for k in range(3):
-            e = np.zeros(3)
-            e[k] = 1
-            q0, v0, a0 = e
-            rhs = -(1 - af) * w2 * (q0 + h * v0 + h * h * (0.5 - b) * a0) - af * w2 * q0 - am * a0
-            a1 = rhs / ((1 - am) + (1 - af) * w2 * h * h * b)
-            q1 = q0 + h * v0 + h * h * ((0.5 - b) * a0 + b * a1)
-            v1 = v0 + h * ((1 - g) * a0 + g * a1)
-            amp[:, k] = (q1, v1, a1)
-        lam = np.linalg.eigvals(amp)
-        osc = [abs(np.angle(x)) for x in lam if abs(x.imag) > 1e-12 * abs(x)]
-        return float(max(osc)) / h if osc else float("nan")
-    return float("nan")
+    if integrator != "generalized_alpha":
+        return float("nan")
+    am, af = (2 * rho - 1) / (rho + 1), rho / (rho + 1)
+    g = 0.5 + af - am
+    b = (g + 0.5) ** 2 / 4
+    w2 = omega ** 2
+    amp = np.zeros((3, 3))
+    for k in range(3):
+        q0, v0, a0 = np.eye(3)[k]
+        rhs = -(1 - af) * w2 * (q0 + h * v0 + h * h * (0.5 - b) * a0) - af * w2 * q0 - am * a0
+        a1 = rhs / ((1 - am) + (1 - af) * w2 * h * h * b)
+        amp[:, k] = (q0 + h * v0 + h * h * ((0.5 - b) * a0 + b * a1),
+                     v0 + h * ((1 - g) * a0 + g * a1), a1)
+    osc = [abs(np.angle(x)) for x in np.linalg.eigvals(amp) if abs(x.imag) > 1e-12 * abs(x)]
+    return float(max(osc)) / h if osc else float("nan")
 
 
 def run_s3(runner, rows, quick, log):
-    L, EI, rhoA = s3_constants()
+    beam = committed("s3_clamped_free_modes", 1)["beams"][0]
+    L, EI, rhoA = beam["length"], beam["EI"], beam["rhoA"]
     exact = S3_BETA1 ** 2 * math.sqrt(EI / (rhoA * L ** 4))
     elements = S3_ELEMENTS
     eig = {}
     for n in elements:
-        s = s3_base(n)
-        s["analysis"]["modes"] = 6
-        res = runner.run(s, f"s3_modes_{n}", command="modes", repeat=False)
-        with open(os.path.join(res["dir"], "modes.json")) as f:
-            eig[n] = json.load(f)["omega"]
-        m = re.search(r"mode 1: omega ([0-9.eE+-]+)", res["stdout"])
-        printed = float(m.group(1)) if m else float("nan")
-        row = {"problem": "S3", "scheme": "modes", "integrator": "", "elements": n,
-               "role": "eigenproblem", "status": res["status"], "s3_omega1": eig[n][0],
-               "s3_omega1_eigen": eig[n][0], "error": abs(eig[n][0] / exact - 1),
-               "error_mesh": abs(eig[n][0] / exact - 1), "message": f"printed {printed}"}
-        rows.append(row)
-        log(f"S3 modes {n}: {eig[n][0]!r} (printed {printed})")
+        modes = ancf.run(ancf.load(committed("s3_clamped_free_modes", n)))   # its 6 modes
+        runner.count += 1
+        eig[n] = [float(w) for w in modes.omega]
+        rows.append({"problem": "S3", "scheme": "modes", "integrator": "", "elements": n,
+                     "role": "eigenproblem", "status": modes.status, "s3_omega1": eig[n][0],
+                     "s3_omega1_eigen": eig[n][0], "error": abs(eig[n][0] / exact - 1),
+                     "error_mesh": abs(eig[n][0] / exact - 1), "message": modes.message})
+        log(f"S3 modes {n}: {eig[n][0]!r}")
     results = {}
 
-    def record(key, integrator, rho, n, h, res, extra=None, role="study", store=results):
-        row = base_row("S3", key, integrator, rho, n, res)
-        row.update(role=role, s3_omega1_eigen=eig[n][0], **(extra or {}))
+    def record(key, integrator, rho, n, h, res, role="study", store=results, **extra):
+        row = base_row("S3", key, integrator, rho, n, res, role=role, s3_omega1_eigen=eig[n][0],
+                       **extra)
         if h is not None:
             row["time_step"] = h
         if res["status"] == "converged":
             implicit = integrator in ("generalized_alpha", "midpoint")
+            rho1 = 1.0 if rho is None else rho
             # starting guesses of the least-squares fit: each mode's discrete frequency
-            guesses = [predicted_omega(integrator, 1.0 if rho is None else rho, w, h)
-                       if implicit else w for w in eig[n]]
+            guesses = [predicted_omega(integrator, rho1, w, h) if implicit else w for w in eig[n]]
             fq = first_frequency(res, n, h if implicit else None, guesses)
-            row.update(fq)
-            row["error"] = abs(fq["s3_omega1"] / exact - 1)
-            row["error_time"] = abs(fq["s3_omega1"] / eig[n][0] - 1)
-            row["error_mesh"] = abs(eig[n][0] / exact - 1)
-            row["s3_signed_time_error"] = fq["s3_omega1"] / eig[n][0] - 1
+            row.update(fq, error=abs(fq["s3_omega1"] / exact - 1),
+                       error_time=abs(fq["s3_omega1"] / eig[n][0] - 1),
+                       error_mesh=abs(eig[n][0] / exact - 1),
+                       s3_signed_time_error=fq["s3_omega1"] / eig[n][0] - 1)
             if h is not None:
-                pred = predicted_omega(integrator, 1.0 if rho is None else rho, eig[n][0], h)
-                row["s3_omega1_predicted"] = pred
+                row["s3_omega1_predicted"] = predicted_omega(integrator, rho1, eig[n][0], h)
         rows.append(row)
         store[(key, n, h if h is not None else extra.get("relative_tolerance"))] = row
         log(f"S3 {key} {n} el {h}: {res['status']} w1 {row.get('s3_omega1')} "
@@ -667,12 +581,10 @@ def run_s3(runner, rows, quick, log):
     for key, _, integrator, rho in SCHEMES[:3]:
         for n in elements:
             for h in steps:
-                res = runner.run(s3_dynamic_scene(integrator, rho, n, h=h), f"s3_{key}_{n}_{h}")
-                record(key, integrator, rho, n, h, res)
+                record(key, integrator, rho, n, h, runner.run(s3_scene(integrator, rho, n, h=h)))
     rk4_limits = {}
     for n in elements if not quick else [4]:
-        res = runner.run(s3_dynamic_scene("rk4", None, n, h=S3_RK4_PROBE), f"s3_rk4_{n}_probe",
-                         repeat=False)
+        res = runner.run(s3_scene("rk4", None, n, h=S3_RK4_PROBE), repeat=False)
         record("rk4", "rk4", None, n, S3_RK4_PROBE, res)
         m = re.search(r"largest stable step is ~([0-9.eE+-]+)", res["message"])
         if res["status"] != "refused" or not m:
@@ -680,22 +592,19 @@ def run_s3(runner, rows, quick, log):
         limit = float(m.group(1))
         h = float("%.2g" % (S3_RK4_FRACTION * limit))
         rk4_limits[n] = (limit, h)
-        res = runner.run(s3_dynamic_scene("rk4", None, n, h=h), f"s3_rk4_{n}_{h}")
-        record("rk4", "rk4", None, n, h, res)
+        row = record("rk4", "rk4", None, n, h, runner.run(s3_scene("rk4", None, n, h=h)))
+        if row["omega_max"] == "":   # the refusal's (3 digits): the same estimate, same mesh
+            row["omega_max"] = float(re.search(r"omega_max ~ ([0-9.eE+-]+)", res["message"]).group(1))
     for n, rtol in (S3_DOPRI5 if not quick else S3_DOPRI5[:1]):
-        res = runner.run(s3_dynamic_scene("dopri5", None, n, rtol=rtol), f"s3_dp5_{n}_{rtol}")
-        record("dp5", "dopri5", None, n, None, res,
-               extra={"relative_tolerance": rtol, "absolute_tolerance": 1e-9})
+        record("dp5", "dopri5", None, n, None, runner.run(s3_scene("dopri5", None, n, rtol=rtol)),
+               relative_tolerance=rtol, absolute_tolerance=1e-9)
     # Amplitude check: the same pulse scaled, midpoint at a small step (its period error
     # is the same at every amplitude, so the differences are the structure's nonlinearity).
     amplitude = {}
     for n in elements:
         for force in S3_AMPLITUDE_FORCES:
-            res = runner.run(s3_dynamic_scene("midpoint", None, n, h=S3_AMPLITUDE_H, force=force),
-                             f"s3_amp_{n}_{force}", repeat=False)
-            store = {}
-            row = record("mid", "midpoint", None, n, S3_AMPLITUDE_H, res, role="amplitude_check",
-                         store=store)
+            res = runner.run(s3_scene("midpoint", None, n, h=S3_AMPLITUDE_H, force=force), repeat=False)
+            row = record("mid", "midpoint", None, n, S3_AMPLITUDE_H, res, role="amplitude_check", store={})
             row["message"] = f"pulse peak force {force:g} N"
             amplitude[(n, force)] = row
     return {"exact": exact, "eig": eig, "results": results, "steps": steps,
@@ -734,19 +643,12 @@ def write_csv(path, rows):
         w = csv.writer(f, lineterminator="\n")
         w.writerow(CSV_FIELDS)
         for r in rows:
-            out = []
-            for k in CSV_FIELDS:
-                v = r.get(k, "")
-                if isinstance(v, (float, np.floating)):
-                    v = repr(float(v))
-                out.append(v)
-            w.writerow(out)
+            w.writerow([repr(float(v)) if isinstance(v, (float, np.floating)) else v
+                        for v in (r.get(k, "") for k in CSV_FIELDS)])
 
 
 def fe(x, digits=2):
-    if x == "" or x is None:
-        return "–"
-    if isinstance(x, float) and not math.isfinite(x):
+    if x == "" or x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "–"
     return f"{x:.{digits}e}"
 
@@ -767,13 +669,31 @@ def order(e1, e2, ratio):
     return None
 
 
-def _lines(ax, results, field, schemes, meshes, legend=True):
-    for key, lab, integrator, rho in schemes:
+def ok(r):
+    return bool(r) and r["status"] == "converged"
+
+
+def steps_of(r):
+    return f"{r['steps']}" + (f" (+{r['rejected_steps']} rej.)" if r["rejected_steps"] else "")
+
+
+def work_of(r):
+    """Explicit schemes: force evaluations ("–" while ancf.DynamicResult lacks them); else Newton."""
+    v = r["force_evaluations"] if r["integrator"] in ("rk4", "dopri5") else r["iterations"]
+    return "–" if v == "" else v
+
+
+def head(w, *cells, first="---:"):
+    w("| " + " | ".join(cells) + " |")
+    w("|" + first + "|" + "---:|" * (len(cells) - 1))
+
+
+def _lines(ax, results, field, meshes, legend=True):
+    for key, lab, _, _ in SCHEMES:
         for n in meshes:
-            pts = [(r["wall_time_s"], r[field]) for (k, nn, p), r in results.items()
-                   if k == key and nn == n and r["status"] == "converged" and r.get(field)]
+            pts = sorted((r["wall_time_s"], r[field]) for (k, nn, p), r in results.items()
+                         if k == key and nn == n and ok(r) and r.get(field))
             if pts:
-                pts.sort()
                 ax.loglog(*zip(*pts), marker=MARKER[n], color=COLOR[key], ms=5, lw=1,
                           label=f"{lab}, {n} el" if legend else None)
 
@@ -785,71 +705,47 @@ def _hline(ax, y, text):
 
 def plot(path, d1, d2, s3):
     fig, axes = plt.subplots(2, 3, figsize=(19, 11))
-    ax = axes[0][0]
-    _lines(ax, d1["results"], "error_time", SCHEMES, D1_ELEMENTS)
-    ax.set_title("D1 pendulum: time-discretization error of the tip at t = 1\n"
-                 "(against the same-mesh dopri5 rtol 1e-10 reference)", fontsize=10)
-    ax.set_xlabel("wall time [s] (solver only; median of 3 when < 1 s)")
-    ax.set_ylabel("|r_tip − r_ref(same mesh)| [m]")
-    ax.legend(fontsize=6, ncol=3)
-
-    ax = axes[0][1]
-    _lines(ax, d1["results"], "error", SCHEMES, D1_ELEMENTS, legend=False)
-    for n in D1_ELEMENTS:
-        _hline(ax, d1["refinfo"][n]["mesh"], f"mesh error, {n} el")
-    ax.set_title("D1 pendulum: total error of the tip at t = 1\n(against 64 elements; "
-                 "colours and markers as on the left)", fontsize=10)
-    ax.set_xlabel("wall time [s]")
-    ax.set_ylabel("|r_tip − r_ref(64 el)| [m]")
-
-    ax = axes[0][2]
-    meas = d2["meas"]
-    nf, hf = d2["finest"]
-    for n in d2["elements"]:
-        pts = [(meas[(6, n, h)]["wall_time_s"], meas[(6, n, h)].get("error"))
-               for h in d2["steps"] if (6, n, h) in meas and meas[(6, n, h)].get("error")]
-        if pts:
-            pts.sort()
-            ax.loglog(*zip(*pts), marker=MARKER[n], lw=1, label=f"{n} el, h = 0.02 … 0.0025")
-    ax.set_title(f"D2 spin-up ω_s = 6, gen-α ρ∞ = {D2_RHO}: extreme tip deflection min u_y\n"
-                 f"(error against {nf} el, h = {hf}; other integrators refused)", fontsize=10)
-    ax.set_xlabel("wall time [s]")
-    ax.set_ylabel("|min u_y − min u_y(finest)| [m]")
-    ax.legend(fontsize=7)
-
-    ax = axes[1][0]
+    meas, (nf, hf) = d2["meas"], d2["finest"]
     f_ext = D2_RHOA * 36 * D2_L ** 2 / 2 * (1 + 5 / 12 * D2_RHOA * 36 * D2_L ** 2 / D2_EA)
-    for n in d2["elements"]:
-        pts = [(meas[(6, n, h)]["wall_time_s"], abs(meas[(6, n, h)]["d2_root_force"] / f_ext - 1))
-               for h in d2["steps"] if "d2_root_force" in meas.get((6, n, h), {})]
-        if pts:
-            pts.sort()
-            ax.loglog(*zip(*pts), marker=MARKER[n], lw=1, label=f"{n} el, h = 0.02 … 0.0025")
-    ax.set_title("D2 ω_s = 6: root axial force, mean over t in [20, 30]\n"
-                 "(against ρAΩ²L²/2 · (1 + 5/12 ρAΩ²L²/EA) = %.2f N)" % f_ext, fontsize=10)
-    ax.set_xlabel("wall time [s]")
-    ax.set_ylabel("|F / F_ext − 1|")
-    ax.legend(fontsize=7)
-
-    ax = axes[1][1]
-    _lines(ax, s3["results"], "error_time", SCHEMES, S3_ELEMENTS)
-    ax.set_title("S3 clamped-free, free vibration after a tip pulse: ω₁ against\n"
-                 "`ancf modes` on the same mesh (the time-discretization error)", fontsize=10)
-    ax.set_xlabel("wall time [s]")
-    ax.set_ylabel("|ω₁ / ω₁(ancf modes) − 1|")
-    ax.legend(fontsize=6, ncol=2)
-
-    ax = axes[1][2]
-    _lines(ax, s3["results"], "error", SCHEMES, S3_ELEMENTS, legend=False)
+    _lines(axes[0][0], d1["results"], "error_time", D1_ELEMENTS)
+    _lines(axes[0][1], d1["results"], "error", D1_ELEMENTS, legend=False)
+    for n in D1_ELEMENTS:
+        _hline(axes[0][1], d1["refinfo"][n]["mesh"], f"mesh error, {n} el")
+    for ax, field, y in ((axes[0][2], "error", lambda r: r["error"]),
+                         (axes[1][0], "d2_root_force", lambda r: abs(r["d2_root_force"] / f_ext - 1))):
+        for n in d2["elements"]:
+            pts = sorted((r["wall_time_s"], y(r)) for r in (meas.get((6, n, h), {}) for h in d2["steps"])
+                         if r.get(field))
+            if pts:
+                ax.loglog(*zip(*pts), marker=MARKER[n], lw=1, label=f"{n} el, h = 0.02 … 0.0025")
+    _lines(axes[1][1], s3["results"], "error_time", S3_ELEMENTS)
+    _lines(axes[1][2], s3["results"], "error", S3_ELEMENTS, legend=False)
     for n in S3_ELEMENTS:
-        _hline(ax, abs(s3["eig"][n][0] / s3["exact"] - 1), f"ancf modes, {n} el")
-    ax.set_title("S3: ω₁ from free vibration against the closed form\n"
-                 "(mesh + time error; dips = the two cancelling)", fontsize=10)
-    ax.set_xlabel("wall time [s]")
-    ax.set_ylabel("|ω₁ / ω₁,exact − 1|")
-    for row in axes:
-        for a in row:
-            a.grid(True, which="both", alpha=0.3)
+        _hline(axes[1][2], abs(s3["eig"][n][0] / s3["exact"] - 1), f"ancf modes, {n} el")
+    for ax, title, xlabel, ylabel, legend in zip(axes.flat, (
+            "D1 pendulum: time-discretization error of the tip at t = 1\n"
+            "(against the same-mesh dopri5 rtol 1e-10 reference)",
+            "D1 pendulum: total error of the tip at t = 1\n(against 64 elements; "
+            "colours and markers as on the left)",
+            f"D2 spin-up ω_s = 6, gen-α ρ∞ = {D2_RHO}: extreme tip deflection min u_y\n"
+            f"(error against {nf} el, h = {hf}; other integrators refused)",
+            "D2 ω_s = 6: root axial force, mean over t in [20, 30]\n"
+            "(against ρAΩ²L²/2 · (1 + 5/12 ρAΩ²L²/EA) = %.2f N)" % f_ext,
+            "S3 clamped-free, free vibration after a tip pulse: ω₁ against\n"
+            "`ancf modes` on the same mesh (the time-discretization error)",
+            "S3: ω₁ from free vibration against the closed form\n"
+            "(mesh + time error; dips = the two cancelling)"),
+            ["wall time [s] (solver only; median of 3 when < 1 s)"] + ["wall time [s]"] * 5,
+            ("|r_tip − r_ref(same mesh)| [m]", "|r_tip − r_ref(64 el)| [m]",
+             "|min u_y − min u_y(finest)| [m]", "|F / F_ext − 1|", "|ω₁ / ω₁(ancf modes) − 1|",
+             "|ω₁ / ω₁,exact − 1|"),
+            ((6, 3), None, (7, 1), (7, 1), (6, 2), None)):
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        if legend:
+            ax.legend(fontsize=legend[0], ncol=legend[1])
+        ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -857,46 +753,69 @@ def plot(path, d1, d2, s3):
 
 def git_head():
     try:
-        head = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", REPO, "status", "--porcelain", "--", "src",
-                                "generated", "codegen", "CMakeLists.txt"],
+        git = ["git", "-C", REPO]
+        head = subprocess.run(git + ["rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True).stdout.strip()
+        dirty = subprocess.run(git + ["status", "--porcelain", "--", "src", "include", "python",
+                                      "generated", "codegen", "CMakeLists.txt"],
                                capture_output=True, text=True).stdout.strip()
         return head + (" with uncommitted changes to the sources" if dirty else "")
     except OSError:
         return "?"
 
 
-def write_md(path, args, d1, d2, s3, total_s, nruns, rows):
+def build_type(module):
+    """CMAKE_BUILD_TYPE of the build tree holding the compiled module (build/python/ancf/)."""
+    cache = os.path.join(os.path.dirname(module), "..", "..", "CMakeCache.txt")
+    if not os.path.exists(cache):
+        return "?"
+    with open(cache) as f:
+        found = re.search(r"^CMAKE_BUILD_TYPE:\w+=(.*)$", f.read(), re.M)
+    return found.group(1) if found else "?"
+
+
+def write_md(path, d1, d2, s3, total_s, nruns):
     L = []
     w = L.append
-    binary = os.path.relpath(os.path.abspath(args.ancf), REPO)
-    stamp = datetime.datetime.fromtimestamp(os.path.getmtime(args.ancf)).strftime("%Y-%m-%d %H:%M")
+    module = ancf._ancf.__file__
+    stamp = datetime.datetime.fromtimestamp(os.path.getmtime(module)).strftime("%Y-%m-%d %H:%M")
     w("# Time integration: error against run time\n")
     w("Written by `scripts/dynamics_study.py`; do not edit by hand. Rerun with\n")
-    w("```sh\n/usr/bin/python3 scripts/dynamics_study.py [--keep]\n```\n")
-    w("(`--keep` keeps the generated scenes and results in the temporary directory it names, "
-      "to rerun any single case with `ancf dynamic SCENE.json -o DIR`.)\n")
-    w(f"Machine: {MACHINE}. `{binary}` (CMake Release build, file dated {stamp}), git "
-      f"{git_head()}; date {datetime.date.today().isoformat()}. The whole study "
-      f"({nruns} runs of `ancf`) took {total_s:.0f} s; load average (1 min) "
-      f"{LOAD[0]:.1f} at the start, {LOAD[1]:.1f} at the end, on 2 cores. Wall time = the solver's `wall_time_s` "
-      f"from summary.json (the integration only: no process start-up, scene reading or "
-      f"file writing); a run faster than {FAST_S:g} s was run {REPETITIONS} times and the "
-      f"median is shown. Scenes are generated into a temporary directory from the committed "
-      f"scenes (`scenes/d1_flexible_pendulum.json`, `scenes/d2_spin_up_w*.json`, "
-      f"`scenes/s3_clamped_free_modes.json`) with only the fields named below changed; "
-      f"every run of the table is a row of `docs/dynamics-study.csv`.\n")
+    w("```sh\nPYTHONPATH=build/python /usr/bin/python3 scripts/dynamics_study.py\n```\n")
+    w("(The runs are in-process, through the `ancf` Python package: each case is a scene dict "
+      "handed to `ancf.load` and `ancf.run`; written to a file, the same dict runs with "
+      "`ancf dynamic SCENE.json -o DIR`.)\n")
+    w(f"Machine: {MACHINE}. `{os.path.relpath(module, REPO)}` (ancf {ancf.__version__}, CMake "
+      f"{build_type(module)} build, file dated {stamp}), git {git_head()}; date "
+      f"{datetime.date.today().isoformat()}. The whole study ({nruns} runs of `ancf.run`) took "
+      f"{total_s:.0f} s; load average (1 min) {LOAD[0]:.1f} at the start, {LOAD[1]:.1f} at the end, "
+      f"on 2 cores. Wall time = the result's `wall_time` (the integration only, the time series "
+      f"recorded in memory: no scene reading or file writing); a run faster than {FAST_S:g} s was "
+      f"run {REPETITIONS} times and the median is shown. Scenes are Python dicts made from the "
+      f"committed scenes (`scenes/d1_flexible_pendulum.json`, `scenes/d2_spin_up_w*.json`, "
+      f"`scenes/s3_clamped_free_modes.json`) with only the fields named below changed; every run "
+      f"of the table is a row of `docs/dynamics-study.csv`. A run still going after {TIMEOUT_S} s "
+      f"(120 s for D2 with ρ∞ = 1) would be stopped at its next step and recorded as `timeout`.\n")
     w("Integrators: gen-α = `generalized_alpha` (ρ∞ = `rho_infinity`), `midpoint`, `rk4` "
-      "(fixed step h), `dopri5` (adaptive; `relative_tolerance` rtol, "
-      "`absolute_tolerance` atol). \"refused\" = `ancf` exited with status 2 before "
+      "(fixed step h), `dopri5` (adaptive; `relative_tolerance` rtol, `absolute_tolerance` atol). "
+      "\"refused\" = `ancf.run` raised `ancf.InputError` (the CLI's exit status 2) before "
       "integrating (a result, not a failure of the study); its message is in the CSV.\n")
     w("In the CSV, `error` is, per problem: " + "; ".join(f"{k}: {v}" for k, v in ERROR_DOC.items())
       + ". `role` separates the study runs from references, checks and extras.\n")
     w("![error against wall time](dynamics-study.png)\n")
+    write_d1(w, d1)
+    d1_notes(w, d1)
+    write_d2(w, d2)
+    d2_notes(w, d2)
+    write_s3(w, s3)
+    s3_notes(w, s3)
+    notes_general(w, d1, d2, s3)
+    with open(path, "w") as f:
+        f.write("\n".join(L) + "\n")
 
-    # ---- D1
-    ref, info, finest = d1["ref"], d1["refinfo"], d1["finest"]
+
+def write_d1(w, d1):
+    ref, info, finest, res = d1["ref"], d1["refinfo"], d1["finest"], d1["results"]
     w("## D1: flexible pendulum, tip position at t = 1 s\n")
     w("`scenes/d1_flexible_pendulum.json` (L = 1.2, EA = 1260, EI = 8.505e-3, ρA = 9.972, "
       "gerstmayr_irschik, pinned, gravity), `elements` and the analysis changed. Error = "
@@ -904,14 +823,12 @@ def write_md(path, args, d1, d2, s3, total_s, nruns, rows):
     w("**References.** dopri5 rtol 1e-10, atol 1e-12 on every mesh (the same-mesh reference, "
       "for the time-discretization error) and on 64 elements (for the total and mesh "
       "errors). Check with generalized-α ρ∞ = 1:\n")
-    w("| elements | tip x | tip y | mesh error (vs 64 el) | gen-α h = 2.5e-5 vs dopri5 | "
-      "Richardson(gen-α 5e-5, 2.5e-5) vs dopri5 |")
-    w("|---:|---:|---:|---:|---:|---:|")
+    head(w, "elements", "tip x", "tip y", "mesh error (vs 64 el)", "gen-α h = 2.5e-5 vs dopri5",
+         "Richardson(gen-α 5e-5, 2.5e-5) vs dopri5")
     for n in sorted(ref):
-        ga = info[n].get("ga")
-        ri = info[n].get("rich")
         w(f"| {n} | {ref[n][0]:.10f} | {ref[n][1]:.10f} | "
-          f"{fe(info[n]['mesh']) if n != finest else '(reference)'} | {fe(ga)} | {fe(ri)} |")
+          f"{fe(info[n]['mesh']) if n != finest else '(reference)'} | {fe(info[n].get('ga'))} | "
+          f"{fe(info[n].get('rich'))} |")
     w("")
     n32 = max(D1_GA_REF_ELEMENTS)
     ratio = info[16]["mesh"] / info[32]["mesh"] if info.get(32, {}).get("mesh") else float("nan")
@@ -923,108 +840,78 @@ def write_md(path, args, d1, d2, s3, total_s, nruns, rows):
       f"(16 → 32 elements divides the mesh error by {ratio:.1f}); if 32 → 64 does as well, "
       f"the 64-element reference is itself off by about {info[32]['mesh'] / max(ratio - 1, 1):.0e} "
       f"m, which bounds the total errors below but not the time errors.\n")
-    res = d1["results"]
     for key, lab, integrator, rho in SCHEMES:
-        params = [(r, r) for r in D1_RTOLS] if integrator == "dopri5" else D1_STEPS
-        params = [p for p in params if any((key, n, p) in res for n in D1_ELEMENTS)]
+        dp5 = integrator == "dopri5"
+        params = [p for p in ([(r, r) for r in D1_RTOLS] if dp5 else D1_STEPS)
+                  if any((key, n, p) in res for n in D1_ELEMENTS)]
         w(f"### D1, {lab}\n")
-        pname = "rtol = atol" if integrator == "dopri5" else "h"
-        hdr = f"| {pname} |"
-        sep = "|---:|"
-        for n in D1_ELEMENTS:
-            work = "f-evals" if integrator in ("rk4", "dopri5") else "iter."
-            hdr += (f" {n} el<br>time err. | {n} el<br>total err. | {n} el<br>wall [ms] |"
-                    f" {n} el<br>steps | {n} el<br>{work} | {n} el<br>energy drift |")
-            sep += "---:|---:|---:|---:|---:|---:|"
-        w(hdr)
-        w(sep)
+        work = "f-evals" if integrator in ("rk4", "dopri5") else "iter."
+        head(w, "rtol = atol" if dp5 else "h", *(f"{n} el<br>{c}" for n in D1_ELEMENTS for c in (
+            "time err.", "total err.", "wall [ms]", "steps", work, "energy drift")))
         for p in params:
-            line = f"| {p[0] if isinstance(p, tuple) else p:g} |"
+            line = f"| {p[0] if dp5 else p:g} |"
             for n in D1_ELEMENTS:
                 r = res.get((key, n, p))
-                if r is None:
-                    line += " | | | | | |"
-                elif r["status"] != "converged":
-                    line += f" *{r['status']}* | | | | | |"
+                if r is None or not ok(r):
+                    line += (f" *{r['status']}*" if r else "") + " | | | | | |"
                 else:
-                    wk = r["force_evaluations"] if integrator in ("rk4", "dopri5") else r["iterations"]
-                    steps = f"{r['steps']}" + (f" (+{r['rejected_steps']} rej.)" if r["rejected_steps"] else "")
                     line += (f" {fe(r['error_time'])} | {fe(r['error'])} | {fms(r['wall_time_s'])} |"
-                             f" {steps} | {wk} | {fe(r['energy_drift'], 1)} |")
+                             f" {steps_of(r)} | {work_of(r)} | {fe(r['energy_drift'], 1)} |")
             w(line)
-        # observed orders (time error, finest mesh converged pairs)
-        orders = []
+        orders = []     # observed orders of the time error, successive converged pairs
         for n in D1_ELEMENTS:
-            seq = [(p, res[(key, n, p)]) for p in params if (key, n, p) in res
-                   and res[(key, n, p)]["status"] == "converged"]
-            os_ = []
-            for (p1, r1), (p2, r2) in zip(seq, seq[1:]):
-                ratio = (p1[0] / p2[0]) if isinstance(p1, tuple) else (p1 / p2)
-                o = order(r1["error_time"], r2["error_time"], ratio)
-                if o is not None:
-                    os_.append(f"{o:.1f}")
+            seq = [(p[0] if dp5 else p, res[(key, n, p)]) for p in params if ok(res.get((key, n, p)))]
+            os_ = [order(r1["error_time"], r2["error_time"], p1 / p2)
+                   for (p1, r1), (p2, r2) in zip(seq, seq[1:])]
+            os_ = [f"{o:.1f}" for o in os_ if o is not None]
             orders.append(f"{n} el: {', '.join(os_) if os_ else '–'}")
-        unit = "per decade of tolerance" if integrator == "dopri5" else "per halving of h"
-        w(f"\nObserved order of the time error ({'log(e1/e2)/log(rtol1/rtol2)' if integrator == 'dopri5' else 'log2 of successive ratios'}, {unit}): " + "; ".join(orders) + ".\n")
-        refused = [r for (k, n, p), r in res.items() if k == key and r["status"] == "refused"]
+        w("\nObserved order of the time error ("
+          + ("log(e1/e2)/log(rtol1/rtol2), per decade of tolerance" if dp5
+             else "log2 of successive ratios, per halving of h") + "): " + "; ".join(orders) + ".\n")
+        refused = {}
+        for (k, n, p), r in res.items():
+            if k == key and r["status"] == "refused":
+                refused.setdefault(n, r)
         if refused:
             w("Refused runs and the tool's message (first of each mesh):\n")
-            seen = set()
-            for r in refused:
-                if r["elements"] in seen:
-                    continue
-                seen.add(r["elements"])
-                w(f"- {r['elements']} el, h = {r.get('time_step')}: `{r['message']}`")
+            for n, r in refused.items():
+                w(f"- {n} el, h = {r.get('time_step')}: `{r['message']}`")
             w("")
-    d1_notes(w, d1)
 
-    # ---- D2
-    meas, (nf, hf) = d2["meas"], d2["finest"]
+
+def write_d2(w, d2):
+    meas, (nf, hf), steps = d2["meas"], d2["finest"], d2["steps"]
     fin = meas[(6, nf, hf)]
     w("## D2: spin-up of a flexible blade\n")
     w(f"`scenes/d2_spin_up_w6.json` (L = 10, EA = 2.8e7, EI = 1.4e4, ρA = 1.2, hub angle "
       f"prescribed by the spin-up law, T_s = 15 s, 30 s simulated), gen-α ρ∞ = {D2_RHO} (the "
-      f"scenes' value), output every step; `elements` and `time_step` changed. u_y = "
-      f"`blade_N_in_hub_uy`, the tip's transverse deflection in the hub frame. Its extremes "
-      f"are the discrete extremes refined by the parabola through the neighbouring steps. "
-      f"Root axial force = λ of `joints[1]` rows 0, 1 projected on (cos θ, sin θ), θ = "
-      f"`hub_angle`, time-averaged over t in [20, 30] (positive = tension: the hub pulls the "
+      f"scenes' value), output every step; `elements` and `time_step` changed. u_y = the tip's "
+      f"transverse deflection in the hub frame (the CLI's `blade_N_in_hub_uy`, here from the "
+      f"tip's displacement and the hub angle θ of the spin-up law, the hub pinned at the "
+      f"origin). Its extremes are the discrete extremes refined by the parabola through the "
+      f"neighbouring steps. Root axial force = λ of `joints[1]` rows 0, 1 projected on "
+      f"(cos θ, sin θ), time-averaged over t in [20, 30] (positive = tension: the hub pulls the "
       f"blade inwards); steady-spin value ρA Ω² L²/2.\n")
     w("### Most negative tip deflection min u_y [m] (ω_s = 6)\n")
-    hdr = "| elements |" + "".join(f" h = {h:g} |" for h in d2["steps"])
-    w(hdr)
-    w("|---:|" + "---:|" * len(d2["steps"]))
+    head(w, "elements", *(f"h = {h:g}" for h in steps))
     for n in d2["elements"]:
-        line = f"| {n} |"
-        for h in d2["steps"]:
-            r = meas.get((6, n, h), {})
-            line += (f" {r['d2_min_uy']:.7f} (t = {r['d2_t_min']:.3f}) |" if "d2_min_uy" in r
-                     else f" *{r.get('status', '–')}* |")
-        w(line)
+        w(f"| {n} |" + "".join(
+            f" {r['d2_min_uy']:.7f} (t = {r['d2_t_min']:.3f}) |" if "d2_min_uy" in r
+            else f" *{r.get('status', '–')}* |" for r in (meas.get((6, n, h), {}) for h in steps)))
     w("")
     w(f"Errors against the finest run ({nf} el, h = {hf}: min u_y = {fin['d2_min_uy']:.8f} m):\n")
-    w("| elements |" + "".join(f" h = {h:g}<br>error | h = {h:g}<br>wall [s] | h = {h:g}<br>iter. |"
-                               for h in d2["steps"]))
-    w("|---:|" + "---:|---:|---:|" * len(d2["steps"]))
+    head(w, "elements", *(f"h = {h:g}<br>{c}" for h in steps for c in ("error", "wall [s]", "iter.")))
     for n in d2["elements"]:
-        line = f"| {n} |"
-        for h in d2["steps"]:
-            r = meas.get((6, n, h), {})
-            if "d2_min_uy" in r:
-                e = r.get("error", 0.0)
-                line += f" {fe(e) if e else '(finest)'} | {r['wall_time_s']:.3g} | {r['iterations']} |"
-            else:
-                line += f" *{r.get('status', '–')}* | | |"
-        w(line)
+        w(f"| {n} |" + "".join(
+            f" {fe(r['error']) if r.get('error', 0.0) else '(finest)'} | {r['wall_time_s']:.3g} | "
+            f"{r['iterations']} |" if "d2_min_uy" in r else f" *{r.get('status', '–')}* | | |"
+            for r in (meas.get((6, n, h), {}) for h in steps)))
     w("")
     w("### Most positive tip deflection max u_y, value at t = 30, root axial force (ω_s = 6)\n")
-    w("| elements | h | max u_y [m] (t) | u_y(30) [m] | root force [N], mean over [20, 30] | min … max over [20, 30] | energy drift |")
-    w("|---:|---:|---:|---:|---:|---:|---:|")
-    for n in d2["elements"]:
-        for h in d2["steps"]:
-            r = meas.get((6, n, h), {})
-            if "d2_min_uy" not in r:
-                continue
+    head(w, "elements", "h", "max u_y [m] (t)", "u_y(30) [m]", "root force [N], mean over [20, 30]",
+         "min … max over [20, 30]", "energy drift")
+    for (om, n, h), r in meas.items():
+        if om == 6 and "d2_min_uy" in r:
             w(f"| {n} | {h:g} | {r['d2_max_uy']:.6f} ({r['d2_t_max']:.2f}) | {r['d2_uy_end']:.6f} | "
               f"{r['d2_root_force']:.2f} | {r['d2_root_force_min']:.0f} … {r['d2_root_force_max']:.0f} | "
               f"{fe(r['energy_drift'], 1)} |")
@@ -1032,45 +919,46 @@ def write_md(path, args, d1, d2, s3, total_s, nruns, rows):
     w("### ω_s = 4 and 10\n")
     w("Root force references: rigid ρA Ω² L²/2, and with the blade's stretch "
       "ρA Ω² L²/2 · (1 + (5/12) ρA Ω² L²/EA) (next section).\n")
-    w("| ω_s | elements | h | min u_y [m] (t) | max u_y [m] (t) | u_y(30) [m] | root force [N] | rigid [N] | extensible [N] | wall [s] |")
-    w("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    head(w, "ω_s", "elements", "h", "min u_y [m] (t)", "max u_y [m] (t)", "u_y(30) [m]",
+         "root force [N]", "rigid [N]", "extensible [N]", "wall [s]")
     for om in (4, 6, 10):
         for n, h in d2["others"]:
             r = meas.get((om, n, h), {})
-            if "d2_min_uy" not in r:
-                if r:
-                    w(f"| {om} | {n} | {h:g} | *{r['status']}* | | | | | | |")
-                continue
-            w(f"| {om} | {n} | {h:g} | {r['d2_min_uy']:.6f} ({r['d2_t_min']:.2f}) | "
-              f"{r['d2_max_uy']:.6f} ({r['d2_t_max']:.2f}) | {r['d2_uy_end']:.6f} | "
-              f"{r['d2_root_force']:.2f} | {D2_RHOA * om ** 2 * D2_L ** 2 / 2:.0f} | "
-              f"{D2_RHOA * om ** 2 * D2_L ** 2 / 2 * (1 + 5 / 12 * D2_RHOA * om ** 2 * D2_L ** 2 / D2_EA):.2f} | "
-              f"{r['wall_time_s']:.3g} |")
+            rigid = D2_RHOA * om ** 2 * D2_L ** 2 / 2
+            if "d2_min_uy" in r:
+                w(f"| {om} | {n} | {h:g} | {r['d2_min_uy']:.6f} ({r['d2_t_min']:.2f}) | "
+                  f"{r['d2_max_uy']:.6f} ({r['d2_t_max']:.2f}) | {r['d2_uy_end']:.6f} | "
+                  f"{r['d2_root_force']:.2f} | {rigid:.0f} | "
+                  f"{rigid * (1 + 5 / 12 * D2_RHOA * om ** 2 * D2_L ** 2 / D2_EA):.2f} | "
+                  f"{r['wall_time_s']:.3g} |")
+            elif r:
+                w(f"| {om} | {n} | {h:g} | *{r['status']}* | | | | | | |")
     w("")
-    d2_notes(w, d2)
 
-    # ---- S3
+
+def write_s3(w, s3):
+    res3, exact = s3["results"], s3["exact"]
     w("## S3: first frequency of a clamped-free beam from free vibration\n")
-    zcs = [abs(r["s3_omega1_zero_crossing"] / r["s3_omega1"] - 1) for r in s3["results"].values()
-           if r.get("s3_omega1_zero_crossing") and math.isfinite(r["s3_omega1_zero_crossing"])]
-    zc_err = max(zcs) if zcs else float("nan")
-    a2s = [r["s3_mode2_amplitude_ratio"] for r in s3["results"].values()
-           if r.get("s3_mode2_amplitude_ratio") and math.isfinite(r["s3_mode2_amplitude_ratio"])]
-    s2s = [r["s3_mode2_slope_ratio"] for r in s3["results"].values()
-           if r.get("s3_mode2_slope_ratio") and math.isfinite(r["s3_mode2_slope_ratio"])]
-    a2 = statistics.median(a2s) if a2s else float("nan")
-    s2 = statistics.median(s2s) if s2s else float("nan")
+
+    def finite(field):
+        return [r[field] for r in res3.values() if r.get(field) and math.isfinite(r[field])]
+
+    zc_err = max((abs(r["s3_omega1_zero_crossing"] / r["s3_omega1"] - 1) for r in res3.values()
+                  if r.get("s3_omega1_zero_crossing") and math.isfinite(r["s3_omega1_zero_crossing"])),
+                 default=float("nan"))
+    a2, s2 = (statistics.median(v) if v else float("nan")
+              for v in (finite("s3_mode2_amplitude_ratio"), finite("s3_mode2_slope_ratio")))
     amp_shift = max((abs(r["s3_omega1"] / r["s3_omega1_predicted"] - 1)
-                     for (n, f), r in s3["amplitude"].items()
-                     if f == S3_PULSE_F and r["status"] == "converged"), default=float("nan"))
+                     for (n, f), r in s3["amplitude"].items() if f == S3_PULSE_F and ok(r)),
+                    default=float("nan"))
     w(f"`scenes/s3_clamped_free_modes.json`'s beam (L = {s3['L']:g}, EI = {s3['EI']:g}, "
       f"ρA = {s3['rhoA']:g}, EA = 1e6, gerstmayr_irschik, clamped), a tip force [0, "
       f"{S3_PULSE_F:g}] N with a `table` time function: sin²(πt/{S3_PULSE_T:g}) sampled at "
-      f"{S3_PULSE_POINTS + 1} points over {S3_PULSE_T:g} s (1/{2 * math.pi / s3['exact'] / S3_PULSE_T:.0f} "
+      f"{S3_PULSE_POINTS + 1} points over {S3_PULSE_T:g} s (1/{2 * math.pi / exact / S3_PULSE_T:.0f} "
       f"of the first period), then free until t = {S3_END:g} s (about "
-      f"{(S3_END - S3_PULSE_T) * s3['exact'] / (2 * math.pi):.1f} periods); output every "
+      f"{(S3_END - S3_PULSE_T) * exact / (2 * math.pi):.1f} periods); output every "
       f"{S3_OUTPUT:g} s (every step for h ≥ {S3_OUTPUT:g}). The tip amplitude is "
-      f"~{max(r.get('s3_max_tip', 0) for r in s3['results'].values()):.1e} m, so the response "
+      f"~{max(r.get('s3_max_tip', 0) for r in res3.values()):.1e} m, so the response "
       f"is linear: at this amplitude ω₁ differs from the linear model's by at most "
       f"{amp_shift:.0e} (amplitude check below).\n")
     w(f"**Estimating ω₁.** The tip's u_y from t = {S3_FIT_START} s is sampled every "
@@ -1082,7 +970,8 @@ def write_md(path, args, d1, d2, s3, total_s, nruns, rows):
       f"largest component. A fixed-step scheme applied to a linear structure gives, mode "
       f"by mode, a sampled damped sinusoid at its *discrete* frequency, which the pencil "
       f"recovers without windowing or zero-crossing bias: the measured error is the "
-      f"scheme's period error (how closely, the \"predicted\" column and the notes say). The column \"predicted\" is that discrete "
+      f"scheme's period error (how closely, the \"predicted\" column and the notes say). The column "
+      f"\"predicted\" is that discrete "
       f"frequency computed from the scheme's amplification matrix for q'' + ω² q = 0 with "
       f"ω = the `ancf modes` ω₁ of the same mesh. Cross-check (column \"LS fit\"): a "
       f"least-squares fit of {S3_LS_MODES} damped sinusoids (frequencies and decay rates by "
@@ -1092,38 +981,32 @@ def write_md(path, args, d1, d2, s3, total_s, nruns, rows):
       f"first's amplitude and ~{s2:.0%} of its slope (pencil amplitudes, median over the "
       f"runs), which shifts every crossing; over 3 "
       f"periods they miss ω₁ by up to {zc_err:.0e} (see `s3_omega1_zero_crossing`).\n")
-    exact = s3["exact"]
     w(f"Closed form ω₁ = 1.87510406871² √(EI/(ρA L⁴)) = {exact:.10f} rad/s. `ancf modes` "
       f"(K φ = ω² M φ) on the same meshes:\n")
-    w("| elements | ω₁ (ancf modes) | relative error |")
-    w("|---:|---:|---:|")
+    head(w, "elements", "ω₁ (ancf modes)", "relative error")
     for n in S3_ELEMENTS:
         w(f"| {n} | {s3['eig'][n][0]:.10f} | {s3['eig'][n][0] / exact - 1:+.2e} |")
     w("")
-    res3 = s3["results"]
     for key, lab, integrator, rho in SCHEMES:
-        entries = sorted({(p, n) for (k, n, p) in res3 if k == key},
-                         key=lambda x: (-(x[0] or 0), x[1]))
+        entries = sorted({(p, n) for (k, n, p) in res3 if k == key}, key=lambda x: (x[1], -(x[0] or 0)))
         if not entries:
             continue
         w(f"### S3, {lab}\n")
-        w("| elements | " + ("rtol" if integrator == "dopri5" else "h") +
-          " | ω₁ free vibration | vs closed form | vs ancf modes (time error) | predicted time error | ω₁ h | numerical damping ratio | ω₁ LS fit | wall [ms] | steps | " +
-          ("f-evals" if integrator in ("rk4", "dopri5") else "iter.") + " |")
-        w("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-        for p, n in sorted(entries, key=lambda x: (x[1], -(x[0] or 0))):
-            r = res3[(key, n, p)]
-            if r["status"] != "converged":
+        head(w, "elements", "rtol" if integrator == "dopri5" else "h", "ω₁ free vibration",
+             "vs closed form", "vs ancf modes (time error)", "predicted time error", "ω₁ h",
+             "numerical damping ratio", "ω₁ LS fit", "wall [ms]", "steps",
+             "f-evals" if integrator in ("rk4", "dopri5") else "iter.")
+        for p, n in entries:
+            r, eig1 = res3[(key, n, p)], s3["eig"][n][0]
+            if not ok(r):
                 w(f"| {n} | {p:g} | *{r['status']}* | | | | | | | | | |")
                 continue
             pred = r.get("s3_omega1_predicted")
-            pe = (pred / s3["eig"][n][0] - 1) if pred not in (None, "") and math.isfinite(pred) else None
-            wk = r["force_evaluations"] if integrator in ("rk4", "dopri5") else r["iterations"]
-            wh = f"{s3['eig'][n][0] * p:.3g}" if integrator != "dopri5" else "–"
+            pe = f"{pred / eig1 - 1:+.2e}" if pred not in (None, "") and math.isfinite(pred) else "–"
+            wh = f"{eig1 * p:.3g}" if integrator != "dopri5" else "–"
             w(f"| {n} | {p:g} | {r['s3_omega1']:.9f} | {r['s3_omega1'] / exact - 1:+.2e} | "
-              f"{r['s3_signed_time_error']:+.2e} | {('%+.2e' % pe) if pe is not None else '–'} | {wh} | "
-              f"{r['s3_damping_ratio']:.1e} | {r['s3_omega1_ls']:.9f} | {fms(r['wall_time_s'])} | "
-              f"{r['steps']}{(' (+%d rej.)' % r['rejected_steps']) if r['rejected_steps'] else ''} | {wk} |")
+              f"{r['s3_signed_time_error']:+.2e} | {pe} | {wh} | {r['s3_damping_ratio']:.1e} | "
+              f"{r['s3_omega1_ls']:.9f} | {fms(r['wall_time_s'])} | {steps_of(r)} | {work_of(r)} |")
         w("")
         refused = [r for (k, n, p), r in res3.items() if k == key and r["status"] == "refused"]
         for r in refused:
@@ -1134,23 +1017,21 @@ def write_md(path, args, d1, d2, s3, total_s, nruns, rows):
     w(f"midpoint, h = {S3_AMPLITUDE_H:g}, the pulse scaled; \"shift\" = measured ω₁ against the "
       f"predicted discrete frequency of the linear model (so the scheme's period error cancels), "
       f"divided by (a/L)², a = the largest |u_y| of the tip:\n")
-    w("| elements | peak force [N] | a/L | ω₁ measured | shift vs linear | shift / (a/L)² |")
-    w("|---:|---:|---:|---:|---:|---:|")
+    head(w, "elements", "peak force [N]", "a/L", "ω₁ measured", "shift vs linear", "shift / (a/L)²")
     for (n, force), r in sorted(s3["amplitude"].items()):
-        if r["status"] != "converged":
+        if not ok(r):
             w(f"| {n} | {force:g} | *{r['status']}* | | | |")
             continue
-        sh = r["s3_omega1"] / r["s3_omega1_predicted"] - 1
-        a = r["s3_max_tip"] / s3["L"]
+        sh, a = r["s3_omega1"] / r["s3_omega1_predicted"] - 1, r["s3_max_tip"] / s3["L"]
         w(f"| {n} | {force:g} | {a:.2e} | {r['s3_omega1']:.10f} | {sh:+.2e} | {sh / a ** 2:+.3f} |")
     w("")
-    s3_notes(w, s3)
-    notes_general(w, d1, d2, s3)
-    with open(path, "w") as f:
-        f.write("\n".join(L) + "\n")
 
 
 # Commentary: each function states what the tables show, with the numbers taken from the runs.
+
+def converged(res, key, n=None):
+    return [r for (k, nn, p), r in res.items() if k == key and n in (None, nn) and ok(r)]
+
 
 def d1_notes(w, d1):
     res = d1["results"]
@@ -1158,25 +1039,22 @@ def d1_notes(w, d1):
 
     def best(key, n, tol):
         """Cheapest converged run of scheme `key` on n elements with time error <= tol."""
-        c = [r for (k, nn, p), r in res.items() if k == key and nn == n and r["status"] == "converged"
-             and r.get("error_time", 1) <= tol]
+        c = [r for r in converged(res, key, n) if r.get("error_time", 1) <= tol]
         return min(c, key=lambda r: r["wall_time_s"]) if c else None
 
     for tol in (1e-4, 1e-6):
         parts = []
         for key, lab, _, _ in SCHEMES:
             b = best(key, 16, tol)
-            if b:
-                param = b.get("time_step") or b.get("relative_tolerance")
-                parts.append(f"{lab} {fms(b['wall_time_s'])} ms ({'h' if b.get('time_step') else 'rtol'} = {param:g})")
-            else:
-                parts.append(f"{lab}: not reached")
+            param = b and (b.get("time_step") or b.get("relative_tolerance"))
+            parts.append(f"{lab} {fms(b['wall_time_s'])} ms ({'h' if b.get('time_step') else 'rtol'} = "
+                         f"{param:g})" if b else f"{lab}: not reached")
         w(f"- Cheapest run with a time error ≤ {tol:g} m on 16 elements: " + "; ".join(parts) + ".")
     for key, lab, integrator, _ in SCHEMES:
         parts = []
         for n in D1_ELEMENTS:
-            seq = sorted([(p[0] if isinstance(p, tuple) else p, r) for (k, nn, p), r in res.items()
-                          if k == key and nn == n and r["status"] == "converged"], key=lambda x: -x[0])
+            seq = sorted(((p[0] if isinstance(p, tuple) else p, r) for (k, nn, p), r in res.items()
+                          if k == key and nn == n and ok(r)), key=lambda x: -x[0])
             if len(seq) >= 2:
                 (p1, r1), (p2, r2) = seq[-2], seq[-1]
                 o = order(r1["error_time"], r2["error_time"], p1 / p2)
@@ -1185,52 +1063,54 @@ def d1_notes(w, d1):
         if parts:
             what = "error ∝ rtol^k, k" if integrator == "dopri5" else "order"
             w(f"- {lab}: {what} from the two finest settings: " + ", ".join(parts) + ".")
-    imp = [r for (k, n, p), r in res.items() if k in ("ga1", "ga08", "mid") and r["status"] == "converged"]
+    imp = [r for k in ("ga1", "ga08", "mid") for r in converged(res, k)]
     if imp:
         worst = max(imp, key=lambda r: r["iterations"] / r["steps"])
-        grows = []
-        for key in ("ga1", "ga08", "mid"):
-            for n in D1_ELEMENTS:
-                for h1, h2 in zip(D1_STEPS, D1_STEPS[1:]):
-                    r1, r2 = res.get((key, n, h1)), res.get((key, n, h2))
-                    if (r1 and r2 and r1["status"] == r2["status"] == "converged"
-                            and r2["error_time"] > 0.8 * r1["error_time"]):
-                        grows.append(f"{LABEL[key]} {n} el {h1:g} → {h2:g}")
-        w(f"- The implicit schemes reach their second order only at the smallest steps; at larger "
-          f"ones the error is erratic"
+        grows = [f"{LABEL[key]} {n} el {h1:g} → {h2:g}" for key in ("ga1", "ga08", "mid")
+                 for n in D1_ELEMENTS for h1, h2 in zip(D1_STEPS, D1_STEPS[1:])
+                 if ok(res.get((key, n, h1))) and ok(res.get((key, n, h2)))
+                 and res[(key, n, h2)]["error_time"] > 0.8 * res[(key, n, h1)]["error_time"]]
+        w("- The implicit schemes reach their second order only at the smallest steps; at larger "
+          "ones the error is erratic"
           + (f" (halving h gains less than 20 % or loses, in: {'; '.join(grows)})" if grows else "")
           + f" and Newton needs up to {worst['iterations'] / worst['steps']:.1f} iterations per step "
           f"({LABEL[worst['scheme']]}, {worst['elements']} el, h = {worst['time_step']:g}) against "
           f"2 in the asymptotic range. D1's pendulum stretches strongly and its axial "
           f"frequencies (ω_max ~ 700 … 1400 rad/s on 8 … 16 elements, from the rk4 refusals) "
           f"are under-resolved at ω h ≳ 1.")
-    b_imp = [best(k, 16, 1e-4) for k in ("ga1", "ga08", "mid")]
-    b_exp = [best(k, 16, 1e-4) for k in ("rk4", "dp5")]
-    b_imp = [b for b in b_imp if b]
-    b_exp = [b for b in b_exp if b]
+    b_imp = [b for b in (best(k, 16, 1e-4) for k in ("ga1", "ga08", "mid")) if b]
+    b_exp = [b for b in (best(k, 16, 1e-4) for k in ("rk4", "dp5")) if b]
     if b_imp and b_exp:
-        ti = min(b["wall_time_s"] for b in b_imp)
-        te = min(b["wall_time_s"] for b in b_exp)
+        ti, te = (min(b["wall_time_s"] for b in bs) for bs in (b_imp, b_exp))
         w(f"- D1 is not stiff, so the explicit schemes win on error per wall time: for a time "
           f"error ≤ 1e-4 m on 16 elements the cheapest explicit run is {ti / te:.1f}× faster "
           f"than the cheapest implicit one; only rk4's stability limit (refused above it, the "
           f"largest stable step named in the message) bounds them.")
-    w(f"- Mesh error of the tip at t = 1 (same-mesh reference against 64 elements): "
+    w("- Mesh error of the tip at t = 1 (same-mesh reference against 64 elements): "
       + ", ".join(f"{n} el {fe(d1['refinfo'][n]['mesh'])} m" for n in D1_ELEMENTS + [32]) +
       ". Above a time error of about the mesh error the total error is the mesh's: the "
       "right-hand panel flattens onto the dotted lines.")
+
+
+def digits(v, est):
+    """v rounded to its correct significant digits, floor(-log10(est/|v|))."""
+    if v == 0 or est <= 0:
+        return f"{v:g}"
+    sig = int(math.floor(-math.log10(est / abs(v))))
+    if sig < 1:
+        return "none"
+    decimals = sig - 1 - int(math.floor(math.log10(abs(v))))
+    return f"{v:.{decimals}f}" if decimals >= 0 else f"{round(v, decimals):.0f}"
 
 
 def d2_notes(w, d2):
     meas, (nf, hf) = d2["meas"], d2["finest"]
     fin = meas[(6, nf, hf)]
     w("### D2: which digits are converged\n")
-    steps, els = d2["steps"], d2["elements"]
-    nprev = els[-2]
-    h1, h2, h3 = steps[-1], steps[-2], steps[-3]
-    om, ea_term = 6.0, D2_RHOA * 36 * D2_L ** 2 / D2_EA
-    f_rigid = D2_RHOA * om ** 2 * D2_L ** 2 / 2
-    f_ext = f_rigid * (1 + 5 / 12 * ea_term)
+    nprev = d2["elements"][-2]
+    h1, h2, h3 = d2["steps"][-1], d2["steps"][-2], d2["steps"][-3]
+    f_rigid = D2_RHOA * 6.0 ** 2 * D2_L ** 2 / 2
+    f_ext = f_rigid * (1 + 5 / 12 * (D2_RHOA * 36 * D2_L ** 2 / D2_EA))
     w(f"Per quantity, at {nf} elements: the values at h = {h3:g}, {h2:g}, {h1:g}; the observed "
       f"order p = log2((v({h3:g}) − v({h2:g}))/(v({h2:g}) − v({h1:g}))); Richardson's "
       f"extrapolation R = v({h1:g}) + (v({h1:g}) − v({h2:g}))/3 (second order); the "
@@ -1238,20 +1118,8 @@ def d2_notes(w, d2):
       f"{nf} el at h = {h1:g}|, and of R, |R − R'| + the mesh change, R' the same "
       f"extrapolation from h = {h3:g}, {h2:g}. \"Converged digits\" = the value rounded to "
       f"floor(−log10(uncertainty/|value|)) significant digits.\n")
-    w(f"| quantity | v({h3:g}) | v({h2:g}) | v({h1:g}) | p | mesh change | ± finest | "
-      f"converged digits (finest run) | R | ± R | converged digits (R) |")
-    w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-
-    def digits(v, est):
-        """v rounded to its correct significant digits, floor(-log10(est/|v|))."""
-        if v == 0 or est <= 0:
-            return f"{v:g}"
-        sig = int(math.floor(-math.log10(est / abs(v))))
-        if sig < 1:
-            return "none"
-        decimals = sig - 1 - int(math.floor(math.log10(abs(v))))
-        return f"{v:.{decimals}f}" if decimals >= 0 else f"{round(v, decimals):.0f}"
-
+    head(w, "quantity", f"v({h3:g})", f"v({h2:g})", f"v({h1:g})", "p", "mesh change", "± finest",
+         "converged digits (finest run)", "R", "± R", "converged digits (R)", first="---")
     conv = {}
     for key, label, fmt in (("d2_min_uy", "min u_y [m]", ".8f"), ("d2_max_uy", "max u_y [m]", ".8f"),
                             ("d2_uy_end", "u_y(30) [m]", ".8f"),
@@ -1263,13 +1131,10 @@ def d2_notes(w, d2):
         dm = abs(v1 - vm)
         p = (math.log2((v3 - v2) / (v2 - v1)) if (v2 - v1) != 0 and (v3 - v2) / (v2 - v1) > 0
              else float("nan"))
-        rich = v1 + (v1 - v2) / 3
-        rich2 = v2 + (v2 - v3) / 3
-        e_fin = abs(v1 - v2) / 3 + dm
-        e_r = abs(rich - rich2) + dm
-        if key == "d2_root_force":     # plus the dependence of the mean on its window
-            e_fin += fin.get("d2_root_force_window", 0.0)
-            e_r += fin.get("d2_root_force_window", 0.0)
+        rich, rich2 = v1 + (v1 - v2) / 3, v2 + (v2 - v3) / 3
+        # the root force: plus the dependence of the mean on its window
+        window = fin.get("d2_root_force_window", 0.0) if key == "d2_root_force" else 0.0
+        e_fin, e_r = abs(v1 - v2) / 3 + dm + window, abs(rich - rich2) + dm + window
         conv[key] = (v1, e_fin, rich, e_r, p)
         w(f"| {label} | {v3:{fmt}} | {v2:{fmt}} | {v1:{fmt}} | {p:.2f} | {dm:.1e} | {e_fin:.1e} | "
           f"**{digits(v1, e_fin)}** | {rich:{fmt}} | {e_r:.1e} | **{digits(rich, e_r)}** |")
@@ -1296,54 +1161,50 @@ def d2_notes(w, d2):
           f"{f_rigid:.0f} N for a rigid blade ({v1 / f_rigid - 1:+.1e} and {r / f_rigid - 1:+.1e}). "
           f"The blade stretches: a uniformly spinning extensible bar has "
           f"N(0) = ρAΩ²L²/2 · (1 + (5/12) ρAΩ²L²/EA + …) = {f_ext:.3f} N, and the extrapolated "
-          f"value matches that to {r - f_ext:+.3f} N ({r / f_ext - 1:+.1e}), {'within' if abs(r - f_ext) <= er else 'outside'} the "
-          f"±{er:.3f} N of the table, most of which is the "
-          f"±{fin.get('d2_root_force_window', float('nan')):.3f} N by which the mean moves when "
-          f"its window is shortened by 2 s at either end.")
-    refused = d2["refused"]
+          f"value matches that to {r - f_ext:+.3f} N ({r / f_ext - 1:+.1e}), "
+          f"{'within' if abs(r - f_ext) <= er else 'outside'} the ±{er:.3f} N of the table, most of "
+          f"which is the ±{fin.get('d2_root_force_window', float('nan')):.3f} N by which the mean "
+          f"moves when its window is shortened by 2 s at either end.")
     w("- The other integrators on D2 (10 el, h = 0.01): " + "; ".join(
         f"{LABEL[k]} {r['status']}" + (f" (`{r['message']}`)" if r["message"] else "")
-        for k, r in refused.items()) + ".")
+        for k, r in d2["refused"].items()) + ".")
     r1 = d2["rho1"]
-    if r1.get("d2_blew_up"):
-        w(f"- **ρ∞ = 1 on D2 is unstable.** The scene's own setting (10 el, h = 0.01) with "
-          f"`rho_infinity` 1, run to t = {D2_RHO1_END:g}: the kinetic energy jumps from "
-          f"{r1['d2_jump_from']:.4g} J to {r1['d2_jump_to']:.4g} J in one accepted step at "
-          f"t = {r1['d2_jump_t']:.4f} s (energy balance 'total' {r1['d2_total_before']:.3g} → "
-          f"{r1['d2_total_after']:.3g} J), yet the run ends with status "
-          f"`{r1['status']}`, {r1['steps']} steps ({r1['rejected_steps']} rejected), energy drift "
-          f"{r1['energy_drift']:.3g} in summary.json. See the notes at the end.")
-    else:
-        w(f"- **ρ∞ = 1 on D2 is unstable.** The scene's own setting (10 el, h = 0.01) with "
-          f"`rho_infinity` 1, run to t = {D2_RHO1_END:g}: status `{r1['status']}` at "
-          f"t = {r1.get('time_reached', float('nan')):.4g} s ({r1.get('message', '')}), "
-          f"energy drift {r1['energy_drift']:.3g}.")
+    w(f"- **ρ∞ = 1 on D2 is unstable.** The scene's own setting (10 el, h = 0.01) with "
+      f"`rho_infinity` 1, run to t = {D2_RHO1_END:g}: " + (
+          f"the kinetic energy jumps from {r1['d2_jump_from']:.4g} J to {r1['d2_jump_to']:.4g} J "
+          f"in one accepted step at t = {r1['d2_jump_t']:.4f} s (energy balance 'total' "
+          f"{r1['d2_total_before']:.3g} → {r1['d2_total_after']:.3g} J), yet the run ends with "
+          f"status `{r1['status']}`, {r1['steps']} steps ({r1['rejected_steps']} rejected), energy "
+          f"drift {r1['energy_drift']:.3g} in its result. See the notes at the end."
+          if r1.get("d2_blew_up") else
+          f"status `{r1['status']}` at t = {fnum(r1.get('time_reached'))} s "
+          f"({r1.get('message', '')}), energy drift {fnum(r1['energy_drift'], '.3g')}."))
     w("")
+
+
+def fnum(x, fmt=".4g"):
+    return format(float("nan") if x in ("", None) else x, fmt)
 
 
 def s3_notes(w, s3):
     res = s3["results"]
     w("### S3: what the tables show\n")
     for key in ("ga1", "ga08", "mid"):
-        seq = sorted([(p, r) for (k, n, p), r in res.items() if k == key and n == 16
-                      and r["status"] == "converged"], key=lambda x: -x[0])
-        ords = []
-        for (p1, r1), (p2, r2) in zip(seq, seq[1:]):
-            o = order(abs(r1["s3_signed_time_error"]), abs(r2["s3_signed_time_error"]), p1 / p2)
-            if o is not None:
-                ords.append(f"{o:.2f}")
+        seq = sorted([(r["time_step"], r) for r in converged(res, key, 16)], key=lambda x: -x[0])
+        ords = [order(abs(r1["s3_signed_time_error"]), abs(r2["s3_signed_time_error"]), p1 / p2)
+                for (p1, r1), (p2, r2) in zip(seq, seq[1:])]
         coef = [r["s3_signed_time_error"] / (r["s3_omega1_eigen"] * p) ** 2 for p, r in seq]
         dev = [abs(r["s3_omega1"] / r["s3_omega1_predicted"] - 1) for p, r in seq
                if r.get("s3_omega1_predicted")]
-        w(f"- {LABEL[key]}, 16 el: time error ratio orders {', '.join(ords)}; error/(ω₁h)² = "
+        w(f"- {LABEL[key]}, 16 el: time error ratio orders "
+          f"{', '.join(f'{o:.2f}' for o in ords if o is not None)}; error/(ω₁h)² = "
           f"{min(coef):+.4f} … {max(coef):+.4f} (period elongation, second order; -1/12 = "
           f"{-1 / 12:+.4f} for the trapezoidal rule); measured ω₁ matches the "
           f"amplification-matrix prediction to {max(dev):.1e} relative at worst.")
-    eigs = s3["eig"]
-    me = [abs(eigs[n][0] / s3["exact"] - 1) for n in S3_ELEMENTS]
-    expl = [r for (k, n, p), r in res.items() if k in ("rk4", "dp5") and r["status"] == "converged"]
+    me = [abs(s3["eig"][n][0] / s3["exact"] - 1) for n in S3_ELEMENTS]
+    expl = converged(res, "rk4") + converged(res, "dp5")
     fine = res.get(("ga1", S3_ELEMENTS[-1], min(s3["steps"])))
-    t_fine = abs(fine["s3_signed_time_error"]) if fine and fine["status"] == "converged" else float("nan")
+    t_fine = abs(fine["s3_signed_time_error"]) if ok(fine) else float("nan")
     if expl:
         worst = max(abs(r["s3_signed_time_error"]) for r in expl)
         w(f"- **Free vibration against the eigenproblem.** Where the time error is negligible "
@@ -1353,43 +1214,33 @@ def s3_notes(w, s3):
           f"mesh, " + ", ".join(f"{e:.2e}" for e in me) + f" on {', '.join(map(str, S3_ELEMENTS))} "
           f"elements (ratios {me[0] / me[1]:.1f}, {me[1] / me[2]:.1f}: fourth order). With the "
           f"implicit schemes the period elongation dominates unless ω₁h ≲ "
-          f"{math.sqrt(12 * me[-1]):.0e}: on {S3_ELEMENTS[-1]} elements even h = {min(s3['steps']):g} leaves "
-          f"a time error {t_fine / me[-1]:.0f} times the mesh error.")
-    amp = s3["amplitude"]
+          f"{math.sqrt(12 * me[-1]):.0e}: on {S3_ELEMENTS[-1]} elements even h = {min(s3['steps']):g} "
+          f"leaves a time error {t_fine / me[-1]:.0f} times the mesh error.")
     big = max(S3_AMPLITUDE_FORCES)
-    coefs = []
-    for n in S3_ELEMENTS:
-        r = amp.get((n, big))
-        if r and r["status"] == "converged":
-            a = r["s3_max_tip"] / s3["L"]
-            coefs.append(f"{n} el {(r['s3_omega1'] / r['s3_omega1_predicted'] - 1) / a ** 2:+.2f}")
+    coefs = [f"{n} el {(r['s3_omega1'] / r['s3_omega1_predicted'] - 1) / (r['s3_max_tip'] / s3['L']) ** 2:+.2f}"
+             for n, r in ((n, s3["amplitude"].get((n, big))) for n in S3_ELEMENTS) if ok(r)]
     if coefs:
-        w(f"- The amplitude check shows the structure's geometric nonlinearity, ω₁(a) = "
-          f"ω₁(0)(1 + c (a/L)²) with c = " + ", ".join(coefs) + f" (at the largest pulse): "
-          f"c depends strongly on the mesh (the coarse 4-element mesh stiffens with amplitude "
-          f"far more than the finer ones, and 8 and 16 elements do not yet agree on its sign), "
-          f"so a coarse ANCF mesh is also a poor model of the large-amplitude frequency; at "
-          f"the study's amplitude every shift is at or below the estimator's floor.")
-    rk = [r for (k, n, p), r in res.items() if k == "rk4" and r["status"] == "converged"]
-    for r in sorted(rk, key=lambda r: r["elements"]):
-        n, h = r["elements"], r["time_step"]
+        w("- The amplitude check shows the structure's geometric nonlinearity, ω₁(a) = "
+          "ω₁(0)(1 + c (a/L)²) with c = " + ", ".join(coefs) + " (at the largest pulse): "
+          "c depends strongly on the mesh (the coarse 4-element mesh stiffens with amplitude "
+          "far more than the finer ones, and 8 and 16 elements do not yet agree on its sign), "
+          "so a coarse ANCF mesh is also a poor model of the large-amplitude frequency; at "
+          "the study's amplitude every shift is at or below the estimator's floor.")
+    for r in sorted(converged(res, "rk4"), key=lambda r: r["elements"]):
+        n, h, wh = r["elements"], r["time_step"], r["s3_omega1_eigen"] * r["time_step"]
         lim = s3["rk4_limits"].get(n, (float("nan"),))[0]
         w(f"- rk4, {n} el: h = {h:g} (0.9 × the stability limit {lim:.3g} the tool names), "
-          f"ω₁h = {r['s3_omega1_eigen'] * h:.1e}: its fourth-order period error, "
-          f"~(ω₁h)⁴/120 = {(r['s3_omega1_eigen'] * h) ** 4 / 120:.0e}, is invisible; the "
-          f"measured ω₁ equals the eigenvalue to {r['s3_signed_time_error']:+.1e} (the "
+          f"ω₁h = {wh:.1e}: its fourth-order period error, ~(ω₁h)⁴/120 = {wh ** 4 / 120:.0e}, is "
+          f"invisible; the measured ω₁ equals the eigenvalue to {r['s3_signed_time_error']:+.1e} (the "
           f"estimator's floor), at {r['wall_time_s']:.2g} s against gen-α's milliseconds. "
-          f"Stiffness (axial, ω_max ~ {r['omega_max']:.2g} rad/s), not accuracy, sets its step. "
-          f"rk4's fourth order is seen on D1 instead.")
-    dp = [r for (k, n, p), r in res.items() if k == "dp5"]
-    for r in dp:
-        if r["status"] == "converged":
-            w(f"- dopri5, {r['elements']} el, rtol {r['relative_tolerance']:g}: {r['steps']} steps "
-              f"+ {r['rejected_steps']} rejected, {r['wall_time_s']:.2g} s, time error "
-              f"{r['s3_signed_time_error']:+.1e}: the step controller sits at the stability "
-              f"limit and rejects about one step in {(r['steps'] + r['rejected_steps']) / max(r['rejected_steps'], 1):.1f}.")
-        else:
-            w(f"- dopri5, {r['elements']} el: {r['status']} {r['message']}")
+          f"Stiffness (axial, ω_max ~ {fnum(r['omega_max'], '.2g')} rad/s), not accuracy, sets its "
+          f"step. rk4's fourth order is seen on D1 instead.")
+    for r in (r for (k, n, p), r in res.items() if k == "dp5"):
+        w(f"- dopri5, {r['elements']} el, rtol {r['relative_tolerance']:g}: {r['steps']} steps "
+          f"+ {r['rejected_steps']} rejected, {r['wall_time_s']:.2g} s, time error "
+          f"{r['s3_signed_time_error']:+.1e}: the step controller sits at the stability limit and "
+          f"rejects about one step in {(r['steps'] + r['rejected_steps']) / max(r['rejected_steps'], 1):.1f}."
+          if ok(r) else f"- dopri5, {r['elements']} el: {r['status']} {r['message']}")
     w("")
 
 
@@ -1405,15 +1256,16 @@ def notes_general(w, d1, d2, s3):
           f"{r1['d2_strain_after']:.3g} J and the energy balance 'total' from "
           f"{r1['d2_total_before']:.3g} J to {r1['d2_total_after']:.3g} J, with the constraint "
           f"violation at {r1['d2_violation_after']:.1e}; the steps after it keep being accepted "
-          f"(with many halvings: {r1['rejected_steps']} rejected in all), and `summary.json` says "
-          f"`\"status\": \"converged\", \"usable\": true` with an energy drift of "
+          f"(with many halvings: {r1['rejected_steps']} rejected in all), and the result says "
+          f"status `converged`, `usable` True (the CLI's `summary.json` alike) with an energy drift of "
           f"{r1['energy_drift']:.2g}. While preparing this study (not rerun by the script), "
           f"the same scene run to its 30 s did not finish within 5 to 10 minutes (after the "
           f"blow-up the step collapses), the blow-up time moved by a second between two builds "
           f"of the day, ρ∞ = 0.9 and 0.95 at the same h stayed bounded, and ρ∞ = 1 blew up at "
-          f"h = 0.02 but not at h = 0.005. Index-3 generalized-α without high-frequency dissipation is known to be "
-          f"fragile, but nothing (energy check, growth check) stops or flags the run.")
-    dp = [r for r in s3["results"].values() if r["scheme"] == "dp5" and r["status"] == "converged"]
+          f"h = 0.02 but not at h = 0.005. Index-3 generalized-α without high-frequency "
+          f"dissipation is known to be fragile, but nothing (energy check, growth check) stops or "
+          f"flags the run.")
+    dp = converged(s3["results"], "dp5")
     if dp:
         frac = ", ".join(f"{r['rejected_steps'] / (r['steps'] + r['rejected_steps']):.0%} on "
                          f"{r['elements']} el" for r in dp)
@@ -1421,28 +1273,27 @@ def notes_general(w, d1, d2, s3):
           f"S3 pulse scene with `\"integrator\": \"dopri5\"`): the controller oscillates "
           f"about the stable step instead of settling below it; the tool warns (\"stiffness "
           f"holds the step near ...\"), and the rejected steps are {frac} of all steps tried.")
-    drift = sorted([(r["time_step"], r["energy_drift"]) for r in s3["results"].values()
-                    if r["scheme"] == "ga1" and r["elements"] == 16 and r["status"] == "converged"],
-                   reverse=True)
-    if drift:
-        spacing = S3_PULSE_T / S3_PULSE_POINTS
-        w(f"3. **`energy_drift` under a short time-varying load reports the load sampling, not "
-          f"the integrator.** S3's pulse, gen-α ρ∞ = 1 (energy-conserving on a linear "
-          f"structure), 16 elements: `energy_drift` "
-          + ", ".join(f"{d:.1e} at h = {h:g}" for h, d in drift) +
-          f". It falls by ten orders of magnitude once h ≤ {spacing:g} s, the spacing of the "
-          f"`table` points: the integrator applies the load at the step times, while the "
-          f"energy balance (`EnergyBalance`, `src/dynamics/energy_balance.h`, which computes the energies the recorder writes) sums the work as factor(t_mid) × Δ(position); when a step straddles a "
-          f"kink of the table the two disagree, and the drift measures that disagreement "
+
+    def drift(key):
+        return sorted(((r["time_step"], r["energy_drift"]) for r in converged(s3["results"], key, 16)),
+                      reverse=True)
+
+    if drift("ga1"):
+        w("3. **`energy_drift` under a short time-varying load reports the load sampling, not "
+          "the integrator.** S3's pulse, gen-α ρ∞ = 1 (energy-conserving on a linear "
+          "structure), 16 elements: `energy_drift` "
+          + ", ".join(f"{d:.1e} at h = {h:g}" for h, d in drift("ga1")) +
+          f". It falls by ten orders of magnitude once h ≤ {S3_PULSE_T / S3_PULSE_POINTS:g} s, the "
+          f"spacing of the `table` points: the integrator applies the load at the step times, while "
+          f"the energy balance (`EnergyBalance`, `src/dynamics/energy_balance.h`, which computes the "
+          f"energies the recorder writes) sums the work as factor(t_mid) × Δ(position); when a step "
+          f"straddles a kink of the table the two disagree, and the drift measures that disagreement "
           f"(the applied pulse itself is then only coarsely sampled, which is a real "
           f"modelling error of the coarse runs, but a different one). It is not a "
           f"conservation error of the scheme.")
-        mid = sorted([(r["time_step"], r["energy_drift"]) for r in s3["results"].values()
-                      if r["scheme"] == "mid" and r["elements"] == 16 and r["status"] == "converged"],
-                     reverse=True)
-        if mid:
-            w(f"   The midpoint rule, which evaluates the load at t_mid like the energy balance, shows "
-              f"no such jump: " + ", ".join(f"{d:.1e} at h = {h:g}" for h, d in mid) + ".")
+        if drift("mid"):
+            w("   The midpoint rule, which evaluates the load at t_mid like the energy balance, shows "
+              "no such jump: " + ", ".join(f"{d:.1e} at h = {h:g}" for h, d in drift("mid")) + ".")
     w("")
 
 
@@ -1450,18 +1301,10 @@ def notes_general(w, d1, d2, s3):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--ancf", default=os.path.join(REPO, "build-study", "src", "ancf"))
     ap.add_argument("--out", default=os.path.join(REPO, "docs"))
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--keep", action="store_true", help="keep the temporary directory")
     args = ap.parse_args()
-    if not os.path.exists(args.ancf):
-        sys.exit(f"{args.ancf} not found: build it first (see the top of this file)")
-    work = tempfile.mkdtemp(prefix="dynamics_study_")
-    # a private copy: a rebuild of the tree during the study cannot change the binary
-    binary = os.path.join(work, "ancf")
-    shutil.copy2(args.ancf, binary)
-    runner = Runner(binary, work, 1 if args.quick else REPETITIONS)
+    runner = Runner(1 if args.quick else REPETITIONS)
     start = time.perf_counter()
 
     def log(msg):
@@ -1469,23 +1312,16 @@ def main():
 
     rows = []
     LOAD.append(os.getloadavg()[0])
-    try:
-        d1 = run_d1(runner, rows, args.quick, log)
-        d2 = run_d2(runner, rows, args.quick, log)
-        s3 = run_s3(runner, rows, args.quick, log)
-        total = time.perf_counter() - start
-        LOAD.append(os.getloadavg()[0])
-        os.makedirs(args.out, exist_ok=True)
-        write_csv(os.path.join(args.out, "dynamics-study.csv"), rows)
-        plot(os.path.join(args.out, "dynamics-study.png"), d1, d2, s3)
-        write_md(os.path.join(args.out, "dynamics-study.md"), args, d1, d2, s3, total,
-                 runner.count, rows)
-        log(f"done: {runner.count} runs, {total:.0f} s; wrote {args.out}/dynamics-study.*")
-    finally:
-        if args.keep:
-            print("kept", work)
-        else:
-            shutil.rmtree(work, ignore_errors=True)
+    d1 = run_d1(runner, rows, args.quick, log)
+    d2 = run_d2(runner, rows, args.quick, log)
+    s3 = run_s3(runner, rows, args.quick, log)
+    total = time.perf_counter() - start
+    LOAD.append(os.getloadavg()[0])
+    os.makedirs(args.out, exist_ok=True)
+    write_csv(os.path.join(args.out, "dynamics-study.csv"), rows)
+    plot(os.path.join(args.out, "dynamics-study.png"), d1, d2, s3)
+    write_md(os.path.join(args.out, "dynamics-study.md"), d1, d2, s3, total, runner.count)
+    log(f"done: {runner.count} runs, {total:.0f} s; wrote {args.out}/dynamics-study.*")
 
 
 if __name__ == "__main__":

@@ -130,10 +130,11 @@ def modes(model, count=10, state=None):
     return ModesResult(model, _ancf.compute_modes(model, q, factor), count)
 
 
-def simulate(model, options=None, initial=None, nodes=(), **overrides):
-    """Time integration (DynamicOptions fields as keywords); `nodes` are tracked in the series."""
+def simulate(model, options=None, initial=None, nodes=(), output=None, **overrides):
+    """Time integration (DynamicOptions fields as keywords); `nodes` are tracked in the series
+    (or everything a scene's `output` asks for: nodes, bodies, nodes seen from a body)."""
     options = _options(DynamicOptions, options, overrides)
-    return DynamicResult(model, _ancf.simulate(model, options, initial or InitialMotion(), list(nodes)))
+    return DynamicResult(model, _ancf.simulate(model, options, initial or InitialMotion(), list(nodes), output))
 
 
 def run(scene):
@@ -141,7 +142,7 @@ def run(scene):
     scene = load(scene) if not isinstance(scene, Scene) else scene
     model, analysis = scene.model, scene.analysis
     if analysis.type == "dynamic":
-        return simulate(model, analysis.dynamic, analysis.initial, scene.output.nodes)
+        return simulate(model, analysis.dynamic, analysis.initial, output=scene.output)
     if analysis.type == "static":
         return solve_static(model, analysis.statics)
     state = solve_static(model, analysis.statics) if model.has_loads else None

@@ -4,6 +4,7 @@
 // what it computed.
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -138,9 +139,9 @@ py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_facto
 
 // A dynamic run recorded in memory (the CLI's columns), interruptible by Ctrl-C.
 py::dict SimulatePy(const Model& model, const DynamicOptions& options, const InitialMotion& initial,
-                    const std::vector<NodeRef>& nodes) {
-  OutputSpec output;
-  output.nodes = nodes;
+                    const std::vector<NodeRef>& nodes, const std::optional<OutputSpec>& spec) {
+  OutputSpec output = spec.value_or(OutputSpec());
+  if (!spec) output.nodes = nodes;
   DynamicRecorder recorder(model, output);
   DynamicSummary summary;
   Eigen::VectorXd q_last;
@@ -178,6 +179,8 @@ py::dict SimulatePy(const Model& model, const DynamicOptions& options, const Ini
   d["rejected_steps"] = summary.rejected_steps;
   d["iterations"] = summary.iterations;
   d["factorizations"] = summary.factorizations;
+  d["force_evaluations"] = summary.force_evaluations;
+  d["omega_max"] = summary.omega_max;
   d["time_reached"] = summary.time_reached;
   d["wall_time"] = summary.wall_time_seconds;
   d["energy_drift"] = summary.energy_drift;
@@ -198,8 +201,9 @@ void BindSolvers(py::module_& m) {
   m.def("compute_modes", &ModesPy, py::arg("model"), py::arg("q"), py::arg("load_factor") = 0.0,
         "Vibration modes about the state (q, load factor).");
   m.def("simulate", &SimulatePy, py::arg("model"), py::arg("options") = DynamicOptions(),
-        py::arg("initial") = InitialMotion(), py::arg("nodes") = std::vector<NodeRef>(),
-        "Time integration (releases the GIL; Ctrl-C stops it and keeps what was computed).");
+        py::arg("initial") = InitialMotion(), py::arg("nodes") = std::vector<NodeRef>(), py::arg("output") = py::none(),
+        "Time integration (releases the GIL; Ctrl-C stops it and keeps what was computed). `output` (a scene's "
+        "OutputSpec: nodes, bodies, nodes in a body's frame) replaces `nodes`.");
 }
 
 }  // namespace ancf::python
