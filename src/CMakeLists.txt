@@ -11,9 +11,11 @@ function(ancf_layer target export_name)
            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_features(${target} PUBLIC cxx_std_17)
-  # A sanitized library needs the sanitizers' runtimes wherever it is linked, an installed
-  # package's users included.
+  # A sanitized library is a different ABI for its users, an installed package's included:
+  # they must compile with the sanitizers too (Eigen then allocates aligned memory its own
+  # way, and a block freed by uninstrumented code is a bad free) and link their runtimes.
   if(ANCF_SANITIZE)
+    target_compile_options(${target} INTERFACE -fsanitize=address,undefined)
     target_link_options(${target} INTERFACE -fsanitize=address,undefined)
   endif()
 endfunction()
