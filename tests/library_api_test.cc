@@ -122,6 +122,7 @@ TEST(LibraryApi, BuilderChecksReferencesAndGeometry) {
     return std::string("no error");
   };
   EXPECT_EQ(message([&] { builder.Node(b, 9); }), "node.node: beam \"c\" has nodes 0..8, got 9");
+  EXPECT_EQ(message([&] { builder.Node(3, 0); }), "node.beam: no beam 3 (the model has 1)");
   EXPECT_EQ(message([&] { builder.AddBeam(Cantilever()); }), "beams[1].name: \"c\" is already the name of beams[0]");
   BeamSpec other = Cantilever();
   other.name = "d";

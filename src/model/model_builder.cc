@@ -75,6 +75,14 @@ void CheckFunction(const TimeFunction& fn, const std::string& path) {
   }
 }
 
+// An index into a list of `count` items (a NodeRef::beam, a PointRef::body).
+void CheckIndex(int index, size_t count, const char* what, const std::string& path) {
+  if (index < 0 || index >= static_cast<int>(count)) {
+    throw InputError(path, std::string("no ") + what + " " + std::to_string(index) + " (the model has " +
+                               std::to_string(count) + ")");
+  }
+}
+
 }  // namespace
 
 int ModelBuilder::AddBeam(BeamSpec beam) {
@@ -134,10 +142,7 @@ NodeRef ModelBuilder::Node(int beam, int node, const std::string& path) const {
 
 void ModelBuilder::CheckNode(NodeRef* node, const std::string& default_path) const {
   if (node->path.empty()) node->path = default_path;
-  if (node->beam < 0 || node->beam >= static_cast<int>(spec_.beams.size())) {
-    throw InputError(node->path + ".beam", "no beam " + std::to_string(node->beam) + "; the model has " +
-                                               std::to_string(spec_.beams.size()) + " beams");
-  }
+  CheckIndex(node->beam, spec_.beams.size(), "beam", node->path + ".beam");
   const BeamSpec& beam = spec_.beams[node->beam];
   if (node->node < 0 || node->node > beam.elements) {
     throw InputError(node->path + ".node", "beam " + Quote(beam.name) + " has nodes 0.." +
@@ -166,10 +171,7 @@ void ModelBuilder::CheckPoint(PointRef* point, const std::string& default_path) 
   switch (point->kind) {
     case PointRef::Kind::kNode: CheckNode(&point->node, point->path); break;
     case PointRef::Kind::kBody:
-      if (point->body < 0 || point->body >= static_cast<int>(spec_.bodies.size())) {
-        throw InputError(point->path + ".body", "no body " + std::to_string(point->body) + "; the model has " +
-                                                    std::to_string(spec_.bodies.size()) + " bodies");
-      }
+      CheckIndex(point->body, spec_.bodies.size(), "body", point->path + ".body");
       RequireFinite(point->point, point->path + ".point");
       break;
     case PointRef::Kind::kGround: RequireFinite(point->point, point->path + ".ground"); break;
@@ -302,12 +304,7 @@ void ModelBuilder::AddLoad(LoadSpec load) {
       if (!std::isfinite(load.moment))
         throw InputError(load.path + ".value", "must be finite, got " + Show(load.moment));
       break;
-    case LoadSpec::Type::kDistributed:
-      if (load.beam < 0 || load.beam >= static_cast<int>(spec_.beams.size())) {
-        throw InputError(load.path + ".beam", "no beam " + std::to_string(load.beam) + "; the model has " +
-                                                  std::to_string(spec_.beams.size()) + " beams");
-      }
-      break;
+    case LoadSpec::Type::kDistributed: CheckIndex(load.beam, spec_.beams.size(), "beam", load.path + ".beam"); break;
     case LoadSpec::Type::kGravity: {
       const bool has_mass = !spec_.bodies.empty() || std::any_of(spec_.beams.begin(), spec_.beams.end(),
                                                                  [](const BeamSpec& b) { return b.section.rhoA > 0; });
@@ -323,10 +320,7 @@ void ModelBuilder::AddLoad(LoadSpec load) {
 
 void ModelBuilder::AddDrive(DriveSpec drive) {
   NameOnce(&drive.path, "drives", spec_.drives.size());
-  if (drive.body < 0 || drive.body >= static_cast<int>(spec_.bodies.size())) {
-    throw InputError(drive.path + ".body", "no body " + std::to_string(drive.body) + "; the model has " +
-                                               std::to_string(spec_.bodies.size()) + " bodies");
-  }
+  CheckIndex(drive.body, spec_.bodies.size(), "body", drive.path + ".body");
   if (drive.coordinate < 0 || drive.coordinate > 2) {
     throw InputError(drive.path + ".coordinate", "must be 0..2 (x, y, angle), got " + std::to_string(drive.coordinate));
   }
