@@ -1,6 +1,6 @@
 #pragma once
 
-// The discrete model of a scene: beams meshed into elements, every node's 4 coordinates
+// The discrete model: beams meshed into elements, every node's 4 coordinates
 // (x, y, slope_x, slope_y) in one "raw" vector x, and the linear constraints (supports,
 // joints, a driven coordinate) eliminated so that
 //
@@ -104,7 +104,7 @@ class Model {
   const std::vector<ModelElement>& elements() const { return elements_; }
   const std::vector<NodalLoad>& nodal_loads() const { return nodal_loads_; }
   // Constant consistent load vector (distributed loads and gravity, also on bodies) in raw
-  // coordinates, at load factor 1; empty when the scene has none. Per load, for time functions:
+  // coordinates, at load factor 1; empty when the model has none. Per load, for time functions:
   const Eigen::VectorXd& distributed_load() const { return distributed_load_; }
   const std::vector<DistributedLoadVector>& distributed_loads() const { return distributed_loads_; }
 

@@ -64,7 +64,7 @@ struct SupportSpec {
   std::string path;
 };
 
-// A scalar function of time f(t) with exact f' and f'' (dynamic scenes): the factor of a
+// A scalar function of time f(t) with exact f' and f'' (dynamic analyses): the factor of a
 // load, or the motion of a driven body coordinate. Constant: value. Ramp: rate t. Spin-up
 // (Simo & Vu-Quoc, D2): (speed/T)[t^2/2 + (T/2pi)^2 (cos(2pi t/T) - 1)] for t <= T, then
 // speed (t - T/2). Harmonic: amplitude sin(frequency t + phase). Table: piecewise linear

@@ -28,7 +28,7 @@
 // rk4 (fixed step) and dopri5 (Dormand-Prince 5(4), adaptive, error per component against
 // relative_tolerance |y| + absolute_tolerance scale): explicit, M factorized once, forces only
 // (never a stiffness kernel). They need every constraint eliminated, and they estimate the
-// highest frequency omega_max of the scene before starting (power iteration on M^-1 K with K
+// highest frequency omega_max of the model before starting (power iteration on M^-1 K with K
 // applied as a difference of forces): rk4 refuses a step beyond its stability limit
 // 2.8 / omega_max, and both refuse a run that would need more than max_steps steps.
 //
@@ -64,7 +64,7 @@ struct DampingOptions {
 //   midpoint: implicit midpoint rule; conserves linear and angular momentum exactly.
 //   rk4: explicit fixed-step; dopri5: explicit adaptive Dormand-Prince 5(4). The explicit
 //   schemes need every constraint eliminated (no multiplier joints or drives), and refuse a
-//   scene whose stiffness would make the step absurd.
+//   model whose stiffness would make the step absurd.
 struct DynamicOptions {
   enum class Integrator { kGeneralizedAlpha, kMidpoint, kRk4, kDopri5 };
   Integrator integrator = Integrator::kGeneralizedAlpha;
