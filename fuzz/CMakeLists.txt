@@ -34,6 +34,7 @@ set(ANCF_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
 set(ANCF_BUILD_PYTHON OFF CACHE BOOL "" FORCE)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. ancf)
 
+find_package(nlohmann_json 3 REQUIRED)  # the size pre-check; the parent's find is scoped to its folder
 add_executable(scene_fuzzer scene_fuzzer.cc)
 target_include_directories(scene_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)  # ForceAssembler
 target_link_libraries(scene_fuzzer PRIVATE ancf::ancf nlohmann_json::nlohmann_json)

@@ -195,6 +195,33 @@ TEST(LibraryApi, IntegrateUsesTheOptionsItIsHanded) {
   EXPECT_EQ(samples.back().energy.dissipated, 0);
 }
 
+// A static solve's observer sees each converged point and may stop the path there: the
+// points so far are kept, the status says not converged and the message gives the reason.
+TEST(LibraryApi, StaticObserverStopsThePathKeepingIt) {
+  ModelBuilder builder;
+  const int b = builder.AddBeam(Cantilever());
+  SupportSpec clamp;
+  clamp.node = builder.Start(b);
+  builder.AddSupport(clamp);
+  LoadSpec tip;
+  tip.node = builder.End(b);
+  tip.value = Eigen::Vector2d(0, -3);
+  builder.AddLoad(tip);
+  const Model model = builder.Build();
+  StaticOptions options;
+  options.load_steps = 4;
+  std::vector<double> seen;
+  const StaticSummary summary = SolveStatic(model, options, [&](const PathPoint& point) {
+    seen.push_back(point.load_factor);
+    if (seen.size() == 2) throw StopRun{"stopped by the test"};
+  });
+  EXPECT_EQ(summary.status, SolveStatus::kNotConverged);
+  EXPECT_EQ(summary.message, "stopped by the test");
+  EXPECT_EQ(seen, (std::vector<double>{0.25, 0.5}));
+  ASSERT_EQ(summary.path.size(), 3u);  // the reference and the two points seen
+  EXPECT_EQ(summary.load_factor, 0.5);
+}
+
 // Options outside their rules are refused with the field named, from C++ as from a file.
 TEST(LibraryApi, OptionsValidateNamesTheField) {
   StaticOptions statics;

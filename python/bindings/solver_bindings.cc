@@ -1,7 +1,8 @@
 // The solvers: options as attribute classes, and solves that release the GIL and return
 // their summary fields with NumPy arrays (the Python wrappers in ancf/__init__.py make result
-// objects of them). A dynamic run checks for Ctrl-C a few times a second and stops, keeping
-// what it computed.
+// objects of them). Static and dynamic solves check for Ctrl-C (after each converged load
+// step, after each accepted time step; ten times a second at most) and stop, keeping what
+// they computed.
 
 #include <chrono>
 #include <optional>
@@ -110,13 +111,37 @@ py::dict StaticResult(const Model& model, const StaticSummary& s) {
   return d;
 }
 
+// Throws StopRun when Ctrl-C was pressed since the last check (at most ten checks a second):
+// what long solves call from their observer, without the GIL.
+class InterruptCheck {
+ public:
+  void operator()() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Clear();
+      interrupted = true;
+      throw StopRun{"interrupted (Ctrl-C)"};
+    }
+  }
+  bool interrupted = false;
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 py::dict SolveStaticPy(const Model& model, const StaticOptions& options) {
   StaticSummary summary;
+  InterruptCheck check;
   {
     py::gil_scoped_release release;
-    summary = SolveStatic(model, options);
+    summary = SolveStatic(model, options, [&](const PathPoint&) { check(); });
   }
-  return StaticResult(model, summary);
+  py::dict d = StaticResult(model, summary);
+  d["interrupted"] = check.interrupted;
+  return d;
 }
 
 py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_factor) {
@@ -145,22 +170,13 @@ py::dict SimulatePy(const Model& model, const DynamicOptions& options, const Ini
   DynamicRecorder recorder(model, output);
   DynamicSummary summary;
   Eigen::VectorXd q_last;
-  bool interrupted = false;
+  InterruptCheck check;
   {
     py::gil_scoped_release release;
-    auto last_check = std::chrono::steady_clock::now();
     summary = Integrate(model, options, initial, [&](const DynamicState& state) {
       recorder.Observe(state);
       q_last = state.q;
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_check < std::chrono::milliseconds(100)) return;
-      last_check = now;
-      py::gil_scoped_acquire gil;
-      if (PyErr_CheckSignals() != 0) {
-        PyErr_Clear();
-        interrupted = true;
-        throw StopRun{"interrupted (Ctrl-C)"};
-      }
+      check();
     });
   }
   const std::vector<std::vector<double>>& rows = recorder.rows();
@@ -173,7 +189,7 @@ py::dict SimulatePy(const Model& model, const DynamicOptions& options, const Ini
   d["usable"] = summary.usable();
   d["message"] = summary.message;
   d["warning"] = summary.warning;
-  d["interrupted"] = interrupted;
+  d["interrupted"] = check.interrupted;
   d["integrator"] = IntegratorName(options.integrator);
   d["steps"] = summary.steps;
   d["rejected_steps"] = summary.rejected_steps;

@@ -74,7 +74,8 @@ std::string StaticSummary::BriefReport() const {
   return out.str();
 }
 
-StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver) {
+StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver,
+                             const StaticObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   StaticSummary summary;
   summary.solver = solver->name();
@@ -86,6 +87,7 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
   double step = targets[0];
   Eigen::VectorXd previous_q = summary.path.back().q;
   double previous_step = 0;
+  bool stopped = false;
   while (next < targets.size()) {
     // Land exactly on the target rather than a rounding error short of it.
     const double trial = lambda + step >= targets[next] * (1 - 1e-12) ? targets[next] : lambda + step;
@@ -107,6 +109,14 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
       ++summary.steps;
       if (lambda == targets[next]) ++next;
       if (result.iterations <= kEasyStep) step *= 2;
+      if (!observe) continue;
+      try {
+        observe(summary.path.back());
+      } catch (const StopRun& stop) {
+        summary.message = stop.reason;
+        stopped = true;
+        break;
+      }
       continue;
     }
     ++summary.rejected_steps;
@@ -130,13 +140,13 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
       break;
     }
   }
-  if (next == targets.size()) summary.status = SolveStatus::kConverged;
+  if (next == targets.size() && !stopped) summary.status = SolveStatus::kConverged;
   summary.load_factor = lambda;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 
-StaticSummary SolveStatic(const Model& model, const StaticOptions& options) {
+StaticSummary SolveStatic(const Model& model, const StaticOptions& options, const StaticObserver& observe) {
   options.Validate();
   model.RequireStatic();
   const auto start = std::chrono::steady_clock::now();
@@ -144,7 +154,7 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options) {
                                            ? MakeCeresStepSolver(model, options)
                                            : MakeNewtonStepSolver(model, options);
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  StaticSummary summary = FollowLoadPath(model, options, solver.get());
+  StaticSummary summary = FollowLoadPath(model, options, solver.get(), observe);
   summary.wall_time_seconds += setup;  // the solver's pattern and workspace are part of the solve
   if (model.driven()) {
     const ForceAssembler assembler(model);

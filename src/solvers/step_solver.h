@@ -36,6 +36,7 @@ class StepSolver {
 std::unique_ptr<StepSolver> MakeNewtonStepSolver(const Model& model, const StaticOptions& options);
 
 // The load path of SolveStatic with a given step solver (its setup not timed).
-StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver);
+StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver,
+                             const StaticObserver& observe = nullptr);
 
 }  // namespace ancf

@@ -132,6 +132,22 @@ def test_python_time_function_is_called_and_matches_the_builtin():
     assert python["strain"] == pytest.approx(builtin["strain"], rel=1e-14, abs=1e-300)
 
 
+def test_ctrl_c_stops_a_long_static_path_and_keeps_it(tmp_path):
+    script = tmp_path / "interrupt_static.py"
+    script.write_text(
+        "import os, signal, threading, ancf\n"
+        "from conftest import cantilever\n"
+        "model, tip = cantilever(elements=400)\n"
+        "threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()\n"
+        "r = ancf.solve_static(model, load_steps=100000)\n"
+        "print(r.status, r.interrupted, 0 < r.load_factor < 1, len(r.load_factors) > 1, r.message)\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env, timeout=120,
+                         cwd=str(SOURCE / "tests" / "python"))
+    assert out.stdout.split()[:4] == ["not_converged", "True", "True", "True"], out.stdout + out.stderr
+    assert "interrupted (Ctrl-C)" in out.stdout
+
+
 def test_ctrl_c_stops_a_long_run_and_keeps_what_was_computed(tmp_path):
     script = tmp_path / "interrupt.py"
     script.write_text(

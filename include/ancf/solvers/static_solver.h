@@ -14,6 +14,7 @@
 // happened and which keeps every converged step. Options that break their rules throw
 // InputError naming the field (StaticOptions::Validate).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -82,9 +83,14 @@ struct StaticSummary {
   std::string BriefReport() const;
 };
 
+// Sees each converged point of the path as it is reached; may throw StopRun to end the solve
+// there (e.g. on Ctrl-C), keeping the path so far.
+using StaticObserver = std::function<void(const PathPoint&)>;
+
 // The load path with the solver the options name. @throws InputError for invalid options,
 // and for a model that statics cannot solve (rigid bodies, joints with points or drives,
 // time functions: those need Integrate), naming the item.
-StaticSummary SolveStatic(const Model& model, const StaticOptions& options = {});
+StaticSummary SolveStatic(const Model& model, const StaticOptions& options = {},
+                          const StaticObserver& observe = nullptr);
 
 }  // namespace ancf

@@ -141,12 +141,6 @@ struct DynamicSummary {
   bool usable() const { return status == SolveStatus::kConverged; }
 };
 
-// Thrown by an observer to stop a run: the integrator ends with status not converged,
-// message `reason`, and what it computed so far.
-struct StopRun {
-  std::string reason;
-};
-
 using DynamicObserver = std::function<void(const DynamicState&)>;
 
 // The dofs' velocities of a rigid initial motion.
