@@ -1,37 +1,16 @@
 #include "ancf/element/beam_element.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <ancf/generated/element_loads.h>
 #include <ancf/input_error.h>
 
 #include "common/check.h"
 #include "common/kernel_counters.h"
+#include "common/require.h"
 
 namespace ancf {
 namespace {
-
-std::string Show(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
-void RequireFinite(double value, const std::string& path) {
-  if (!std::isfinite(value)) throw InputError(path, "must be finite, got " + Show(value));
-}
-
-void RequirePositive(double value, const std::string& path) {
-  RequireFinite(value, path);
-  if (!(value > 0)) throw InputError(path, "must be > 0, got " + Show(value));
-}
-
-void RequireNonNegative(double value, const std::string& path) {
-  RequireFinite(value, path);
-  if (value < 0) throw InputError(path, "must be >= 0, got " + Show(value));
-}
 
 const generated::FormulationKernels* FindKernels(const ElementParameters& p, const std::string& path) {
   std::string known_formulations;

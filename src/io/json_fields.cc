@@ -126,10 +126,6 @@ int AsChoice(const Json& value, const std::string& path, const std::string& what
   return static_cast<int>(found - names.begin());
 }
 
-void RequirePositive(double value, const std::string& path) {
-  if (!(value > 0)) throw InputError(path, "must be > 0, got " + Show(value));
-}
-
 void RequireAtLeast(int value, int minimum, const std::string& path) {
   if (value < minimum) {
     throw InputError(path, "must be >= " + std::to_string(minimum) + ", got " + std::to_string(value));

@@ -55,7 +55,6 @@ Eigen::Vector2d AsVector(const Json& value, const std::string& path);
 const Json& AsArray(const Json& value, const std::string& path);
 // Index of `value` in `names`; `what` names the kind of value in the error.
 int AsChoice(const Json& value, const std::string& path, const std::string& what, const Names& names);
-void RequirePositive(double value, const std::string& path);
 void RequireAtLeast(int value, int minimum, const std::string& path);
 
 // Parses `text`; a syntax error, a repeated key or nesting deeper than 64 levels throws
@@ -92,11 +91,6 @@ class Fields {
 
   double Number(const std::string& key) const { return AsNumber(Required(key), PathOf(key)); }
   double Number(const std::string& key, double fallback) const { return Has(key) ? Number(key) : fallback; }
-  double Positive(const std::string& key, double fallback) const {
-    const double value = Number(key, fallback);
-    RequirePositive(value, PathOf(key));
-    return value;
-  }
   int Integer(const std::string& key, int minimum) const {
     const int value = AsInteger(Required(key), PathOf(key));
     RequireAtLeast(value, minimum, PathOf(key));

@@ -11,6 +11,7 @@
 #include <ancf/model/model_builder.h>
 
 #include "common/format.h"
+#include "common/require.h"
 #include "io/json_fields.h"
 
 namespace ancf {

@@ -8,6 +8,7 @@
 
 #include "common/format.h"
 #include "common/planar.h"
+#include "common/require.h"
 
 namespace ancf {
 namespace {
@@ -26,15 +27,6 @@ std::string IndexedPath(const char* list, size_t index) {
 
 void NameOnce(std::string* path, const char* list, size_t index) {
   if (path->empty()) *path = IndexedPath(list, index);
-}
-
-void RequireFinite(const Eigen::Vector2d& v, const std::string& path) {
-  if (!v.allFinite()) throw InputError(path, "must be finite, got " + ShowPoint(v));
-}
-
-void RequirePositive(double value, const std::string& path) {
-  if (!(value > 0)) throw InputError(path, "must be > 0, got " + Show(value));
-  if (!std::isfinite(value)) throw InputError(path, "must be finite, got " + Show(value));
 }
 
 template <typename Item>
@@ -121,7 +113,7 @@ int ModelBuilder::AddBody(BodySpec body) {
   NameOnce(&body.path, "bodies", spec_.bodies.size());
   RequireUniqueName(body, spec_.bodies);
   RequireFinite(body.position, body.path + ".position");
-  if (!std::isfinite(body.angle)) throw InputError(body.path + ".angle", "must be finite, got " + Show(body.angle));
+  RequireFinite(body.angle, body.path + ".angle");
   RequirePositive(body.mass, body.path + ".mass");
   RequirePositive(body.inertia, body.path + ".inertia");
   spec_.bodies.push_back(std::move(body));
@@ -301,8 +293,7 @@ void ModelBuilder::AddLoad(LoadSpec load) {
     case LoadSpec::Type::kFollower: CheckNode(&load.node, load.path); break;
     case LoadSpec::Type::kMoment:
       CheckNode(&load.node, load.path);
-      if (!std::isfinite(load.moment))
-        throw InputError(load.path + ".value", "must be finite, got " + Show(load.moment));
+      RequireFinite(load.moment, load.path + ".value");
       break;
     case LoadSpec::Type::kDistributed: CheckIndex(load.beam, spec_.beams.size(), "beam", load.path + ".beam"); break;
     case LoadSpec::Type::kGravity: {
@@ -343,8 +334,7 @@ void ModelBuilder::DriveCoordinate(DrivenCoordinate driven) {
     throw InputError(driven.path + ".coordinate",
                      "must be 0..3 (x, y, slope_x, slope_y), got " + std::to_string(driven.coordinate));
   }
-  if (!std::isfinite(driven.target))
-    throw InputError(driven.path + ".target", "must be finite, got " + Show(driven.target));
+  RequireFinite(driven.target, driven.path + ".target");
   spec_.driven = std::move(driven);
 }
 

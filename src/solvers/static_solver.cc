@@ -9,6 +9,7 @@
 
 #include "assembly/force_assembler.h"
 #include "common/format.h"
+#include "common/require.h"
 #include "solvers/ceres_solver.h"
 #include "solvers/step_solver.h"
 
@@ -57,8 +58,8 @@ void StaticOptions::Validate(const std::string& path) const {
   if (max_iterations < 1) {
     throw InputError(path + ".max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
   }
-  if (!(min_step > 0)) throw InputError(path + ".min_step", "must be > 0, got " + Show(min_step));
-  if (!(tolerance > 0)) throw InputError(path + ".tolerance", "must be > 0, got " + Show(tolerance));
+  RequirePositive(min_step, path + ".min_step");
+  RequirePositive(tolerance, path + ".tolerance");
   if (ceres.trust_region == CeresOptions::TrustRegion::kDogleg &&
       ceres.linear_solver == CeresOptions::LinearSolver::kCgnr) {
     throw InputError(path + ".ceres.trust_region", "dogleg needs a factorizing linear solver, not \"cgnr\"");

@@ -6,28 +6,12 @@
 #include <ancf/input_error.h>
 
 #include "common/format.h"
+#include "common/require.h"
 #include "dynamics/dynamic_system.h"
 #include "dynamics/energy_balance.h"
 #include "solvers/integrators.h"
 
 namespace ancf {
-namespace {
-
-void RequireFinite(double value, const std::string& path) {
-  if (!std::isfinite(value)) throw InputError(path, "must be finite, got " + Show(value));
-}
-
-void RequirePositive(double value, const std::string& path) {
-  if (!(value > 0)) throw InputError(path, "must be > 0, got " + Show(value));
-  RequireFinite(value, path);
-}
-
-void RequireNonNegative(double value, const std::string& path) {
-  if (!(value >= 0)) throw InputError(path, "must be >= 0, got " + Show(value));
-  RequireFinite(value, path);
-}
-
-}  // namespace
 
 void DynamicOptions::Validate(const std::string& path) const {
   RequirePositive(end_time, path + ".end_time");
