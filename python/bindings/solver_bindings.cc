@@ -153,7 +153,7 @@ py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_facto
   // Shapes in raw coordinates, one column per mode: what plots and users read.
   Eigen::MatrixXd raw(model.num_raw(), modes.shapes.cols());
   for (Eigen::Index k = 0; k < modes.shapes.cols(); ++k) {
-    raw.col(k) = model.Expand(modes.shapes.col(k), 0.0) - model.Expand(Eigen::VectorXd::Zero(model.num_dofs()), 0.0);
+    raw.col(k) = model.ExpandVelocity(modes.shapes.col(k));  // the linear part T phi
   }
   py::dict d;
   d["omega"] = modes.omega;

@@ -135,10 +135,7 @@ void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::V
   out.str("");
   out << "mode,beam,node,x,y,slope_x,slope_y\n";
   for (int k = 0; k < count; ++k) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.num_raw());
-    for (int v = 0; v < model.num_raw(); ++v) {
-      for (const auto& [dof, coef] : model.raw(v).terms) x(v) += coef * shapes(dof, k);
-    }
+    const Eigen::VectorXd x = model.ExpandVelocity(shapes.col(k));  // T phi: the shape in raw coordinates
     for (size_t b = 0; b < beams.size(); ++b) {
       for (int node = 0; node <= beams[b].elements; ++node) {
         const int v = model.RawIndex(static_cast<int>(b), node, 0);

@@ -80,7 +80,6 @@ DynamicSummary IntegrateSystem(const DynamicSystem& system, const DynamicOptions
 
 DynamicSummary Integrate(const Model& model, const DynamicOptions& options, const InitialMotion& initial,
                          const DynamicObserver& observe) {
-  options.Validate();
   const auto start = std::chrono::steady_clock::now();
   const DynamicSystem system(model, options.damping);
   // The system's pattern and mass matrix are part of the run, as a static solve's setup is.
