@@ -14,7 +14,7 @@ Hessian with respect to rho (21 unique entries instead of 36).
 """
 
 import sympy as sp
-from sympy.integrals.quadrature import gauss_legendre
+from sympy.integrals.quadrature import gauss_legendre, gauss_lobatto
 
 xi = sp.Symbol("xi", real=True)
 l = sp.Symbol("l", positive=True)
@@ -126,6 +126,27 @@ def gauss_legendre_unit(n):
     """n-point Gauss-Legendre nodes and weights on [0, 1], 20 significant digits."""
     x, w = gauss_legendre(n, 20)
     return [(sp.Float((xk + 1) / 2, 20), sp.Float(wk / 2, 20)) for xk, wk in zip(x, w)]
+
+
+def gauss_lobatto_unit(n):
+    """n-point Gauss-Lobatto nodes and weights on [0, 1], the ends included, 20 digits."""
+    x, w = gauss_lobatto(n, 20)
+    return [(sp.Float((xk + 1) / 2, 20), sp.Float(wk / 2, 20)) for xk, wk in zip(x, w)]
+
+
+def axial_and_bending_points(rule):
+    """Quadrature of a Gauss formulation's rule "<kind>_<axial points>_<bending points>": the
+    axial term by Gauss-Legendre ("gauss") or Gauss-Lobatto ("lobatto") points, the bending
+    term by Gauss-Legendre points.
+
+    Lobatto points on the axial term remove membrane locking (docs/kernels.md): two of the
+    three sit on the nodes, which neighbouring elements share, so in the inextensible limit a
+    mesh of n elements carries about 2n axial constraints instead of the 3n to 5n of Gauss
+    points, and bending keeps its full order. Three points still see every axial strain a
+    cubic element has (a quadratic in xi), so a free element has no spurious zero-energy mode."""
+    kind, n_axial, n_bending = rule.split("_")
+    axial = {"gauss": gauss_legendre_unit, "lobatto": gauss_lobatto_unit}[kind](int(n_axial))
+    return axial, gauss_legendre_unit(int(n_bending))
 
 
 def _integral_floats_exact(expr):

@@ -6,38 +6,72 @@
 
 namespace ancf::generated {
 
-// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Operations: 148 (+ - * / and sqrt, as emitted).
 double BerzeriShabanaGauss53Energy(const Vector8& e, const KernelInput& in);
 
-// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain energy U(e) and its gradient dU/de (the internal force).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
 // Operations: 387 (+ - * / and sqrt, as emitted).
 double BerzeriShabanaGauss53EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
 
-// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
 // Operations: 783 (+ - * / and sqrt, as emitted).
 double BerzeriShabanaGauss53EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
-// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
 // Operations: 136 (+ - * / and sqrt, as emitted).
 void BerzeriShabanaGauss53StrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
 
-// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 ((5, 3)).
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
 // Outputs must not be null.
 // Operations: 284 (+ - * / and sqrt, as emitted).
 void BerzeriShabanaGauss53StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
+// Operations: 115 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaLobatto33Energy(const Vector8& e, const KernelInput& in);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
+// Outputs must not be null.
+// Operations: 288 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaLobatto33EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
+// Outputs must not be null.
+// Operations: 654 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaLobatto33EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
+// Outputs must not be null.
+// Operations: 107 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaLobatto33StrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
+// Outputs must not be null.
+// Operations: 230 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaLobatto33StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
 }  // namespace ancf::generated

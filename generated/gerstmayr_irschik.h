@@ -6,72 +6,106 @@
 
 namespace ancf::generated {
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Operations: 162 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss53Energy(const Vector8& e, const KernelInput& in);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain energy U(e) and its gradient dU/de (the internal force).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 387 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss53EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 857 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss53EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 147 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss53StrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 ((5, 3)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
 // Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 305 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss53StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Operations: 130 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss42Energy(const Vector8& e, const KernelInput& in);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
 // Strain energy U(e) and its gradient dU/de (the internal force).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 284 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss42EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
 // Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 668 (+ - * / and sqrt, as emitted).
 double GerstmayrIrschikGauss42EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
 // Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 119 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss42StrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
 
-// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 ((4, 2)).
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
 // Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
 // Outputs must not be null.
 // Operations: 236 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss42StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
+// Operations: 123 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikLobatto33Energy(const Vector8& e, const KernelInput& in);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
+// Outputs must not be null.
+// Operations: 282 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikLobatto33EnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
+// Outputs must not be null.
+// Operations: 688 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikLobatto33EnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
+// Outputs must not be null.
+// Operations: 113 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikLobatto33StrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
+// Outputs must not be null.
+// Operations: 240 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikLobatto33StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
 }  // namespace ancf::generated

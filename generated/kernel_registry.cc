@@ -21,11 +21,19 @@ const FormulationKernels kFormulationKernels[] = {
      true, 6,
      &GerstmayrIrschikGauss42Energy, &GerstmayrIrschikGauss42EnergyGradient, &GerstmayrIrschikGauss42EnergyGradientHessian, &GerstmayrIrschikGauss42StrainResiduals, &GerstmayrIrschikGauss42StrainResidualsJacobian,
      {130, 284, 668, 119, 236}},
+    {"gerstmayr_irschik", "lobatto_3_3", "Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2",
+     true, 6,
+     &GerstmayrIrschikLobatto33Energy, &GerstmayrIrschikLobatto33EnergyGradient, &GerstmayrIrschikLobatto33EnergyGradientHessian, &GerstmayrIrschikLobatto33StrainResiduals, &GerstmayrIrschikLobatto33StrainResidualsJacobian,
+     {123, 282, 688, 113, 240}},
     {"berzeri_shabana", "gauss_5_3", "Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3",
      false, 8,
      &BerzeriShabanaGauss53Energy, &BerzeriShabanaGauss53EnergyGradient, &BerzeriShabanaGauss53EnergyGradientHessian, &BerzeriShabanaGauss53StrainResiduals, &BerzeriShabanaGauss53StrainResidualsJacobian,
      {148, 387, 783, 136, 284}},
+    {"berzeri_shabana", "lobatto_3_3", "Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3",
+     false, 6,
+     &BerzeriShabanaLobatto33Energy, &BerzeriShabanaLobatto33EnergyGradient, &BerzeriShabanaLobatto33EnergyGradientHessian, &BerzeriShabanaLobatto33StrainResiduals, &BerzeriShabanaLobatto33StrainResidualsJacobian,
+     {115, 288, 654, 107, 230}},
 };
-const int kNumFormulationKernels = 4;
+const int kNumFormulationKernels = 6;
 
 }  // namespace ancf::generated

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <ancf/element/beam_element.h>
@@ -167,6 +168,26 @@ TEST_P(ElementKernels, SmallDeformationBendingIsHermiteBeam) {
     // Round-off: axial entries are EA/l ~ 1.7e9 and the rotation mixes them in with eps.
     const double bound = 64 * kEps * (EA / l + EI / (l * l * l));
     EXPECT_LE((transverse - hermite).cwiseAbs().maxCoeff(), bound) << "theta = " << theta;
+  }
+}
+
+// A free element about its reference has exactly three zero-energy modes, the rigid ones
+// (two translations, one rotation): no quadrature leaves a deformation unresisted. The
+// smallest deformation eigenvalue is O(EI/l^3) = O(1) here against a largest O(EA/l) = 1e3,
+// the rigid ones round-off of that, O(1e-13): a gap of 1e-8 of the largest separates them.
+TEST_P(ElementKernels, FreeElementHasExactlyThreeZeroEnergyModes) {
+  const double l = 1.0;
+  const BeamElement element = Make(l, 1e3, 1.0);
+  for (double theta : {0.0, 0.9}) {
+    Vector8 force;
+    Matrix8 K;
+    element.EnergyForceStiffness(RigidPlacement(0.4, -0.2, theta, l), &force, &K);
+    const Eigen::SelfAdjointEigenSolver<Matrix8> eigen(K);
+    const auto& lambda = eigen.eigenvalues();
+    int zero = 0;
+    for (int k = 0; k < 8; ++k) zero += std::abs(lambda(k)) <= 1e-8 * lambda(7);
+    EXPECT_EQ(zero, 3) << "theta = " << theta << ", eigenvalues " << lambda.transpose();
+    EXPECT_GT(lambda(3), 0.1) << "theta = " << theta;  // the softest deformation: bending, O(EI/l^3)
   }
 }
 

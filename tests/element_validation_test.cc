@@ -52,7 +52,7 @@ TEST(ElementValidation, NamesFieldProblemAndValue) {
   p.quadrature = "gauss_7_7";
   EXPECT_EQ(ErrorOf(p),
             "beams[2].quadrature: formulation \"gerstmayr_irschik\" has no rule \"gauss_7_7\"; "
-            "known: gauss_5_3, gauss_4_2");
+            "known: gauss_5_3, gauss_4_2, lobatto_3_3");
   p = Good();
   p.formulation = "chord_frame";
   p.reference_curvature = 0.5;

@@ -23,6 +23,10 @@ double RelativeSpread(double delta) {
   const Vector8 e = RigidPlacement(0.2, 0.4, 0.9, l) + delta * v;
   std::vector<double> energies;
   for (const auto& [formulation, rule] : AvailableFormulations()) {
+    // Lobatto's 3 axial points (Simpson's rule) integrate the square of a quadratic axial
+    // strain with an O(1) error on one element (5/2 times the energy of the mode whose strain
+    // is the second Legendre polynomial), an error that vanishes with the mesh, not with delta.
+    if (rule.rfind("lobatto", 0) == 0) continue;
     energies.push_back(BeamElement::Create(testing::Parameters(formulation, rule, l, EA, EI)).Energy(e));
   }
   double spread = 0;

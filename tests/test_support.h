@@ -79,7 +79,8 @@ inline Vector8 RandomDeformedState(std::mt19937& rng, double l, double amplitude
 
 // The element's strain energy evaluated straight from its definition (formulation.md):
 // the chord-frame model (Eq. 12) with a 12-point rule, exact for its quartic integrand;
-// the Gauss models with their own rule. Uses none of the generated code.
+// the Gauss models with their own rule (lobatto_3_3: Simpson's rule on the axial term).
+// Uses none of the generated code.
 inline double IndependentEnergy(const ElementParameters& p, const Vector8& e) {
   const double l = p.length;
   double U = 0;
@@ -97,8 +98,13 @@ inline double IndependentEnergy(const ElementParameters& p, const Vector8& e) {
   }
   const bool green = p.formulation == "berzeri_shabana";
   const bool reduced = p.quadrature == "gauss_4_2";
+  const bool lobatto = p.quadrature == "lobatto_3_3";
   const double eps0 = p.reference_strain, kappa0 = p.reference_curvature;
-  for (const auto& [xi, w] : GaussLegendreUnit(reduced ? 4 : 5)) {
+  // Lobatto's 3 points are Simpson's rule.
+  const std::vector<std::pair<double, double>> axial =
+      lobatto ? std::vector<std::pair<double, double>>{{0.0, 1.0 / 6}, {0.5, 2.0 / 3}, {1.0, 1.0 / 6}}
+              : GaussLegendreUnit(reduced ? 4 : 5);
+  for (const auto& [xi, w] : axial) {
     const Eigen::Vector2d r1 = Hermite::Apply(Hermite(xi, l).dN, e);
     const double eps = green ? (r1.squaredNorm() - 1) / 2 : r1.norm() - 1;
     U += 0.5 * p.EA * (eps - eps0) * (eps - eps0) * w * l;

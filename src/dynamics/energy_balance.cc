@@ -60,12 +60,15 @@ void EnergyBalance::Step(DynamicState* state) {
       std::max(momentum_drift_(0), std::hypot(e.momentum(0) - first_.momentum(0), e.momentum(1) - first_.momentum(1)));
   momentum_drift_(1) = std::max(momentum_drift_(1), std::abs(e.momentum(2) - first_.momentum(2)));
   const double balance_error = energy_in_play_ > 0 ? drift / energy_in_play_ : 0;
-  if (balance_error > kDivergence) {
+  const bool out_of_balance = balance_error > kDivergence;
+  const bool last = s.t >= end_time_;
+  if (out_of_balance && (out_of_balance_ || last)) {
     std::ostringstream reason;
     reason << "the energy balance is lost (error " << balance_error << " of the energy in play) at t = " << s.t
            << ": the run diverged or its step is far too large";
     throw StopRun{reason.str()};
   }
+  out_of_balance_ = out_of_balance;
 }
 
 EnergySample EnergyBalance::Evaluate(const DynamicState& s, const Eigen::VectorXd& x) const {

@@ -18,7 +18,10 @@ class EnergyBalance {
 
   // At every accepted step, in order (the first call with the initial state): accumulates
   // the work over the step and, when a sample is due, sets state->sampled and state->energy.
-  // @throws StopRun when the balance error at a sample exceeds kDivergence.
+  // @throws StopRun when the balance error exceeds kDivergence at two samples in a row, or at
+  // the last one: a single sample above it can be the overshoot of a first huge step
+  // (generalized-alpha's velocity overshoot in modes far past omega h = 1, which the next
+  // step removes when rho_inf < 1), while a run that diverges stays above it.
   void Step(DynamicState* state);
   // The drifts over the samples seen, into the summary's fields.
   void Summarize(DynamicSummary* summary) const;
@@ -35,6 +38,7 @@ class EnergyBalance {
   const DynamicSystem& system_;
   double interval_, end_time_;
   double last_sample_ = -1;
+  bool out_of_balance_ = false;  // at the previous sample
   DynamicState previous_;
   Eigen::VectorXd x_previous_;
   double work_ = 0, dissipated_ = 0, drive_work_ = 0;
