@@ -41,7 +41,7 @@ void Energy(benchmark::State& state, const BeamElement& element) {
     benchmark::DoNotOptimize(e);
     benchmark::DoNotOptimize(element.Energy(e));
   }
-  SetFlopRate(state, element.kernels().flops[0]);
+  SetFlopRate(state, element.variants().flops[0]);
 }
 
 void EnergyForce(benchmark::State& state, const BeamElement& element) {
@@ -52,7 +52,7 @@ void EnergyForce(benchmark::State& state, const BeamElement& element) {
     benchmark::DoNotOptimize(element.EnergyForce(e, &force));
     benchmark::ClobberMemory();
   }
-  SetFlopRate(state, element.kernels().flops[1]);
+  SetFlopRate(state, element.variants().flops[1]);
 }
 
 void EnergyForceStiffness(benchmark::State& state, const BeamElement& element) {
@@ -64,7 +64,7 @@ void EnergyForceStiffness(benchmark::State& state, const BeamElement& element) {
     benchmark::DoNotOptimize(element.EnergyForceStiffness(e, &force, &stiffness));
     benchmark::ClobberMemory();
   }
-  SetFlopRate(state, element.kernels().flops[2]);
+  SetFlopRate(state, element.variants().flops[2]);
 }
 
 void StrainResiduals(benchmark::State& state, const BeamElement& element) {
@@ -75,7 +75,7 @@ void StrainResiduals(benchmark::State& state, const BeamElement& element) {
     element.StrainResiduals(e, r);
     benchmark::ClobberMemory();
   }
-  SetFlopRate(state, element.kernels().flops[3]);
+  SetFlopRate(state, element.variants().flops[3]);
 }
 
 void StrainResidualsJacobian(benchmark::State& state, const BeamElement& element) {
@@ -86,7 +86,7 @@ void StrainResidualsJacobian(benchmark::State& state, const BeamElement& element
     element.StrainResidualsJacobian(e, r, J);
     benchmark::ClobberMemory();
   }
-  SetFlopRate(state, element.kernels().flops[4]);
+  SetFlopRate(state, element.variants().flops[4]);
 }
 
 // Registers BM_<formulation>_<rule>/<variant> for every generated formulation and kernel

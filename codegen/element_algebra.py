@@ -248,6 +248,7 @@ class Derivation:
         self.grad = sp.zeros(6, 1)
         self.grad_local = sp.zeros(6, 1)  # the same gradient, through the local forces
         self.hess = sp.zeros(6, 6)
+        self.strain_values = []  # every term's z, in term order: what the Strains kernel writes
         self.residuals = []      # strain residuals, in z symbols
         self.residual_rows = []  # their gradients with respect to rho (6 entries each)
 
@@ -313,6 +314,7 @@ class Derivation:
         B, B_hat, scale, inputs, is_mapped = self._term_inputs(term)
         p = self._input_symbols(B_hat, scale, inputs)
         z, J, Z_of = self._strain_quantities(t, term, p, scale)
+        self.strain_values += list(z)
         n = len(z)
         sigma = term.W * (z - term.z0)
         root = term.W.cholesky(hermitian=False).T  # L^T
@@ -371,6 +373,7 @@ class Derivation:
                 lambda a: a.is_Pow and a.base == p[0] and a.exp.is_negative,
                 lambda a: inv_chord**-a.exp)
         z, J, Z_of = self._strain_quantities(t, term, p, [1] * 6, frame)
+        self.strain_values += list(z)
         n = len(z)
         R = sp.Matrix([[i[0], -i[1]], [i[1], i[0]]])
         Q = sp.diag(R, R, R)

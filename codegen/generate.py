@@ -31,6 +31,8 @@ SKIP = 77
 
 EA, EI, eps0, kappa0 = sp.symbols("EA EI eps0 kappa0", real=True)
 PARAMS = [ea.l, EA, EI, eps0, kappa0]
+# A curved element's reference strains z0 (KernelInput::reference_strains), one per strain z.
+REFERENCE = sp.symbols("zr0:16", real=True)
 VARIANTS = ["Energy", "EnergyGradient", "EnergyGradientHessian", "StrainResiduals",
             "StrainResidualsJacobian"]
 UPPER = [(i, j) for i in range(6) for j in range(i, 6)]
@@ -42,6 +44,8 @@ def camel(name):
 
 def signature(fname, variant):
     args = ["const Vector8& e", "const KernelInput& in"]
+    if variant == "Strains":
+        return f"void {fname}({', '.join(args + ['double* strains'])})"
     if variant.startswith("StrainResiduals"):
         args.append("double* residuals")
         if variant == "StrainResidualsJacobian":
@@ -57,17 +61,23 @@ def signature(fname, variant):
 # Which stage-1 quantities each variant needs, and what it says it computes.
 STAGES = {"Energy": ["energy"], "EnergyGradient": ["energy", "gradient"],
           "EnergyGradientHessian": ["energy", "gradient", "hessian"],
-          "StrainResiduals": ["energy"], "StrainResidualsJacobian": ["energy", "gradient"]}
+          "StrainResiduals": ["energy"], "StrainResidualsJacobian": ["energy", "gradient"],
+          "Strains": ["energy"]}
 WHAT = {"Energy": "Strain energy U(e).",
         "EnergyGradient": "Strain energy U(e) and its gradient dU/de (the internal force).",
         "EnergyGradientHessian": "Strain energy U(e), gradient dU/de (internal force) and "
                                  "Hessian d2U/de2 (tangent stiffness, symmetric).",
         "StrainResiduals": "Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.",
         "StrainResidualsJacobian": "Strain residuals r (U = |r|^2 / 2) and dr/de, row-major "
-                                   "(num_residuals x 8)."}
+                                   "(num_residuals x 8).",
+        "Strains": "Strain measures z of every term, in order (num_residuals of them): at a "
+                   "curved element's\nreference nodal vector e0, the reference strains z0 of "
+                   "its Curved kernels."}
 
 
 def variant_outputs(derivation, variant):
+    if variant == "Strains":
+        return list(derivation.strain_values)
     if variant.startswith("StrainResiduals"):
         outputs = list(derivation.residuals)
         if variant == "StrainResidualsJacobian":
@@ -83,6 +93,11 @@ def variant_outputs(derivation, variant):
 
 def write_outputs(body, derivation, variant, reduced):
     """Assigns the reduced outputs; rho-space derivatives are mapped to e by sign pattern."""
+    if variant == "Strains":
+        for i, v in enumerate(reduced):
+            body.raw(f"strains[{i}] = {cpp.to_cpp(v)};")
+            body.flops += cpp.count_flops(cpp.to_cpp(v))
+        return
     if variant.startswith("StrainResiduals"):
         n = len(derivation.residuals)
         for i in range(n):
@@ -111,8 +126,9 @@ def write_outputs(body, derivation, variant, reduced):
     body.raw("return energy;")
 
 
-def elastic_kernel(module, rule, derivation, variant):
-    """One variant of one formulation, as (name, (declaration, definition), op count)."""
+def elastic_kernel(module, rule, derivation, variant, curved=False):
+    """One variant of one formulation, as (name, (declaration, definition), op count); curved:
+    the strains are measured from KernelInput::reference_strains (see curved_terms)."""
     outputs = variant_outputs(derivation, variant)
     strains = [d for stage in STAGES[variant] for d in derivation.strain_definitions[stage]]
 
@@ -126,6 +142,9 @@ def elastic_kernel(module, rule, derivation, variant):
     for param in PARAMS:
         if param in needed:
             body.raw(f"const double {param} = in.{param};")
+    for k, z0 in enumerate(REFERENCE):
+        if z0 in needed:
+            body.raw(f"const double {z0} = in.reference_strains[{k}];")
     for r, v in zip(ea.rho, ea.RHO_OF_E):
         body.define(str(r), v.subs({ek: sp.Symbol(f"e({k})") for k, ek in enumerate(ea.e)}))
     if coordinates:
@@ -161,27 +180,48 @@ def elastic_kernel(module, rule, derivation, variant):
     body.comment("Outputs")
     write_outputs(body, derivation, variant, reduced)
 
-    doc = (f"{module.TITLE}, rule {rule} ({module.RULES[rule]}).\n{WHAT[variant]}\n"
-           "e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI"
-           + (", eps0, kappa0" if module.USES_REFERENCE_STRAIN else "") + ".\n"
+    reads = ", reference_strains" if curved else (", eps0, kappa0" if module.USES_REFERENCE_STRAIN
+                                                  and variant != "Strains" else "")
+    doc = (f"{module.TITLE}, rule {rule} ({module.RULES[rule]}).\n"
+           + ("Curved reference: strains measured from in.reference_strains (the Strains kernel "
+              "at e0).\n" if curved else "") + f"{WHAT[variant]}\n"
+           "e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l"
+           + ("" if variant == "Strains" else ", EA, EI") + reads + ".\n"
            + ("" if variant == "Energy" else "Outputs must not be null.\n"))
-    fname = f"{camel(module.NAME)}{camel(rule)}{variant}"
+    fname = f"{camel(module.NAME)}{camel(rule)}{'Curved' if curved else ''}{variant}"
     return fname, cpp.function(signature(fname, variant), doc, body), body.flops
 
 
+def curved_terms(module, rule):
+    """The terms of a curved element: each strain z measured from its own reference value, a
+    symbol read from KernelInput::reference_strains (in the order of Derivation.strain_values),
+    instead of the straight element's constant z0."""
+    terms, k = module.terms(rule, EA, EI, 0, 0), 0
+    for term in terms:
+        term.z0 = sp.Matrix(REFERENCE[k:k + term.W.rows])
+        k += term.W.rows
+    assert k <= len(REFERENCE)
+    return terms
+
+
 def formulation_files(module):
-    """generated/<name>.h and .cc: every rule and variant of one formulation."""
+    """generated/<name>.h and .cc: every rule and variant of one formulation, for a straight
+    and a curved reference, and the Strains kernel that gives a curved element its z0."""
     declarations, definitions, entries = [], [], []
+
+    def add(rule, derivation, variant, curved):
+        fname, (decl, defn), n = elastic_kernel(module, rule, derivation, variant, curved)
+        declarations.append(decl)
+        definitions.append(defn)
+        return fname, n
+
     for rule in module.RULES:
-        derivation = ea.Derivation(module.terms(rule, EA, EI, eps0, kappa0))
-        names, flops = [], []
-        for variant in VARIANTS:
-            fname, (decl, defn), n = elastic_kernel(module, rule, derivation, variant)
-            declarations.append(decl)
-            definitions.append(defn)
-            names.append(fname)
-            flops.append(n)
-        entries.append((module, rule, names, flops, len(derivation.residuals)))
+        straight = ea.Derivation(module.terms(rule, EA, EI, eps0, kappa0))
+        curved = ea.Derivation(curved_terms(module, rule))
+        kinds = [list(zip(*[add(rule, derivation, variant, is_curved) for variant in VARIANTS]))
+                 for derivation, is_curved in ((straight, False), (curved, True))]
+        strains, _ = add(rule, straight, "Strains", False)
+        entries.append((module, rule, kinds, strains, len(straight.residuals)))
     source = f"formulations/{module.NAME}.py"
     header = (cpp.BANNER.format(source=source) + "#pragma once\n\n"
               '#include "kernel_types.h"\n\nnamespace ancf::generated {\n\n'
@@ -313,12 +353,12 @@ def expanded_files():
 
 def registry_file(entries):
     rows = []
-    for module, rule, names, flops, n_residuals in entries:
-        kernels = ", ".join(f"&{name}" for name in names)
+    for module, rule, kinds, strains, n_residuals in entries:
+        variants = [f"     {{{', '.join(f'&{name}' for name in names)},\n"
+                    f"      {{{', '.join(str(n) for n in flops)}}}}},\n" for names, flops in kinds]
         rows.append(f'    {{"{module.NAME}", "{rule}", "{module.TITLE}",\n'
                     f'     {"true" if module.USES_REFERENCE_STRAIN else "false"}, {n_residuals},\n'
-                    f"     {kernels},\n"
-                    f"     {{{', '.join(str(n) for n in flops)}}}}},")
+                    + "".join(variants) + f"     &{strains}}},")
     includes = "".join(f'#include "{m.NAME}.h"\n' for m in FORMULATIONS)
     return (cpp.BANNER.format(source="formulations/__init__.py") + '#include "kernel_registry.h"\n\n'
             + includes + "\nnamespace ancf::generated {\n\n"
@@ -336,13 +376,19 @@ namespace ancf::generated {
 using Vector8 = Eigen::Matrix<double, 8, 1>;
 using Matrix8 = Eigen::Matrix<double, 8, 8>;
 
+// No formulation has more strain measures z (and strain residuals) than this.
+constexpr int kMaxStrainResiduals = MAX_RESIDUALS;
+
 // Element constants every elastic kernel reads (a formulation reads only those it uses).
 struct KernelInput {
   double l = 0;       // reference length
   double EA = 0;      // axial stiffness
   double EI = 0;      // bending stiffness
-  double eps0 = 0;    // reference axial strain (formulations with USES_REFERENCE_STRAIN)
+  double eps0 = 0;    // reference axial strain (straight kernels, USES_REFERENCE_STRAIN)
   double kappa0 = 0;  // reference curvature, 1/length (idem)
+  // A curved element's reference strains z0, which its Curved kernels measure from: the
+  // Strains kernel at its reference nodal vector e0. Unread by the straight kernels.
+  double reference_strains[kMaxStrainResiduals] = {};
 };
 
 }  // namespace ancf::generated
@@ -361,23 +407,28 @@ using EnergyGradientHessianKernel = double (*)(const Vector8& e, const KernelInp
 using StrainResidualsKernel = void (*)(const Vector8& e, const KernelInput& in, double* residuals);
 using StrainResidualsJacobianKernel = void (*)(const Vector8& e, const KernelInput& in,
                                                double* residuals, double* jacobian);
+using StrainsKernel = void (*)(const Vector8& e, const KernelInput& in, double* strains);
 
-// No formulation has more strain residuals than this (checked at generation).
-constexpr int kMaxStrainResiduals = MAX_RESIDUALS;
-
-// One elastic formulation with one quadrature rule, and its kernel variants.
-struct FormulationKernels {
-  const char* formulation;
-  const char* rule;
-  const char* title;
-  bool uses_reference_strain;  // reads KernelInput::eps0 and kappa0
-  int num_strain_residuals;    // U = |r|^2 / 2 with r of this size
+// The five variants of one formulation and rule for one kind of reference.
+struct KernelVariants {
   EnergyKernel energy;
   EnergyGradientKernel energy_gradient;
   EnergyGradientHessianKernel energy_gradient_hessian;
   StrainResidualsKernel strain_residuals;
   StrainResidualsJacobianKernel strain_residuals_jacobian;
-  int flops[5];  // operation counts of the five variants, as emitted
+  int flops[5];  // operation counts of the five, as emitted
+};
+
+// One elastic formulation with one quadrature rule, and its kernels.
+struct FormulationKernels {
+  const char* formulation;
+  const char* rule;
+  const char* title;
+  bool uses_reference_strain;  // the straight kernels read KernelInput::eps0 and kappa0
+  int num_strain_residuals;    // U = |r|^2 / 2 with r of this size; as many strains z
+  KernelVariants straight;     // straight, unstrained reference (or eps0, kappa0)
+  KernelVariants curved;       // any reference shape: strains measured from reference_strains
+  StrainsKernel strains;       // z(e); reference_strains = strains(e0)
 };
 
 extern const FormulationKernels kFormulationKernels[];
@@ -389,15 +440,15 @@ extern const int kNumFormulationKernels;
 
 def all_files():
     banner = cpp.BANNER.format(source="generate.py")
-    files = {"kernel_types.h": banner + KERNEL_TYPES_H}
-    files.update(load_files())
+    files = load_files()
     entries = []
     for module in FORMULATIONS:
         f, e = formulation_files(module)
         files.update(f)
         entries += e
     max_residuals = max(entry[4] for entry in entries)
-    files["kernel_registry.h"] = banner + KERNEL_REGISTRY_H.replace("MAX_RESIDUALS", str(max_residuals))
+    files["kernel_types.h"] = banner + KERNEL_TYPES_H.replace("MAX_RESIDUALS", str(max_residuals))
+    files["kernel_registry.h"] = banner + KERNEL_REGISTRY_H
     files["kernel_registry.cc"] = registry_file(entries)
     files.update(expanded_files())
     return files

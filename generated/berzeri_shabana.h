@@ -40,6 +40,53 @@ void BerzeriShabanaGauss53StrainResiduals(const Vector8& e, const KernelInput& i
 // Operations: 284 (+ - * / and sqrt, as emitted).
 void BerzeriShabanaGauss53StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Operations: 164 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaGauss53CurvedEnergy(const Vector8& e, const KernelInput& in);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 395 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaGauss53CurvedEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 791 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaGauss53CurvedEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 152 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaGauss53CurvedStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 300 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaGauss53CurvedStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Strain measures z of every term, in order (num_residuals of them): at a curved element's
+// reference nodal vector e0, the reference strains z0 of its Curved kernels.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l.
+// Outputs must not be null.
+// Operations: 118 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaGauss53Strains(const Vector8& e, const KernelInput& in, double* strains);
+
 // Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI.
@@ -73,5 +120,52 @@ void BerzeriShabanaLobatto33StrainResiduals(const Vector8& e, const KernelInput&
 // Outputs must not be null.
 // Operations: 230 (+ - * / and sqrt, as emitted).
 void BerzeriShabanaLobatto33StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Operations: 127 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaLobatto33CurvedEnergy(const Vector8& e, const KernelInput& in);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 294 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaLobatto33CurvedEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 660 (+ - * / and sqrt, as emitted).
+double BerzeriShabanaLobatto33CurvedEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 119 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaLobatto33CurvedStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 242 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaLobatto33CurvedStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Berzeri-Shabana: Green strain, kappa = r' x r'' / |r'|^3, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain measures z of every term, in order (num_residuals of them): at a curved element's
+// reference nodal vector e0, the reference strains z0 of its Curved kernels.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l.
+// Outputs must not be null.
+// Operations: 92 (+ - * / and sqrt, as emitted).
+void BerzeriShabanaLobatto33Strains(const Vector8& e, const KernelInput& in, double* strains);
 
 }  // namespace ancf::generated

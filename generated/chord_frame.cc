@@ -524,4 +524,599 @@ void ChordFrameExactStrainResidualsJacobian(const Vector8& e, const KernelInput&
   jacobian[39] = dr4_5;
 }
 
+double ChordFrameExactCurvedEnergy(const Vector8& e, const KernelInput& in) {
+  // Inputs
+  const double l = in.l;
+  const double EA = in.EA;
+  const double EI = in.EI;
+  const double zr0 = in.reference_strains[0];
+  const double zr1 = in.reference_strains[1];
+  const double zr2 = in.reference_strains[2];
+  const double zr3 = in.reference_strains[3];
+  const double zr4 = in.reference_strains[4];
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Chord frame: |d|, i = d/|d|, j = (-i_y, i_x)
+  const double chord = std::sqrt((d_x*d_x) + (d_y*d_y));
+  const double inv_chord = (1.0/chord);
+  const double i_x = d_x*inv_chord;
+  const double i_y = d_y*inv_chord;
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = chord;
+  const double p2 = i_x*sO_x + i_y*sO_y;
+  const double p3 = i_x*sO_y - i_y*sO_x;
+  const double p4 = i_x*sA_x + i_y*sA_y;
+  const double p5 = i_x*sA_y - i_y*sA_x;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  const double z0_0 = -1 + p0/l;
+  const double z0_1 = p2 - 1;
+  const double z0_2 = p4 - 1;
+  // Quadratic forms in the strains
+  // Intermediate terms (12)
+  const double t0 = p3 - zr3;
+  const double t1 = EI/l;
+  const double t2 = 4*t1;
+  const double t3 = p5 - zr4;
+  const double t4 = 2*t1;
+  const double t5 = z0_0 - zr0;
+  const double t6 = z0_1 - zr1;
+  const double t7 = EA*l;
+  const double t8 = (1.0/10.0)*t7;
+  const double t9 = z0_2 - zr2;
+  const double t10 = t5*t8;
+  const double t11 = (1.0/30.0)*t7;
+  // Outputs
+  const double energy = (1.0/2.0)*t0*(t0*t2 + t3*t4) + (1.0/2.0)*t3*(t0*t4 + t2*t3) + (1.0/2.0)*t5*((6.0/5.0)*EA*l*t5 - t6*t8 - t8*t9) + (1.0/2.0)*t6*((2.0/15.0)*EA*l*t6 - t10 - t11*t9) + (1.0/2.0)*t9*((2.0/15.0)*EA*l*t9 - t10 - t11*t6);
+  return energy;
+}
+
+double ChordFrameExactCurvedEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient) {
+  // Inputs
+  const double l = in.l;
+  const double EA = in.EA;
+  const double EI = in.EI;
+  const double zr0 = in.reference_strains[0];
+  const double zr1 = in.reference_strains[1];
+  const double zr2 = in.reference_strains[2];
+  const double zr3 = in.reference_strains[3];
+  const double zr4 = in.reference_strains[4];
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Chord frame: |d|, i = d/|d|, j = (-i_y, i_x)
+  const double chord = std::sqrt((d_x*d_x) + (d_y*d_y));
+  const double inv_chord = (1.0/chord);
+  const double i_x = d_x*inv_chord;
+  const double i_y = d_y*inv_chord;
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = chord;
+  const double p2 = i_x*sO_x + i_y*sO_y;
+  const double p3 = i_x*sO_y - i_y*sO_x;
+  const double p4 = i_x*sA_x + i_y*sA_y;
+  const double p5 = i_x*sA_y - i_y*sA_x;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  // Intermediate terms (1)
+  const double s0 = (1.0/l);
+  const double z0_0 = p0*s0 - 1;
+  const double z0_1 = p2 - 1;
+  const double z0_2 = p4 - 1;
+  const double J0_0_0 = s0;
+  const double J0_1_1 = inv_chord*p3;
+  const double J0_2_1 = inv_chord*p5;
+  const double J0_3_1 = -inv_chord*p2;
+  const double J0_4_1 = -inv_chord*p4;
+  // Quadratic forms in the strains
+  // Intermediate terms (19)
+  const double t0 = p3 - zr3;
+  const double t1 = EI/l;
+  const double t2 = 4*t1;
+  const double t3 = p5 - zr4;
+  const double t4 = 2*t1;
+  const double t5 = t0*t2 + t3*t4;
+  const double t6 = t0*t4 + t2*t3;
+  const double t7 = z0_0 - zr0;
+  const double t8 = z0_1 - zr1;
+  const double t9 = EA*l;
+  const double t10 = (1.0/10.0)*t9;
+  const double t11 = z0_2 - zr2;
+  const double t12 = (6.0/5.0)*EA*l*t7 - t10*t11 - t10*t8;
+  const double t13 = t10*t7;
+  const double t14 = (1.0/30.0)*t9;
+  const double t15 = (2.0/15.0)*EA*l*t8 - t11*t14 - t13;
+  const double t16 = (2.0/15.0)*EA*l*t11 - t13 - t14*t8;
+  const double t17 = J0_0_0*t12;
+  const double t18 = J0_1_1*t15 + J0_2_1*t16 + J0_3_1*t5 + J0_4_1*t6;
+  // Outputs
+  const double energy = (1.0/2.0)*t0*t5 + (1.0/2.0)*t11*t16 + (1.0/2.0)*t12*t7 + (1.0/2.0)*t15*t8 + (1.0/2.0)*t3*t6;
+  const double g0 = i_x*t17 - i_y*t18;
+  const double g1 = i_x*t18 + i_y*t17;
+  const double g2 = i_x*t15 - i_y*t5;
+  const double g3 = i_x*t5 + i_y*t15;
+  const double g4 = i_x*t16 - i_y*t6;
+  const double g5 = i_x*t6 + i_y*t16;
+  (*gradient)(0) = -g0;
+  (*gradient)(1) = -g1;
+  (*gradient)(2) = g2;
+  (*gradient)(3) = g3;
+  (*gradient)(4) = g0;
+  (*gradient)(5) = g1;
+  (*gradient)(6) = g4;
+  (*gradient)(7) = g5;
+  return energy;
+}
+
+double ChordFrameExactCurvedEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian) {
+  // Inputs
+  const double l = in.l;
+  const double EA = in.EA;
+  const double EI = in.EI;
+  const double zr0 = in.reference_strains[0];
+  const double zr1 = in.reference_strains[1];
+  const double zr2 = in.reference_strains[2];
+  const double zr3 = in.reference_strains[3];
+  const double zr4 = in.reference_strains[4];
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Chord frame: |d|, i = d/|d|, j = (-i_y, i_x)
+  const double chord = std::sqrt((d_x*d_x) + (d_y*d_y));
+  const double inv_chord = (1.0/chord);
+  const double i_x = d_x*inv_chord;
+  const double i_y = d_y*inv_chord;
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = chord;
+  const double p2 = i_x*sO_x + i_y*sO_y;
+  const double p3 = i_x*sO_y - i_y*sO_x;
+  const double p4 = i_x*sA_x + i_y*sA_y;
+  const double p5 = i_x*sA_y - i_y*sA_x;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  // Intermediate terms (7)
+  const double s0 = (1.0/l);
+  const double s1 = (inv_chord*inv_chord);
+  const double s2 = -p3*s1;
+  const double s3 = p2*s1;
+  const double s4 = -p5*s1;
+  const double s5 = p4*s1;
+  const double s6 = -inv_chord;
+  const double z0_0 = p0*s0 - 1;
+  const double z0_1 = p2 - 1;
+  const double z0_2 = p4 - 1;
+  const double J0_0_0 = s0;
+  const double J0_1_1 = inv_chord*p3;
+  const double J0_2_1 = inv_chord*p5;
+  const double J0_3_1 = -inv_chord*p2;
+  const double J0_4_1 = -inv_chord*p4;
+  const double Z0_0_1_1 = inv_chord*s0;
+  const double Z0_1_0_1 = s2;
+  const double Z0_1_1_1 = -s3;
+  const double Z0_2_0_1 = s4;
+  const double Z0_2_1_1 = -s5;
+  const double Z0_3_0_1 = s3;
+  const double Z0_3_1_1 = s2;
+  const double Z0_3_1_2 = s6;
+  const double Z0_4_0_1 = s5;
+  const double Z0_4_1_1 = s4;
+  const double Z0_4_1_4 = s6;
+  // Stresses sigma = W (z - z0)
+  // Intermediate terms (12)
+  const double r0 = z0_0 - zr0;
+  const double r1 = z0_1 - zr1;
+  const double r2 = EA*l;
+  const double r3 = (1.0/10.0)*r2;
+  const double r4 = z0_2 - zr2;
+  const double r5 = r0*r3;
+  const double r6 = (1.0/30.0)*r2;
+  const double r7 = p3 - zr3;
+  const double r8 = EI/l;
+  const double r9 = 4*r8;
+  const double r10 = p5 - zr4;
+  const double r11 = 2*r8;
+  const double sigma0_0 = (6.0/5.0)*EA*l*r0 - r1*r3 - r3*r4;
+  const double sigma0_1 = (2.0/15.0)*EA*l*r1 - r4*r6 - r5;
+  const double sigma0_2 = (2.0/15.0)*EA*l*r4 - r1*r6 - r5;
+  const double sigma0_3 = r10*r11 + r7*r9;
+  const double sigma0_4 = r10*r9 + r11*r7;
+  // Hessian in the chord frame
+  // Intermediate terms (12)
+  const double k0 = EA*l;
+  const double k1 = (1.0/10.0)*J0_0_0*k0;
+  const double k2 = -k1;
+  const double k3 = (2.0/15.0)*k0;
+  const double k4 = (1.0/30.0)*k0;
+  const double k5 = J0_1_1*k3 - J0_2_1*k4;
+  const double k6 = J0_1_1*k4;
+  const double k7 = EI/l;
+  const double k8 = 4*k7;
+  const double k9 = 2*k7;
+  const double k10 = J0_3_1*k8 + J0_4_1*k9;
+  const double k11 = J0_3_1*k9 + J0_4_1*k8;
+  const double H0_0_0 = (6.0/5.0)*(J0_0_0*J0_0_0)*k0;
+  const double H0_0_1 = -J0_1_1*k1 - J0_2_1*k1 + Z0_1_0_1*sigma0_1 + Z0_2_0_1*sigma0_2 + Z0_3_0_1*sigma0_3 + Z0_4_0_1*sigma0_4;
+  const double H0_0_2 = k2;
+  const double H0_0_4 = k2;
+  const double H0_1_1 = J0_1_1*k5 + J0_2_1*((2.0/15.0)*EA*J0_2_1*l - k6) + J0_3_1*k10 + J0_4_1*k11 + Z0_0_1_1*sigma0_0 + Z0_1_1_1*sigma0_1 + Z0_2_1_1*sigma0_2 + Z0_3_1_1*sigma0_3 + Z0_4_1_1*sigma0_4;
+  const double H0_1_2 = Z0_3_1_2*sigma0_3 + k5;
+  const double H0_1_3 = inv_chord*sigma0_1 + k10;
+  const double H0_1_4 = J0_2_1*k3 + Z0_4_1_4*sigma0_4 - k6;
+  const double H0_1_5 = inv_chord*sigma0_2 + k11;
+  const double H0_2_2 = k3;
+  const double H0_2_4 = -k4;
+  const double H0_3_3 = k8;
+  const double H0_3_5 = k9;
+  const double H0_4_4 = k3;
+  const double H0_5_5 = k8;
+  // Quadratic forms in the strains
+  // Intermediate terms (16)
+  const double t0 = J0_0_0*sigma0_0;
+  const double t1 = J0_1_1*sigma0_1 + J0_2_1*sigma0_2 + J0_3_1*sigma0_3 + J0_4_1*sigma0_4;
+  const double t2 = H0_0_1*i_y;
+  const double t3 = H0_0_0*i_x - t2;
+  const double t4 = H0_0_1*i_x;
+  const double t5 = -H0_1_1*i_y + t4;
+  const double t6 = (i_y*i_y);
+  const double t7 = H0_0_2*i_x - H0_1_2*i_y;
+  const double t8 = i_x*i_y;
+  const double t9 = H0_1_3*t8;
+  const double t10 = H0_0_4*i_x - H0_1_4*i_y;
+  const double t11 = H0_1_5*t8;
+  const double t12 = H0_0_2*i_y + H0_1_2*i_x;
+  const double t13 = (i_x*i_x);
+  const double t14 = H0_0_4*i_y + H0_1_4*i_x;
+  const double t15 = H0_2_4*t8 - H0_3_5*t8;
+  // Outputs
+  const double energy = (1.0/2.0)*sigma0_0*(z0_0 - zr0) + (1.0/2.0)*sigma0_1*(z0_1 - zr1) + (1.0/2.0)*sigma0_2*(z0_2 - zr2) + (1.0/2.0)*sigma0_3*(p3 - zr3) + (1.0/2.0)*sigma0_4*(p5 - zr4);
+  const double g0 = i_x*t0 - i_y*t1;
+  const double g1 = i_x*t1 + i_y*t0;
+  const double g2 = i_x*sigma0_1 - i_y*sigma0_3;
+  const double g3 = i_x*sigma0_3 + i_y*sigma0_1;
+  const double g4 = i_x*sigma0_2 - i_y*sigma0_4;
+  const double g5 = i_x*sigma0_4 + i_y*sigma0_2;
+  (*gradient)(0) = -g0;
+  (*gradient)(1) = -g1;
+  (*gradient)(2) = g2;
+  (*gradient)(3) = g3;
+  (*gradient)(4) = g0;
+  (*gradient)(5) = g1;
+  (*gradient)(6) = g4;
+  (*gradient)(7) = g5;
+  const double h00 = i_x*t3 - i_y*t5;
+  const double h01 = i_x*t5 + i_y*t3;
+  const double h02 = H0_1_3*t6 + i_x*t7;
+  const double h03 = i_y*t7 - t9;
+  const double h04 = H0_1_5*t6 + i_x*t10;
+  const double h05 = i_y*t10 - t11;
+  const double h11 = i_x*(H0_1_1*i_x + t2) + i_y*(H0_0_0*i_y + t4);
+  const double h12 = i_x*t12 - t9;
+  const double h13 = H0_1_3*t13 + i_y*t12;
+  const double h14 = i_x*t14 - t11;
+  const double h15 = H0_1_5*t13 + i_y*t14;
+  const double h22 = H0_2_2*t13 + H0_3_3*t6;
+  const double h23 = H0_2_2*t8 - H0_3_3*t8;
+  const double h24 = H0_2_4*t13 + H0_3_5*t6;
+  const double h25 = t15;
+  const double h33 = H0_2_2*t6 + H0_3_3*t13;
+  const double h34 = t15;
+  const double h35 = H0_2_4*t6 + H0_3_5*t13;
+  const double h44 = H0_4_4*t13 + H0_5_5*t6;
+  const double h45 = H0_4_4*t8 - H0_5_5*t8;
+  const double h55 = H0_4_4*t6 + H0_5_5*t13;
+  (*hessian)(0, 0) = h00;
+  (*hessian)(0, 1) = h01;
+  (*hessian)(0, 2) = -h02;
+  (*hessian)(0, 3) = -h03;
+  (*hessian)(0, 4) = -h00;
+  (*hessian)(0, 5) = -h01;
+  (*hessian)(0, 6) = -h04;
+  (*hessian)(0, 7) = -h05;
+  (*hessian)(1, 0) = h01;
+  (*hessian)(1, 1) = h11;
+  (*hessian)(1, 2) = -h12;
+  (*hessian)(1, 3) = -h13;
+  (*hessian)(1, 4) = -h01;
+  (*hessian)(1, 5) = -h11;
+  (*hessian)(1, 6) = -h14;
+  (*hessian)(1, 7) = -h15;
+  (*hessian)(2, 0) = -h02;
+  (*hessian)(2, 1) = -h12;
+  (*hessian)(2, 2) = h22;
+  (*hessian)(2, 3) = h23;
+  (*hessian)(2, 4) = h02;
+  (*hessian)(2, 5) = h12;
+  (*hessian)(2, 6) = h24;
+  (*hessian)(2, 7) = h25;
+  (*hessian)(3, 0) = -h03;
+  (*hessian)(3, 1) = -h13;
+  (*hessian)(3, 2) = h23;
+  (*hessian)(3, 3) = h33;
+  (*hessian)(3, 4) = h03;
+  (*hessian)(3, 5) = h13;
+  (*hessian)(3, 6) = h34;
+  (*hessian)(3, 7) = h35;
+  (*hessian)(4, 0) = -h00;
+  (*hessian)(4, 1) = -h01;
+  (*hessian)(4, 2) = h02;
+  (*hessian)(4, 3) = h03;
+  (*hessian)(4, 4) = h00;
+  (*hessian)(4, 5) = h01;
+  (*hessian)(4, 6) = h04;
+  (*hessian)(4, 7) = h05;
+  (*hessian)(5, 0) = -h01;
+  (*hessian)(5, 1) = -h11;
+  (*hessian)(5, 2) = h12;
+  (*hessian)(5, 3) = h13;
+  (*hessian)(5, 4) = h01;
+  (*hessian)(5, 5) = h11;
+  (*hessian)(5, 6) = h14;
+  (*hessian)(5, 7) = h15;
+  (*hessian)(6, 0) = -h04;
+  (*hessian)(6, 1) = -h14;
+  (*hessian)(6, 2) = h24;
+  (*hessian)(6, 3) = h34;
+  (*hessian)(6, 4) = h04;
+  (*hessian)(6, 5) = h14;
+  (*hessian)(6, 6) = h44;
+  (*hessian)(6, 7) = h45;
+  (*hessian)(7, 0) = -h05;
+  (*hessian)(7, 1) = -h15;
+  (*hessian)(7, 2) = h25;
+  (*hessian)(7, 3) = h35;
+  (*hessian)(7, 4) = h05;
+  (*hessian)(7, 5) = h15;
+  (*hessian)(7, 6) = h45;
+  (*hessian)(7, 7) = h55;
+  return energy;
+}
+
+void ChordFrameExactCurvedStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals) {
+  // Inputs
+  const double l = in.l;
+  const double EA = in.EA;
+  const double EI = in.EI;
+  const double zr0 = in.reference_strains[0];
+  const double zr1 = in.reference_strains[1];
+  const double zr2 = in.reference_strains[2];
+  const double zr3 = in.reference_strains[3];
+  const double zr4 = in.reference_strains[4];
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Chord frame: |d|, i = d/|d|, j = (-i_y, i_x)
+  const double chord = std::sqrt((d_x*d_x) + (d_y*d_y));
+  const double inv_chord = (1.0/chord);
+  const double i_x = d_x*inv_chord;
+  const double i_y = d_y*inv_chord;
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = chord;
+  const double p2 = i_x*sO_x + i_y*sO_y;
+  const double p3 = i_x*sO_y - i_y*sO_x;
+  const double p4 = i_x*sA_x + i_y*sA_y;
+  const double p5 = i_x*sA_y - i_y*sA_x;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  const double z0_0 = -1 + p0/l;
+  const double z0_1 = p2 - 1;
+  const double z0_2 = p4 - 1;
+  // Quadratic forms in the strains
+  // Intermediate terms (14)
+  const double t0 = std::sqrt(l);
+  const double t1 = std::sqrt(EA)*t0;
+  const double t2 = std::sqrt(30)*t1;
+  const double t3 = (1.0/5.0)*t2;
+  const double t4 = (1.0/60.0)*t2;
+  const double t5 = std::sqrt(2)*t1;
+  const double t6 = (1.0/4.0)*t5;
+  const double t7 = (1.0/12.0)*t5;
+  const double t8 = (1.0/3.0)*t1;
+  const double t9 = std::sqrt(EI)/t0;
+  const double t10 = p5*t9;
+  const double t11 = 2*t9;
+  const double t12 = t9*zr4;
+  const double t13 = std::sqrt(3);
+  // Outputs
+  const double r0 = t3*z0_0 - t3*zr0 - t4*z0_1 - t4*z0_2 + t4*zr1 + t4*zr2;
+  residuals[0] = r0;
+  const double r1 = t6*z0_1 - t6*zr1 - t7*z0_2 + t7*zr2;
+  residuals[1] = r1;
+  const double r2 = t8*z0_2 - t8*zr2;
+  residuals[2] = r2;
+  const double r3 = p3*t11 + t10 - t11*zr3 - t12;
+  residuals[3] = r3;
+  const double r4 = t10*t13 - t12*t13;
+  residuals[4] = r4;
+}
+
+void ChordFrameExactCurvedStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian) {
+  // Inputs
+  const double l = in.l;
+  const double EA = in.EA;
+  const double EI = in.EI;
+  const double zr0 = in.reference_strains[0];
+  const double zr1 = in.reference_strains[1];
+  const double zr2 = in.reference_strains[2];
+  const double zr3 = in.reference_strains[3];
+  const double zr4 = in.reference_strains[4];
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Chord frame: |d|, i = d/|d|, j = (-i_y, i_x)
+  const double chord = std::sqrt((d_x*d_x) + (d_y*d_y));
+  const double inv_chord = (1.0/chord);
+  const double i_x = d_x*inv_chord;
+  const double i_y = d_y*inv_chord;
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = chord;
+  const double p2 = i_x*sO_x + i_y*sO_y;
+  const double p3 = i_x*sO_y - i_y*sO_x;
+  const double p4 = i_x*sA_x + i_y*sA_y;
+  const double p5 = i_x*sA_y - i_y*sA_x;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  // Intermediate terms (1)
+  const double s0 = (1.0/l);
+  const double z0_0 = p0*s0 - 1;
+  const double z0_1 = p2 - 1;
+  const double z0_2 = p4 - 1;
+  const double J0_0_0 = s0;
+  const double J0_1_1 = inv_chord*p3;
+  const double J0_2_1 = inv_chord*p5;
+  const double J0_3_1 = -inv_chord*p2;
+  const double J0_4_1 = -inv_chord*p4;
+  // Quadratic forms in the strains
+  // Intermediate terms (26)
+  const double t0 = std::sqrt(l);
+  const double t1 = std::sqrt(EA)*t0;
+  const double t2 = std::sqrt(30)*t1;
+  const double t3 = (1.0/5.0)*t2;
+  const double t4 = (1.0/60.0)*t2;
+  const double t5 = std::sqrt(2)*t1;
+  const double t6 = (1.0/4.0)*t5;
+  const double t7 = (1.0/12.0)*t5;
+  const double t8 = (1.0/3.0)*t1;
+  const double t9 = std::sqrt(EI)/t0;
+  const double t10 = p5*t9;
+  const double t11 = 2*t9;
+  const double t12 = t9*zr4;
+  const double t13 = std::sqrt(3);
+  const double t14 = J0_0_0*t3;
+  const double t15 = -J0_1_1*t4 - J0_2_1*t4;
+  const double t16 = -i_x*t4;
+  const double t17 = -i_y*t4;
+  const double t18 = J0_1_1*t6 - J0_2_1*t7;
+  const double t19 = i_y*t8;
+  const double t20 = i_x*t8;
+  const double t21 = J0_4_1*t9;
+  const double t22 = J0_3_1*t11 + t21;
+  const double t23 = i_y*t9;
+  const double t24 = i_x*t9;
+  const double t25 = t13*t21;
+  // Outputs
+  const double r0 = t3*z0_0 - t3*zr0 - t4*z0_1 - t4*z0_2 + t4*zr1 + t4*zr2;
+  residuals[0] = r0;
+  const double r1 = t6*z0_1 - t6*zr1 - t7*z0_2 + t7*zr2;
+  residuals[1] = r1;
+  const double r2 = t8*z0_2 - t8*zr2;
+  residuals[2] = r2;
+  const double r3 = p3*t11 + t10 - t11*zr3 - t12;
+  residuals[3] = r3;
+  const double r4 = t10*t13 - t12*t13;
+  residuals[4] = r4;
+  const double dr0_0 = i_x*t14 - i_y*t15;
+  const double dr0_1 = i_x*t15 + i_y*t14;
+  const double dr0_2 = t16;
+  const double dr0_3 = t17;
+  const double dr0_4 = t16;
+  const double dr0_5 = t17;
+  jacobian[0] = -dr0_0;
+  jacobian[1] = -dr0_1;
+  jacobian[2] = dr0_2;
+  jacobian[3] = dr0_3;
+  jacobian[4] = dr0_0;
+  jacobian[5] = dr0_1;
+  jacobian[6] = dr0_4;
+  jacobian[7] = dr0_5;
+  const double dr1_0 = -i_y*t18;
+  const double dr1_1 = i_x*t18;
+  const double dr1_2 = i_x*t6;
+  const double dr1_3 = i_y*t6;
+  const double dr1_4 = -i_x*t7;
+  const double dr1_5 = -i_y*t7;
+  jacobian[8] = -dr1_0;
+  jacobian[9] = -dr1_1;
+  jacobian[10] = dr1_2;
+  jacobian[11] = dr1_3;
+  jacobian[12] = dr1_0;
+  jacobian[13] = dr1_1;
+  jacobian[14] = dr1_4;
+  jacobian[15] = dr1_5;
+  const double dr2_0 = -J0_2_1*t19;
+  const double dr2_1 = J0_2_1*t20;
+  const double dr2_2 = 0;
+  const double dr2_3 = 0;
+  const double dr2_4 = t20;
+  const double dr2_5 = t19;
+  jacobian[16] = -dr2_0;
+  jacobian[17] = -dr2_1;
+  jacobian[18] = dr2_2;
+  jacobian[19] = dr2_3;
+  jacobian[20] = dr2_0;
+  jacobian[21] = dr2_1;
+  jacobian[22] = dr2_4;
+  jacobian[23] = dr2_5;
+  const double dr3_0 = -i_y*t22;
+  const double dr3_1 = i_x*t22;
+  const double dr3_2 = -2*t23;
+  const double dr3_3 = 2*t24;
+  const double dr3_4 = -t23;
+  const double dr3_5 = t24;
+  jacobian[24] = -dr3_0;
+  jacobian[25] = -dr3_1;
+  jacobian[26] = dr3_2;
+  jacobian[27] = dr3_3;
+  jacobian[28] = dr3_0;
+  jacobian[29] = dr3_1;
+  jacobian[30] = dr3_4;
+  jacobian[31] = dr3_5;
+  const double dr4_0 = -i_y*t25;
+  const double dr4_1 = i_x*t25;
+  const double dr4_2 = 0;
+  const double dr4_3 = 0;
+  const double dr4_4 = -t13*t23;
+  const double dr4_5 = t13*t24;
+  jacobian[32] = -dr4_0;
+  jacobian[33] = -dr4_1;
+  jacobian[34] = dr4_2;
+  jacobian[35] = dr4_3;
+  jacobian[36] = dr4_0;
+  jacobian[37] = dr4_1;
+  jacobian[38] = dr4_4;
+  jacobian[39] = dr4_5;
+}
+
+void ChordFrameExactStrains(const Vector8& e, const KernelInput& in, double* strains) {
+  // Inputs
+  const double l = in.l;
+  const double d_x = -e(0) + e(4);
+  const double d_y = -e(1) + e(5);
+  const double sO_x = e(2);
+  const double sO_y = e(3);
+  const double sA_x = e(6);
+  const double sA_y = e(7);
+  // Chord frame: |d|, i = d/|d|, j = (-i_y, i_x)
+  const double chord = std::sqrt((d_x*d_x) + (d_y*d_y));
+  const double inv_chord = (1.0/chord);
+  const double i_x = d_x*inv_chord;
+  const double i_y = d_y*inv_chord;
+  // Strain inputs p: slope and r'' components at the quadrature points, or rho
+  const double p0 = chord;
+  const double p2 = i_x*sO_x + i_y*sO_y;
+  const double p3 = i_x*sO_y - i_y*sO_x;
+  const double p4 = i_x*sA_x + i_y*sA_y;
+  const double p5 = i_x*sA_y - i_y*sA_x;
+  // Strains z, their first (J) and second (Z) derivatives with respect to p
+  const double z0_0 = -1 + p0/l;
+  const double z0_1 = p2 - 1;
+  const double z0_2 = p4 - 1;
+  // Quadratic forms in the strains
+  // Outputs
+  strains[0] = z0_0;
+  strains[1] = z0_1;
+  strains[2] = z0_2;
+  strains[3] = p3;
+  strains[4] = p5;
+}
+
 }  // namespace ancf::generated

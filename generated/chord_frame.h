@@ -40,4 +40,51 @@ void ChordFrameExactStrainResiduals(const Vector8& e, const KernelInput& in, dou
 // Operations: 107 (+ - * / and sqrt, as emitted).
 void ChordFrameExactStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
+// Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Operations: 86 (+ - * / and sqrt, as emitted).
+double ChordFrameExactCurvedEnergy(const Vector8& e, const KernelInput& in);
+
+// Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 117 (+ - * / and sqrt, as emitted).
+double ChordFrameExactCurvedEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 279 (+ - * / and sqrt, as emitted).
+double ChordFrameExactCurvedEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 77 (+ - * / and sqrt, as emitted).
+void ChordFrameExactCurvedStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 121 (+ - * / and sqrt, as emitted).
+void ChordFrameExactCurvedStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Chord-frame linear beam theory (seed paper, Eq. 9-12), rule exact (closed-form integration of Eq. 12).
+// Strain measures z of every term, in order (num_residuals of them): at a curved element's
+// reference nodal vector e0, the reference strains z0 of its Curved kernels.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l.
+// Outputs must not be null.
+// Operations: 25 (+ - * / and sqrt, as emitted).
+void ChordFrameExactStrains(const Vector8& e, const KernelInput& in, double* strains);
+
 }  // namespace ancf::generated

@@ -40,6 +40,53 @@ void GerstmayrIrschikGauss53StrainResiduals(const Vector8& e, const KernelInput&
 // Operations: 305 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss53StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Operations: 146 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikGauss53CurvedEnergy(const Vector8& e, const KernelInput& in);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 387 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikGauss53CurvedEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 857 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikGauss53CurvedEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 134 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikGauss53CurvedStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 292 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikGauss53CurvedStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_5_3 (5 Gauss points axial, 3 bending).
+// Strain measures z of every term, in order (num_residuals of them): at a curved element's
+// reference nodal vector e0, the reference strains z0 of its Curved kernels.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l.
+// Outputs must not be null.
+// Operations: 100 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikGauss53Strains(const Vector8& e, const KernelInput& in, double* strains);
+
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
@@ -74,6 +121,53 @@ void GerstmayrIrschikGauss42StrainResiduals(const Vector8& e, const KernelInput&
 // Operations: 236 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikGauss42StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
 
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Operations: 118 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikGauss42CurvedEnergy(const Vector8& e, const KernelInput& in);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 284 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikGauss42CurvedEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 668 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikGauss42CurvedEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 110 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikGauss42CurvedStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 227 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikGauss42CurvedStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule gauss_4_2 (4 and 2 Gauss points).
+// Strain measures z of every term, in order (num_residuals of them): at a curved element's
+// reference nodal vector e0, the reference strains z0 of its Curved kernels.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l.
+// Outputs must not be null.
+// Operations: 84 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikGauss42Strains(const Vector8& e, const KernelInput& in, double* strains);
+
 // Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
 // Strain energy U(e).
 // e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, eps0, kappa0.
@@ -107,5 +201,52 @@ void GerstmayrIrschikLobatto33StrainResiduals(const Vector8& e, const KernelInpu
 // Outputs must not be null.
 // Operations: 240 (+ - * / and sqrt, as emitted).
 void GerstmayrIrschikLobatto33StrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Operations: 111 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikLobatto33CurvedEnergy(const Vector8& e, const KernelInput& in);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e) and its gradient dU/de (the internal force).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 282 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikLobatto33CurvedEnergyGradient(const Vector8& e, const KernelInput& in, Vector8* gradient);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain energy U(e), gradient dU/de (internal force) and Hessian d2U/de2 (tangent stiffness, symmetric).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 688 (+ - * / and sqrt, as emitted).
+double GerstmayrIrschikLobatto33CurvedEnergyGradientHessian(const Vector8& e, const KernelInput& in, Vector8* gradient, Matrix8* hessian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r with U = |r|^2 / 2: r = L^T (z - z0), W = L L^T.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 103 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikLobatto33CurvedStrainResiduals(const Vector8& e, const KernelInput& in, double* residuals);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Curved reference: strains measured from in.reference_strains (the Strains kernel at e0).
+// Strain residuals r (U = |r|^2 / 2) and dr/de, row-major (num_residuals x 8).
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l, EA, EI, reference_strains.
+// Outputs must not be null.
+// Operations: 230 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikLobatto33CurvedStrainResidualsJacobian(const Vector8& e, const KernelInput& in, double* residuals, double* jacobian);
+
+// Gerstmayr-Irschik: eps = |r'| - 1, K = r' x r'' / |r'|^2, rule lobatto_3_3 (3 Lobatto points axial (xi = 0, 1/2, 1; locking-free), 3 Gauss bending).
+// Strain measures z of every term, in order (num_residuals of them): at a curved element's
+// reference nodal vector e0, the reference strains z0 of its Curved kernels.
+// e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l.
+// Outputs must not be null.
+// Operations: 76 (+ - * / and sqrt, as emitted).
+void GerstmayrIrschikLobatto33Strains(const Vector8& e, const KernelInput& in, double* strains);
 
 }  // namespace ancf::generated

@@ -13,23 +13,28 @@ using EnergyGradientHessianKernel = double (*)(const Vector8& e, const KernelInp
 using StrainResidualsKernel = void (*)(const Vector8& e, const KernelInput& in, double* residuals);
 using StrainResidualsJacobianKernel = void (*)(const Vector8& e, const KernelInput& in,
                                                double* residuals, double* jacobian);
+using StrainsKernel = void (*)(const Vector8& e, const KernelInput& in, double* strains);
 
-// No formulation has more strain residuals than this (checked at generation).
-constexpr int kMaxStrainResiduals = 8;
-
-// One elastic formulation with one quadrature rule, and its kernel variants.
-struct FormulationKernels {
-  const char* formulation;
-  const char* rule;
-  const char* title;
-  bool uses_reference_strain;  // reads KernelInput::eps0 and kappa0
-  int num_strain_residuals;    // U = |r|^2 / 2 with r of this size
+// The five variants of one formulation and rule for one kind of reference.
+struct KernelVariants {
   EnergyKernel energy;
   EnergyGradientKernel energy_gradient;
   EnergyGradientHessianKernel energy_gradient_hessian;
   StrainResidualsKernel strain_residuals;
   StrainResidualsJacobianKernel strain_residuals_jacobian;
-  int flops[5];  // operation counts of the five variants, as emitted
+  int flops[5];  // operation counts of the five, as emitted
+};
+
+// One elastic formulation with one quadrature rule, and its kernels.
+struct FormulationKernels {
+  const char* formulation;
+  const char* rule;
+  const char* title;
+  bool uses_reference_strain;  // the straight kernels read KernelInput::eps0 and kappa0
+  int num_strain_residuals;    // U = |r|^2 / 2 with r of this size; as many strains z
+  KernelVariants straight;     // straight, unstrained reference (or eps0, kappa0)
+  KernelVariants curved;       // any reference shape: strains measured from reference_strains
+  StrainsKernel strains;       // z(e); reference_strains = strains(e0)
 };
 
 extern const FormulationKernels kFormulationKernels[];

@@ -9,13 +9,19 @@ namespace ancf::generated {
 using Vector8 = Eigen::Matrix<double, 8, 1>;
 using Matrix8 = Eigen::Matrix<double, 8, 8>;
 
+// No formulation has more strain measures z (and strain residuals) than this.
+constexpr int kMaxStrainResiduals = 8;
+
 // Element constants every elastic kernel reads (a formulation reads only those it uses).
 struct KernelInput {
   double l = 0;       // reference length
   double EA = 0;      // axial stiffness
   double EI = 0;      // bending stiffness
-  double eps0 = 0;    // reference axial strain (formulations with USES_REFERENCE_STRAIN)
+  double eps0 = 0;    // reference axial strain (straight kernels, USES_REFERENCE_STRAIN)
   double kappa0 = 0;  // reference curvature, 1/length (idem)
+  // A curved element's reference strains z0, which its Curved kernels measure from: the
+  // Strains kernel at its reference nodal vector e0. Unread by the straight kernels.
+  double reference_strains[kMaxStrainResiduals] = {};
 };
 
 }  // namespace ancf::generated

@@ -1,11 +1,14 @@
-// Every generated elastic kernel, for every formulation and rule: rigid-body invariance,
-// derivatives against finite differences, symmetry, the classic small-deformation bending
-// stiffness, and agreement between the three variants.
+// Every generated elastic kernel, for every formulation and rule, straight and curved:
+// rigid-body invariance (a curved element's reference shape, placed anywhere, is
+// stress-free), derivatives against finite differences, symmetry, the classic
+// small-deformation bending stiffness (straight), the rigid modes, agreement between the
+// variants and with an independent evaluation of the energy.
 
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -20,20 +23,57 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 using Entry = std::pair<std::string, std::string>;
+using Param = std::tuple<Entry, bool>;  // (formulation, rule), curved
 
-class ElementKernels : public ::testing::TestWithParam<Entry> {
+// A strongly curved reference shape of parameter length l, not a circle: slopes of lengths
+// 1.05 and 0.97 turned by -0.4 and 0.5 rad, the chord 0.96 l, so strains and curvature vary
+// along it (about 0.9 / l).
+Vector8 CurvedReference(double l) {
+  Vector8 e;
+  e << 0, 0, 1.05 * std::cos(-0.4), 1.05 * std::sin(-0.4), 0.96 * l, 0.02 * l, 0.97 * std::cos(0.5),
+      0.97 * std::sin(0.5);
+  return e;
+}
+
+class ElementKernels : public ::testing::TestWithParam<Param> {
  protected:
+  bool curved() const { return std::get<1>(GetParam()); }
   BeamElement Make(double l, double EA, double EI, double eps0 = 0, double kappa0 = 0) const {
-    ElementParameters p = testing::Parameters(GetParam().first, GetParam().second, l, EA, EI);
-    if (BeamElement::Create(p).kernels().uses_reference_strain) {
+    const Entry& entry = std::get<0>(GetParam());
+    ElementParameters p = testing::Parameters(entry.first, entry.second, l, EA, EI);
+    if (curved()) {
+      p.reference_shape = CurvedReference(l);
+    } else if (BeamElement::Create(p).kernels().uses_reference_strain) {
       p.reference_strain = eps0;
       p.reference_curvature = kappa0;
     }
     return BeamElement::Create(p);
   }
+  // The reference shape (straight: [0, l] on the x axis), rotated by theta and moved by X.
+  Vector8 Placed(double X0, double Y0, double theta, double l) const {
+    if (!curved()) return RigidPlacement(X0, Y0, theta, l);
+    Eigen::Matrix2d R;
+    R << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
+    const Vector8 e0 = CurvedReference(l);
+    Vector8 e;
+    for (int k = 0; k < 4; ++k) e.segment<2>(2 * k) = R * e0.segment<2>(2 * k);
+    e.segment<2>(0) += Eigen::Vector2d(X0, Y0);
+    e.segment<2>(4) += Eigen::Vector2d(X0, Y0);
+    return e;
+  }
+  // A strongly deformed state: the reference placed at random, plus random nodal
+  // perturbations of relative size `amplitude` (testing::RandomDeformedState, from this
+  // element's reference).
+  Vector8 Deformed(std::mt19937& rng, double l, double amplitude) const {
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    Vector8 e = Placed(3 * unit(rng), 3 * unit(rng), 4 * unit(rng), l);
+    for (int k = 0; k < 8; ++k) e(k) += amplitude * unit(rng) * ((k % 4) < 2 ? l : 1.0);
+    return e;
+  }
 };
 
-// Rigid placements (Eq. 5-6) store no energy and feel no force, at angles that include
+// Rigid placements (Eq. 5-6) of the reference shape store no energy and feel no force (for a
+// curved element this is its reference shape being stress-free), at angles that include
 // multiples of pi/2 and angles past 2 pi. Round-off bound: the strains of an exact rigid
 // placement come out at a few eps * (1 + |X|/l) (d = r_A - r_O cancels |X|), so the force is
 // below c * eps * (EA + EI/l^2) * (1 + |X|/l) and the energy below its square over stiffness.
@@ -45,7 +85,7 @@ TEST_P(ElementKernels, RigidPlacementsAreStressFree) {
     const BeamElement element = Make(l, EA, EI);
     for (double theta : {0.0, M_PI / 2, M_PI, 3 * M_PI / 2, 5.0, 2 * M_PI + 0.3}) {
       const double X0 = translation(rng) * l, Y0 = translation(rng) * l;
-      const Vector8 e = RigidPlacement(X0, Y0, theta, l);
+      const Vector8 e = Placed(X0, Y0, theta, l);
       Vector8 force;
       Matrix8 stiffness;
       const double U = element.EnergyForceStiffness(e, &force, &stiffness);
@@ -67,7 +107,7 @@ TEST_P(ElementKernels, DerivativesMatchCentralDifferences) {
   for (int sample = 0; sample < 20; ++sample) {
     const double l = 0.7;
     const BeamElement element = Make(l, 5.0e3, 2.0, 0.01, 0.3);
-    const Vector8 e = testing::RandomDeformedState(rng, l, 0.25);
+    const Vector8 e = Deformed(rng, l, 0.25);
     Vector8 force;
     Matrix8 stiffness;
     element.EnergyForceStiffness(e, &force, &stiffness);
@@ -97,7 +137,7 @@ TEST_P(ElementKernels, VariantsAgree) {
   std::mt19937 rng(3);
   const BeamElement element = Make(1.3, 1e4, 7.0, -0.02, 0.1);
   for (int sample = 0; sample < 10; ++sample) {
-    const Vector8 e = testing::RandomDeformedState(rng, 1.3, 0.2);
+    const Vector8 e = Deformed(rng, 1.3, 0.2);
     Vector8 f1, f2;
     Matrix8 K;
     const double U0 = element.Energy(e);
@@ -118,7 +158,7 @@ TEST_P(ElementKernels, StrainResidualsAreTheEnergyAsSumOfSquares) {
   using Residuals = Eigen::Matrix<double, Eigen::Dynamic, 1>;
   using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor>;
   for (int sample = 0; sample < 10; ++sample) {
-    const Vector8 e = testing::RandomDeformedState(rng, 0.7, 0.25);
+    const Vector8 e = Deformed(rng, 0.7, 0.25);
     Residuals r(n), r_only(n), r_plus(n), r_minus(n);
     Jacobian J(n, 8), fd(n, 8);
     element.StrainResidualsJacobian(e, r.data(), J.data());
@@ -145,9 +185,12 @@ TEST_P(ElementKernels, StrainResidualsAreTheEnergyAsSumOfSquares) {
 // restricted to transverse positions and slopes, in the element's frame, is the classic
 // Hermite beam matrix EI/l^3 [[12, 6l, -12, 6l], ...] for every formulation. EA is made huge
 // so any axial leak into the transverse block would show.
-TEST_P(ElementKernels, SmallDeformationBendingIsHermiteBeam) {
+class StraightElementKernels : public ::testing::TestWithParam<Entry> {};
+
+TEST_P(StraightElementKernels, SmallDeformationBendingIsHermiteBeam) {
   const double l = 0.6, EA = 1e9, EI = 4.0;
-  const BeamElement element = Make(l, EA, EI);
+  const BeamElement element =
+      BeamElement::Create(testing::Parameters(GetParam().first, GetParam().second, l, EA, EI));
   for (double theta : {0.0, 0.7, M_PI / 2, 4.0}) {
     Vector8 force;
     Matrix8 K;
@@ -181,7 +224,7 @@ TEST_P(ElementKernels, FreeElementHasExactlyThreeZeroEnergyModes) {
   for (double theta : {0.0, 0.9}) {
     Vector8 force;
     Matrix8 K;
-    element.EnergyForceStiffness(RigidPlacement(0.4, -0.2, theta, l), &force, &K);
+    element.EnergyForceStiffness(Placed(0.4, -0.2, theta, l), &force, &K);
     const Eigen::SelfAdjointEigenSolver<Matrix8> eigen(K);
     const auto& lambda = eigen.eigenvalues();
     int zero = 0;
@@ -192,20 +235,27 @@ TEST_P(ElementKernels, FreeElementHasExactlyThreeZeroEnergyModes) {
 }
 
 // The energy equals its defining integral evaluated independently in the test (see
-// IndependentEnergy), with reference strain and curvature where the formulation has them.
+// IndependentEnergy), with reference strain and curvature where the formulation has them,
+// or the strains of the curved reference shape.
 // Both sides sum O(10) terms of size O(U): 1e-12 relative is a few hundred roundings.
 TEST_P(ElementKernels, EnergyEqualsIndependentQuadrature) {
   std::mt19937 rng(5);
   const double l = 0.9;
   const BeamElement element = Make(l, 300.0, 2.5, 0.015, -0.4);
   for (int sample = 0; sample < 10; ++sample) {
-    const Vector8 e = testing::RandomDeformedState(rng, l, 0.3);
+    const Vector8 e = Deformed(rng, l, 0.3);
     const double U = testing::IndependentEnergy(element.parameters(), e);
     EXPECT_NEAR(element.Energy(e), U, 1e-12 * U) << "sample " << sample;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFormulations, ElementKernels, ::testing::ValuesIn(AvailableFormulations()),
+INSTANTIATE_TEST_SUITE_P(AllFormulations, ElementKernels,
+                         ::testing::Combine(::testing::ValuesIn(AvailableFormulations()), ::testing::Bool()),
+                         [](const ::testing::TestParamInfo<Param>& info) {
+                           const Entry& entry = std::get<0>(info.param);
+                           return entry.first + "_" + entry.second + (std::get<1>(info.param) ? "_curved" : "_straight");
+                         });
+INSTANTIATE_TEST_SUITE_P(AllFormulations, StraightElementKernels, ::testing::ValuesIn(AvailableFormulations()),
                          [](const ::testing::TestParamInfo<Entry>& info) {
                            return info.param.first + "_" + info.param.second;
                          });

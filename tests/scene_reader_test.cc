@@ -89,7 +89,7 @@ TEST(SceneReader, ReadsEveryField) {
   EXPECT_NEAR(a.direction.y(), 0.8, 1e-16);
   EXPECT_EQ(a.length, 5);
   EXPECT_EQ(a.elements, 10);
-  EXPECT_EQ(scene.model.element_length(0), 0.5);
+  EXPECT_EQ(scene.model.mesh(0).element_length[0], 0.5);
   EXPECT_EQ(a.section.EA, 1e7);
   EXPECT_EQ(a.section.EI, 2);
   EXPECT_EQ(a.section.rhoA, 0.5);
@@ -104,7 +104,7 @@ TEST(SceneReader, ReadsEveryField) {
   EXPECT_EQ(b.direction, Eigen::Vector2d(1, 0));
   EXPECT_EQ(b.length, 2);
   EXPECT_EQ(b.elements, 4);
-  EXPECT_EQ(scene.model.element_length(1), 0.5);
+  EXPECT_EQ(scene.model.mesh(1).element_length[0], 0.5);
   EXPECT_EQ(b.section.EA, 1e6);
   EXPECT_EQ(b.section.EI, 1);
   EXPECT_EQ(b.section.rhoA, 0);
@@ -271,8 +271,8 @@ const BadScene kBadScenes[] = {
     {"unknown_top_level_field", Text(kBeamA, R"(, "beam": [])"),
      "beam: unknown field; known: beams, bodies, joints, supports, loads, drives, analysis, initial, output"},
     {"unknown_beam_field", Text(With(kBeamA, R"("EI": 1)", R"("EIx": 1)")),
-     "beams[0].EIx: unknown field; known: name, start, direction, end, length, elements, EA, "
-     "EI, rhoA, formulation, quadrature, reference_strain, reference_curvature"},
+     "beams[0].EIx: unknown field; known: name, start, direction, end, length, elements, radius, "
+     "angle, points, tangents, EA, EI, rhoA, formulation, quadrature, reference_strain, reference_curvature"},
     {"unknown_output_node_field", Text(kBeamA, R"(, "output": {"nodes": [{"beam": "a", "nod": 1}]})"),
      "output.nodes[0].nod: unknown field; known: beam, node"},
     {"repeated_field", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "EI": 2)")), "beams[0].EI: field given twice"},
@@ -416,7 +416,7 @@ const BadScene kBadScenes[] = {
     // Found by fuzzing (fuzz/crashes/): a NUL in a key cut the message short; deep nesting
     // cost O(depth^2); a denormal element length was reported as 0.
     {"nul_in_field_name", Text(With(kBeamA, R"("EI": 1)", R"("EI": 1, "\u0000": 1)")),
-     R"(beams[0]."\u0000": unknown field; known: name, start, direction, end, length, elements, EA, EI, rhoA, )"
+     R"(beams[0]."\u0000": unknown field; known: name, start, direction, end, length, elements, radius, angle, points, tangents, EA, EI, rhoA, )"
      "formulation, quadrature, reference_strain, reference_curvature"},
     {"nested_too_deep", std::string(100, '[') + std::string(100, ']'),
      "scene: nested deeper than 64 levels: not a scene"},

@@ -77,45 +77,60 @@ inline Vector8 RandomDeformedState(std::mt19937& rng, double l, double amplitude
   return e;
 }
 
-// The element's strain energy evaluated straight from its definition (formulation.md):
-// the chord-frame model (Eq. 12) with a 12-point rule, exact for its quartic integrand;
-// the Gauss models with their own rule (lobatto_3_3: Simpson's rule on the axial term).
-// Uses none of the generated code.
-inline double IndependentEnergy(const ElementParameters& p, const Vector8& e) {
+// The strains of a state at the points where the energy is integrated, each with the
+// stiffness times quadrature weight times length it enters with: U = sum c (z - z0)^2 / 2.
+// The chord-frame model (Eq. 12): r'.i - 1 and r''.j at 12 points, exact for its quartic
+// integrand; the Gauss models at their own rule (lobatto_3_3: Simpson's rule on the axial term).
+struct WeightedStrain {
+  double c, z;
+  bool axial;  // else bending: the reference value without a reference shape is eps0 or kappa0
+};
+inline std::vector<WeightedStrain> IndependentStrains(const ElementParameters& p, const Vector8& e) {
   const double l = p.length;
-  double U = 0;
+  std::vector<WeightedStrain> out;
   if (p.formulation == "chord_frame") {
     const Eigen::Vector2d chord = e.segment<2>(4) - e.segment<2>(0);
     const Eigen::Vector2d i = chord / chord.norm();
     const Eigen::Vector2d j(-i.y(), i.x());
     for (const auto& [xi, w] : GaussLegendreUnit(12)) {
       const Hermite H(xi, l);
-      const double axial = Hermite::Apply(H.dN, e).dot(i) - 1;  // du_l/dx
-      const double bending = Hermite::Apply(H.ddN, e).dot(j);   // d2u_t/dx2
-      U += 0.5 * (p.EA * axial * axial + p.EI * bending * bending) * w * l;
+      out.push_back({p.EA * w * l, Hermite::Apply(H.dN, e).dot(i) - 1, true});  // du_l/dx
+      out.push_back({p.EI * w * l, Hermite::Apply(H.ddN, e).dot(j), false});  // d2u_t/dx2
     }
-    return U;
+    return out;
   }
   const bool green = p.formulation == "berzeri_shabana";
   const bool reduced = p.quadrature == "gauss_4_2";
   const bool lobatto = p.quadrature == "lobatto_3_3";
-  const double eps0 = p.reference_strain, kappa0 = p.reference_curvature;
-  // Lobatto's 3 points are Simpson's rule.
   const std::vector<std::pair<double, double>> axial =
       lobatto ? std::vector<std::pair<double, double>>{{0.0, 1.0 / 6}, {0.5, 2.0 / 3}, {1.0, 1.0 / 6}}
               : GaussLegendreUnit(reduced ? 4 : 5);
   for (const auto& [xi, w] : axial) {
     const Eigen::Vector2d r1 = Hermite::Apply(Hermite(xi, l).dN, e);
-    const double eps = green ? (r1.squaredNorm() - 1) / 2 : r1.norm() - 1;
-    U += 0.5 * p.EA * (eps - eps0) * (eps - eps0) * w * l;
+    out.push_back({p.EA * w * l, green ? (r1.squaredNorm() - 1) / 2 : r1.norm() - 1, true});
   }
   for (const auto& [xi, w] : GaussLegendreUnit(reduced ? 2 : 3)) {
     const Hermite H(xi, l);
     const Eigen::Vector2d r1 = Hermite::Apply(H.dN, e);
     const Eigen::Vector2d r2 = Hermite::Apply(H.ddN, e);
     const double cross = r1.x() * r2.y() - r1.y() * r2.x();
-    const double K = green ? cross / std::pow(r1.norm(), 3) : cross / r1.squaredNorm();
-    U += 0.5 * p.EI * (K - kappa0) * (K - kappa0) * w * l;
+    out.push_back({p.EI * w * l, green ? cross / std::pow(r1.norm(), 3) : cross / r1.squaredNorm(), false});
+  }
+  return out;
+}
+
+// The element's strain energy evaluated straight from its definition (formulation.md), with
+// strains measured from those of the reference shape at the same points (a curved element),
+// or from eps0 and kappa0 (a straight one). Uses none of the generated code.
+inline double IndependentEnergy(const ElementParameters& p, const Vector8& e) {
+  const std::vector<WeightedStrain> strains = IndependentStrains(p, e);
+  std::vector<WeightedStrain> reference;
+  if (p.reference_shape) reference = IndependentStrains(p, *p.reference_shape);
+  double U = 0;
+  for (size_t k = 0; k < strains.size(); ++k) {
+    const double z0 =
+        p.reference_shape ? reference[k].z : (strains[k].axial ? p.reference_strain : p.reference_curvature);
+    U += 0.5 * strains[k].c * (strains[k].z - z0) * (strains[k].z - z0);
   }
   return U;
 }

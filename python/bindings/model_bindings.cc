@@ -141,17 +141,43 @@ void BindReferences(py::module_& m) {
       py::arg("point"), "A fixed point of the ground (global).");
 }
 
-int AddBeam(ModelBuilder& b, const std::string& name, const Eigen::Vector2d& start,
-            std::optional<Eigen::Vector2d> direction, std::optional<Eigen::Vector2d> end, std::optional<double> length,
-            int elements, double EA, double EI, double rhoA, const std::string& formulation,
-            const std::string& quadrature, double reference_strain, double reference_curvature) {
+// Which fields go together, as the scene reader checks them: points (and tangents) make a
+// curve, radius and angle an arc, anything else a straight beam; the builder checks values.
+BeamSpec BeamShape(const std::string& path, std::optional<Eigen::Vector2d> start,
+                   std::optional<Eigen::Vector2d> direction, std::optional<Eigen::Vector2d> end,
+                   std::optional<double> length, std::optional<double> radius, std::optional<double> angle,
+                   std::optional<std::vector<Eigen::Vector2d>> points,
+                   std::optional<std::vector<Eigen::Vector2d>> tangents) {
   BeamSpec beam;
-  beam.name = name;
-  beam.start = start;
-  const std::string path = "beams[" + std::to_string(b.spec().beams.size()) + "]";
+  beam.start = start.value_or(Eigen::Vector2d::Zero());
+  auto refuse = [&](bool given, const char* field, const char* shape) {
+    if (given) throw InputError(path + "." + field, std::string("does not apply to ") + shape);
+  };
+  if (points || tangents) {
+    if (!points || !tangents) throw InputError(path, "a curve needs both points and tangents");
+    for (const auto& [given, field] : {std::pair{start.has_value(), "start"}, {direction.has_value(), "direction"},
+                                       {end.has_value(), "end"}, {length.has_value(), "length"},
+                                       {radius.has_value(), "radius"}, {angle.has_value(), "angle"}}) {
+      refuse(given, field, "a curve (its points and tangents give it)");
+    }
+    beam.shape = BeamSpec::Shape::kCurve;
+    beam.points = *points;
+    beam.tangents = *tangents;
+    return beam;
+  }
+  if (radius || angle) {
+    if (!radius || !angle || !direction) throw InputError(path, "an arc needs direction, radius and angle");
+    refuse(end.has_value(), "end", "an arc");
+    refuse(length.has_value(), "length", "an arc (radius |angle| is its length)");
+    beam.shape = BeamSpec::Shape::kArc;
+    beam.direction = *direction;
+    beam.radius = *radius;
+    beam.angle = *angle;
+    return beam;
+  }
   if (direction.has_value() == end.has_value()) throw InputError(path, "give direction or end, not both");
   if (end) {
-    beam.direction = *end - start;
+    beam.direction = *end - beam.start;
     beam.length = beam.direction.stableNorm();
     if (length && std::abs(*length - beam.length) > 1e-12 * beam.length) {
       throw InputError(path + ".length", "disagrees with |end - start|");
@@ -161,6 +187,18 @@ int AddBeam(ModelBuilder& b, const std::string& name, const Eigen::Vector2d& sta
     beam.direction = *direction;
     beam.length = *length;
   }
+  return beam;
+}
+
+int AddBeam(ModelBuilder& b, const std::string& name, std::optional<Eigen::Vector2d> start,
+            std::optional<Eigen::Vector2d> direction, std::optional<Eigen::Vector2d> end, std::optional<double> length,
+            std::optional<double> radius, std::optional<double> angle,
+            std::optional<std::vector<Eigen::Vector2d>> points, std::optional<std::vector<Eigen::Vector2d>> tangents,
+            int elements, double EA, double EI, double rhoA, const std::string& formulation,
+            const std::string& quadrature, double reference_strain, double reference_curvature) {
+  const std::string path = "beams[" + std::to_string(b.spec().beams.size()) + "]";
+  BeamSpec beam = BeamShape(path, start, direction, end, length, radius, angle, points, tangents);
+  beam.name = name;
   beam.elements = elements;
   beam.section.EA = EA;
   beam.section.EI = EI;
@@ -217,8 +255,9 @@ Each add_* checks its item at once and raises InputError naming it ("beams[2].EI
 got -1"), as a scene file's reader does. add_beam and add_body return the item's index; start,
 end and node return node references for supports, loads and joints.)")
       .def(py::init<>())
-      .def("add_beam", &AddBeam, py::arg("name"), py::arg("start") = Eigen::Vector2d(0, 0),
-           py::arg("direction") = py::none(), py::arg("end") = py::none(), py::arg("length") = py::none(),
+      .def("add_beam", &AddBeam, py::arg("name"), py::arg("start") = py::none(), py::arg("direction") = py::none(),
+           py::arg("end") = py::none(), py::arg("length") = py::none(), py::arg("radius") = py::none(),
+           py::arg("angle") = py::none(), py::arg("points") = py::none(), py::arg("tangents") = py::none(),
            py::arg("elements") = 1, py::arg("EA"), py::arg("EI"), py::arg("rhoA") = 0.0,
            py::arg("formulation") = "chord_frame", py::arg("quadrature") = "", py::arg("reference_strain") = 0.0,
            py::arg("reference_curvature") = 0.0)

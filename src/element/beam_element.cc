@@ -32,6 +32,29 @@ const generated::FormulationKernels* FindKernels(const ElementParameters& p, con
                    "formulation \"" + p.formulation + "\" has no rule \"" + p.quadrature + "\"; known: " + known_rules);
 }
 
+// A curved element's stress-free shape is its geometry: a prescribed strain on top of it is
+// refused rather than guessed at, and the strains at its points must exist.
+void CheckReferenceShape(const ElementParameters& p, const generated::FormulationKernels& kernels,
+                         const std::string& path) {
+  for (const auto& [value, field] : {std::pair{p.reference_strain, ".reference_strain"},
+                                     std::pair{p.reference_curvature, ".reference_curvature"}}) {
+    if (value != 0) {
+      throw InputError(path + field, "a curved beam is stress-free in its own shape; got " + Show(value));
+    }
+  }
+  const Vector8& e0 = *p.reference_shape;
+  if (!e0.allFinite()) throw InputError(path + ".reference_shape", "must be finite");
+  generated::KernelInput in;
+  in.l = p.length;
+  double z[generated::kMaxStrainResiduals];
+  kernels.strains(e0, in, z);
+  for (int k = 0; k < kernels.num_strain_residuals; ++k) {
+    if (!std::isfinite(z[k])) {
+      throw InputError(path + ".reference_shape", "its strains are not finite (a slope of zero length?)");
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> AvailableFormulations() {
@@ -50,6 +73,7 @@ BeamElement BeamElement::Create(const ElementParameters& p, const std::string& p
   RequireFinite(p.reference_strain, path + ".reference_strain");
   RequireFinite(p.reference_curvature, path + ".reference_curvature");
   const generated::FormulationKernels* kernels = FindKernels(p, path);
+  if (p.reference_shape) CheckReferenceShape(p, *kernels, path);
   if (!kernels->uses_reference_strain) {
     if (p.reference_strain != 0) {
       throw InputError(path + ".reference_strain", "formulation \"" + p.formulation +
@@ -68,37 +92,38 @@ BeamElement BeamElement::Create(const ElementParameters& p, const std::string& p
 }
 
 BeamElement::BeamElement(const ElementParameters& p, const generated::FormulationKernels* kernels)
-    : parameters_(p), kernels_(kernels) {
+    : parameters_(p), kernels_(kernels), variants_(p.reference_shape ? &kernels->curved : &kernels->straight) {
   parameters_.quadrature = kernels->rule;
   input_.l = p.length;
   input_.EA = p.EA;
   input_.EI = p.EI;
   input_.eps0 = p.reference_strain;
   input_.kappa0 = p.reference_curvature;
+  if (p.reference_shape) kernels->strains(*p.reference_shape, input_, input_.reference_strains);
 }
 
 double BeamElement::Energy(const Vector8& e) const {
-  return kernels_->energy(e, input_);
+  return variants_->energy(e, input_);
 }
 
 double BeamElement::EnergyForce(const Vector8& e, Vector8* force) const {
   ANCF_CHECK(force != nullptr);
-  return kernels_->energy_gradient(e, input_, force);
+  return variants_->energy_gradient(e, input_, force);
 }
 
 double BeamElement::EnergyForceStiffness(const Vector8& e, Vector8* force, Matrix8* stiffness) const {
   ANCF_CHECK(force != nullptr && stiffness != nullptr);
-  return kernels_->energy_gradient_hessian(e, input_, force, stiffness);
+  return variants_->energy_gradient_hessian(e, input_, force, stiffness);
 }
 
 void BeamElement::StrainResiduals(const Vector8& e, double* r) const {
   ANCF_CHECK(r != nullptr);
-  kernels_->strain_residuals(e, input_, r);
+  variants_->strain_residuals(e, input_, r);
 }
 
 void BeamElement::StrainResidualsJacobian(const Vector8& e, double* r, double* J) const {
   ANCF_CHECK(r != nullptr && J != nullptr);
-  kernels_->strain_residuals_jacobian(e, input_, r, J);
+  variants_->strain_residuals_jacobian(e, input_, r, J);
 }
 
 Matrix8 BeamElement::MassMatrix() const {

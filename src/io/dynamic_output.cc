@@ -105,8 +105,8 @@ void DynamicRecorder::WriteVtk(const DynamicState& s, const Eigen::VectorXd& x) 
   std::vector<Eigen::Vector2d> points;
   std::vector<int> line_ends;
   for (size_t b = 0; b < beams.size(); ++b) {
-    const double l = model_.element_length(static_cast<int>(b));
     for (int e = 0; e < beams[b].elements; ++e) {
+      const double l = model_.mesh(static_cast<int>(b)).element_length[e];
       const int v0 = model_.RawIndex(static_cast<int>(b), e, 0), v1 = model_.RawIndex(static_cast<int>(b), e + 1, 0);
       for (int k = (e == 0 ? 0 : 1); k <= kVtkSamples; ++k) {
         const double u = static_cast<double>(k) / kVtkSamples;

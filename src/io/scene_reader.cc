@@ -31,8 +31,9 @@ constexpr const char* kFunctionTypes[] = {"constant", "ramp", "spin_up", "harmon
 constexpr const char* kDampingFields[] = {"strain_rate", "mass_proportional"};
 constexpr const char* kRelativeFields[] = {"beam", "node", "body"};
 constexpr const char* kBeamFields[] = {
-    "name", "start", "direction",   "end",        "length",           "elements",           "EA",
-    "EI",   "rhoA",  "formulation", "quadrature", "reference_strain", "reference_curvature"};
+    "name",     "start", "direction", "end",  "length",      "elements",   "radius",           "angle",
+    "points",   "tangents", "EA",     "EI",   "rhoA",        "formulation", "quadrature", "reference_strain",
+    "reference_curvature"};
 constexpr const char* kJointFields[] = {"type", "nodes", "points", "axis"};
 constexpr const char* kJointTypes[] = {"revolute", "rigid", "prismatic"};
 constexpr const char* kNodeRefFields[] = {"beam", "node"};
@@ -61,46 +62,90 @@ constexpr const char* kOutputFields[] = {"nodes", "bodies", "relative", "vtk", "
 constexpr const auto& kIntegrators = kIntegratorNames;
 constexpr const auto& kAnalysisTypes = kAnalysisNames;
 
+std::vector<Eigen::Vector2d> Vectors(const Fields& f, const std::string& key) {
+  const std::string list_path = f.PathOf(key);
+  const Json& list = AsArray(f.Required(key), list_path);
+  std::vector<Eigen::Vector2d> out;
+  for (size_t k = 0; k < list.size(); ++k) out.push_back(AsVector(list[k], ElementPath(list_path, k)));
+  return out;
+}
+
+// A curve: "points" and "tangents", nothing that would place or mesh it otherwise.
+void ReadCurve(const Fields& f, BeamSpec* beam) {
+  for (const char* key : {"start", "direction", "end", "length", "elements", "radius", "angle"}) {
+    f.Forbid(key, "does not apply to a curve (its points and tangents place it, one element per interval)");
+  }
+  beam->shape = BeamSpec::Shape::kCurve;
+  beam->points = Vectors(f, "points");
+  beam->tangents = Vectors(f, "tangents");
+}
+
+// An arc: "start", "direction" (the tangent there), "radius", "angle" (radians).
+void ReadArc(const Fields& f, BeamSpec* beam) {
+  f.Forbid("end", "does not apply to an arc (start, direction, radius and angle place it)");
+  f.Forbid("length", "does not apply to an arc (its length is radius |angle|)");
+  beam->shape = BeamSpec::Shape::kArc;
+  beam->start = f.Vector("start");
+  beam->direction = f.Vector("direction");
+  beam->radius = f.Number("radius");
+  beam->angle = f.Number("angle");
+  beam->elements = f.Integer("elements", 1);
+}
+
+void ReadSection(const Fields& f, BeamSection* section) {
+  section->EA = f.Number("EA");
+  section->EI = f.Number("EI");
+  section->rhoA = f.Number("rhoA", 0);
+  section->formulation = f.String("formulation", section->formulation);
+  section->quadrature = f.String("quadrature", "");
+  section->reference_strain = f.Number("reference_strain", 0);
+  section->reference_curvature = f.Number("reference_curvature", 0);
+}
+
+// A straight beam: "start", then "direction" and "length" or "end" (and a "length" that agrees).
+void ReadStraight(const Fields& f, BeamSpec* beam) {
+  beam->start = f.Vector("start");
+  if (f.Has("direction") == f.Has("end")) {
+    throw InputError(f.path(), f.Has("end") ? "give direction or end, not both" : "direction or end required");
+  }
+  if (f.Has("direction")) {
+    beam->direction = f.Vector("direction");
+    if (beam->direction.stableNorm() == 0) {
+      throw InputError(f.PathOf("direction"), "must not be zero, got " + Shown(f.Required("direction")));
+    }
+    beam->length = f.Number("length");
+  } else {
+    const Eigen::Vector2d chord = f.Vector("end") - beam->start;
+    beam->length = chord.stableNorm();
+    if (beam->length == 0) throw InputError(f.PathOf("end"), "must differ from start, got " + Shown(f.Required("end")));
+    if (!std::isfinite(beam->length)) {
+      throw InputError(f.PathOf("end"), "|end - start| overflows, got " + Shown(f.Required("end")));
+    }
+    beam->direction = chord / beam->length;
+    if (f.Has("length")) {
+      const double length = f.Number("length");
+      RequirePositive(length, f.PathOf("length"));
+      if (std::fabs(length - beam->length) > 1e-12 * beam->length) {
+        throw InputError(f.PathOf("length"), Show(length) + " disagrees with |end - start| = " + Show(beam->length));
+      }
+    }
+  }
+  beam->elements = f.Integer("elements", 1);
+}
+
 BeamSpec ReadBeam(const Json& json, const std::string& path) {
   const Fields f(json, path, kBeamFields);
   BeamSpec beam;
   beam.path = path;
   beam.name = f.String("name");
-  beam.start = f.Vector("start");
-  if (f.Has("direction") == f.Has("end")) {
-    throw InputError(path, f.Has("end") ? "give direction or end, not both" : "direction or end required");
-  }
-  if (f.Has("direction")) {
-    beam.direction = f.Vector("direction");
-    if (beam.direction.stableNorm() == 0) {
-      throw InputError(f.PathOf("direction"), "must not be zero, got " + Shown(f.Required("direction")));
-    }
-    beam.length = f.Number("length");
+  if (f.Has("points") || f.Has("tangents")) {
+    ReadCurve(f, &beam);
+  } else if (f.Has("radius") || f.Has("angle")) {
+    ReadArc(f, &beam);
   } else {
-    const Eigen::Vector2d chord = f.Vector("end") - beam.start;
-    beam.length = chord.stableNorm();
-    if (beam.length == 0) throw InputError(f.PathOf("end"), "must differ from start, got " + Shown(f.Required("end")));
-    if (!std::isfinite(beam.length)) {
-      throw InputError(f.PathOf("end"), "|end - start| overflows, got " + Shown(f.Required("end")));
-    }
-    beam.direction = chord / beam.length;
-    if (f.Has("length")) {
-      const double length = f.Number("length");
-      RequirePositive(length, f.PathOf("length"));
-      if (std::fabs(length - beam.length) > 1e-12 * beam.length) {
-        throw InputError(f.PathOf("length"), Show(length) + " disagrees with |end - start| = " + Show(beam.length));
-      }
-    }
+    ReadStraight(f, &beam);
   }
-  beam.elements = f.Integer("elements", 1);
-  BeamSection& section = beam.section;
-  section.EA = f.Number("EA");
-  section.EI = f.Number("EI");
-  section.rhoA = f.Number("rhoA", 0);
-  section.formulation = f.String("formulation", section.formulation);
-  section.quadrature = f.String("quadrature", "");
-  section.reference_strain = f.Number("reference_strain", 0);
-  section.reference_curvature = f.Number("reference_curvature", 0);
+  ReadSection(f, &beam.section);
   return beam;
 }
 

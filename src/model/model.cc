@@ -8,6 +8,8 @@
 
 #include <ancf/input_error.h>
 
+#include "model/beam_mesh.h"
+
 namespace ancf {
 
 // One linear equation sum a_i x_{v_i} = b0 + lambda b1 on raw coordinates.
@@ -112,10 +114,6 @@ class Eliminator {
 
 }  // namespace
 
-Eigen::Vector2d ReferencePosition(const BeamSpec& beam, int node) {
-  return beam.start + beam.direction * (beam.length * node / beam.elements);
-}
-
 namespace {
 
 // The supports, joints between nodes and the driven coordinate as linear equations on the raw
@@ -192,17 +190,16 @@ void Model::LayOut() {
     beam_offset_.push_back(n);
     n += 4 * (beam.elements + 1);
     length_scale_ = std::max(length_scale_, beam.length);
-    element_length_.push_back(beam.length / beam.elements);
+    meshes_.push_back(MeshBeam(beam));
   }
   body_offset_ = n;
   n += 3 * static_cast<int>(spec_.bodies.size());
   reference_.resize(n);
   for (size_t b = 0; b < spec_.beams.size(); ++b) {
-    const BeamSpec& beam = spec_.beams[b];
-    for (int node = 0; node <= beam.elements; ++node) {
+    for (int node = 0; node <= spec_.beams[b].elements; ++node) {
       const int v = RawIndex(b, node, 0);
-      reference_.segment<2>(v) = ReferencePosition(beam, node);
-      reference_.segment<2>(v + 2) = beam.direction;
+      reference_.segment<2>(v) = meshes_[b].position[node];
+      reference_.segment<2>(v + 2) = meshes_[b].tangent[node];
     }
   }
   for (size_t b = 0; b < spec_.bodies.size(); ++b) {
@@ -236,14 +233,14 @@ void Model::Eliminate(const std::vector<LinearConstraint>& constraints) {
 void Model::MakeElements() {
   for (size_t b = 0; b < spec_.beams.size(); ++b) {
     const BeamSpec& beam = spec_.beams[b];
-    ElementParameters section;
-    static_cast<BeamSection&>(section) = beam.section;
-    section.length = element_length_[b];
-    const BeamElement element = BeamElement::Create(section, beam.path);
+    const bool straight = beam.shape == BeamSpec::Shape::kStraight;  // then its elements are alike
+    const BeamElement first = BeamElement::Create(ElementOf(beam, meshes_[b], 0), beam.path);
     for (int k = 0; k < beam.elements; ++k) {
       std::vector<int> raw;
       for (int c = 0; c < 8; ++c) raw.push_back(RawIndex(b, k + c / 4, c % 4));
-      elements_.push_back({static_cast<int>(b), element, MakeGather(raw)});
+      elements_.push_back({static_cast<int>(b),
+                           straight || k == 0 ? first : BeamElement::Create(ElementOf(beam, meshes_[b], k), beam.path),
+                           MakeGather(raw)});
     }
   }
 }

@@ -9,6 +9,7 @@
 #include "common/format.h"
 #include "common/planar.h"
 #include "common/require.h"
+#include "model/beam_mesh.h"
 
 namespace ancf {
 namespace {
@@ -75,18 +76,82 @@ void CheckIndex(int index, size_t count, const char* what, const std::string& pa
   }
 }
 
+// A straight beam's or an arc's start point and direction; the direction is normalized.
+void CheckStart(BeamSpec* beam) {
+  RequireFinite(beam->start, beam->path + ".start");
+  const double norm = beam->direction.stableNorm();
+  if (!(norm > 0) || !std::isfinite(norm)) {
+    throw InputError(beam->path + ".direction", "must be a nonzero finite direction, got " + ShowPoint(beam->direction));
+  }
+  if (norm != 1) beam->direction /= norm;
+}
+
+// The length of an arc or a curve comes from its shape: a length given as well is refused
+// rather than silently replaced.
+void RequireNoLength(const BeamSpec& beam, const char* shape) {
+  if (beam.length != 0) {
+    throw InputError(beam.path + ".length", std::string("is set by the ") + shape + "'s shape; leave it 0, got " +
+                                                Show(beam.length));
+  }
+}
+
+void CheckArc(BeamSpec* beam) {
+  CheckStart(beam);
+  RequireNoLength(*beam, "arc");
+  RequirePositive(beam->radius, beam->path + ".radius");
+  RequireFinite(beam->angle, beam->path + ".angle");
+  if (beam->angle == 0) throw InputError(beam->path + ".angle", "must not be 0 (a straight beam has no radius)");
+  beam->length = beam->radius * std::abs(beam->angle);
+  if (!std::isfinite(beam->length)) {
+    throw InputError(beam->path + ".radius", "radius |angle| overflows, got " + Show(beam->radius));
+  }
+}
+
+// A curve's points and tangents; it takes one element per interval, starts at its first
+// point along its first tangent.
+void CheckCurve(BeamSpec* beam) {
+  const std::string& path = beam->path;
+  const size_t n = beam->points.size();
+  if (n < 2) throw InputError(path + ".points", "must list at least 2 points, got " + std::to_string(n));
+  if (beam->tangents.size() != n) {
+    throw InputError(path + ".tangents", "must give one tangent per point (" + std::to_string(n) + "), got " +
+                                             std::to_string(beam->tangents.size()));
+  }
+  RequireNoLength(*beam, "curve");
+  if (beam->elements != 1 && beam->elements != static_cast<int>(n) - 1) {
+    throw InputError(path + ".elements", "a curve has one element per interval (" + std::to_string(n - 1) +
+                                             "), got " + std::to_string(beam->elements));
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const std::string index = "[" + std::to_string(k) + "]";
+    RequireFinite(beam->points[k], path + ".points" + index);
+    const double norm = beam->tangents[k].stableNorm();
+    if (!(norm > 0) || !std::isfinite(norm)) {
+      throw InputError(path + ".tangents" + index,
+                       "must be a nonzero finite direction, got " + ShowPoint(beam->tangents[k]));
+    }
+    if (k > 0 && beam->points[k] == beam->points[k - 1]) {
+      throw InputError(path + ".points" + index, "equals the previous point " + ShowPoint(beam->points[k]));
+    }
+  }
+  beam->elements = static_cast<int>(n) - 1;
+  beam->start = beam->points[0];
+  beam->direction = beam->tangents[0].normalized();
+}
+
 }  // namespace
 
 int ModelBuilder::AddBeam(BeamSpec beam) {
   NameOnce(&beam.path, "beams", spec_.beams.size());
   RequireUniqueName(beam, spec_.beams);
-  RequireFinite(beam.start, beam.path + ".start");
-  const double norm = beam.direction.stableNorm();
-  if (!(norm > 0) || !std::isfinite(norm)) {
-    throw InputError(beam.path + ".direction", "must be a nonzero finite direction, got " + ShowPoint(beam.direction));
+  switch (beam.shape) {
+    case BeamSpec::Shape::kStraight:
+      CheckStart(&beam);
+      RequirePositive(beam.length, beam.path + ".length");
+      break;
+    case BeamSpec::Shape::kArc: CheckArc(&beam); break;
+    case BeamSpec::Shape::kCurve: CheckCurve(&beam); break;
   }
-  if (norm != 1) beam.direction /= norm;
-  RequirePositive(beam.length, beam.path + ".length");
   if (beam.elements < 1) {
     throw InputError(beam.path + ".elements", "must be >= 1, got " + std::to_string(beam.elements));
   }
@@ -94,18 +159,26 @@ int ModelBuilder::AddBeam(BeamSpec beam) {
     throw InputError(beam.path + ".elements",
                      "at most " + std::to_string(kMaxElements) + ", got " + std::to_string(beam.elements));
   }
-  ElementParameters element;
-  static_cast<BeamSection&>(element) = beam.section;
-  element.length = beam.length / beam.elements;
-  if (!(element.length >= std::numeric_limits<double>::min())) {
-    char length[32];  // a denormal has few digits: 3 show what was given
-    std::snprintf(length, sizeof length, "%.3g", beam.length);
-    throw InputError(beam.path + ".length", std::string("the element length ") + length + " / " +
-                                                std::to_string(beam.elements) + " is below the smallest normal double");
+  BeamMesh mesh = MeshBeam(beam);
+  if (beam.shape == BeamSpec::Shape::kCurve) {
+    beam.length = 0;
+    for (double l : mesh.element_length) beam.length += l;
   }
-  // The element's own rules and messages; the element is built again by Model::Build.
-  BeamElement::Create(element, beam.path);
+  for (int k = 0; k < beam.elements; ++k) {
+    const ElementParameters element = ElementOf(beam, mesh, k);
+    if (!(element.length >= std::numeric_limits<double>::min())) {
+      char length[32];  // a denormal has few digits: 3 show what was given
+      std::snprintf(length, sizeof length, "%.3g", beam.length);
+      throw InputError(beam.path + ".length", std::string("the element length ") + length + " / " +
+                                                  std::to_string(beam.elements) + " is below the smallest normal double");
+    }
+    // The element's own rules and messages; the elements are built again by Model::Build.
+    // A straight beam's elements are all alike: one stands for them.
+    BeamElement::Create(element, beam.path);
+    if (beam.shape == BeamSpec::Shape::kStraight) break;
+  }
   spec_.beams.push_back(std::move(beam));
+  meshes_.push_back(std::move(mesh));
   return static_cast<int>(spec_.beams.size()) - 1;
 }
 
@@ -186,7 +259,7 @@ std::string ModelBuilder::Describe(const PointRef& point) const {
 
 Eigen::Vector2d ModelBuilder::ReferencePoint(const PointRef& point) const {
   switch (point.kind) {
-    case PointRef::Kind::kNode: return ReferencePosition(spec_.beams[point.node.beam], point.node.node);
+    case PointRef::Kind::kNode: return meshes_[point.node.beam].position[point.node.node];
     case PointRef::Kind::kBody: {
       const BodySpec& body = spec_.bodies[point.body];
       return body.position + Rotate(body.angle, point.point);
@@ -212,8 +285,8 @@ void ModelBuilder::AddJoint(JointSpec joint) {
   if (joint.a.beam == joint.b.beam && joint.a.node == joint.b.node) {
     throw InputError(nodes, "joins " + Describe(joint.a) + " to itself");
   }
-  const Eigen::Vector2d pa = ReferencePosition(spec_.beams[joint.a.beam], joint.a.node);
-  const Eigen::Vector2d pb = ReferencePosition(spec_.beams[joint.b.beam], joint.b.node);
+  const Eigen::Vector2d pa = meshes_[joint.a.beam].position[joint.a.node];
+  const Eigen::Vector2d pb = meshes_[joint.b.beam].position[joint.b.node];
   if ((pa - pb).norm() > CoincidenceTolerance()) {
     throw InputError(nodes, Describe(joint.a) + " is at " + ShowPoint(pa) + " but " + Describe(joint.b) + " is at " +
                                 ShowPoint(pb) + "; joined nodes must coincide");

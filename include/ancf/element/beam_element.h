@@ -10,6 +10,7 @@
 // Use BeamElement::Create for validated construction; evaluate only the variant you need:
 // Energy() costs a fraction of EnergyGradientHessian().
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,12 +31,17 @@ struct BeamSection {
   double rhoA = 0;                          // mass per unit length >= 0
   std::string formulation = "chord_frame";  // see AvailableFormulations()
   std::string quadrature;                   // empty: the formulation's default rule
-  double reference_strain = 0;              // eps0, formulations that support it (gerstmayr_irschik)
-  double reference_curvature = 0;           // kappa0 [1/length], idem
+  double reference_strain = 0;              // eps0, straight beams of formulations that support it
+  double reference_curvature = 0;           // kappa0 [1/length], idem (gerstmayr_irschik)
 };
 
 struct ElementParameters : BeamSection {
-  double length = 0;  // reference length l > 0
+  double length = 0;  // reference length l > 0: the parameter x of r(x) runs over [0, l]
+  // A curved element: the nodal vector e0 of its stress-free shape (slopes of about unit
+  // length, so that x is close to arc length). Every formulation then measures its strains
+  // from those of e0 at the same points (docs/kernels.md, "Curved reference"). Empty: the
+  // straight element, stress-free at every rigid placement of [0, l] (Eq. 5-6).
+  std::optional<Vector8> reference_shape;
 };
 
 // (formulation, quadrature) pairs with generated kernels; the first rule listed for a
@@ -50,6 +56,8 @@ class BeamElement {
 
   const ElementParameters& parameters() const { return parameters_; }
   const generated::FormulationKernels& kernels() const { return *kernels_; }
+  // The variants this element calls: kernels().curved with a reference shape, else straight.
+  const generated::KernelVariants& variants() const { return *variants_; }
 
   double Energy(const Vector8& e) const;
   // @pre force != nullptr.
@@ -74,6 +82,7 @@ class BeamElement {
 
   ElementParameters parameters_;
   const generated::FormulationKernels* kernels_;
+  const generated::KernelVariants* variants_;
   generated::KernelInput input_;
 };
 

@@ -93,7 +93,8 @@ class Model {
   const std::vector<DriveSpec>& drives() const { return spec_.drives; }
   // Displacement control's driven coordinate, if any.
   const std::optional<DrivenCoordinate>& driven() const { return spec_.driven; }
-  double element_length(int beam) const { return element_length_[beam]; }
+  // Reference mesh of beam `beam`: node positions and tangents, element lengths.
+  const BeamMesh& mesh(int beam) const { return meshes_[beam]; }
   // Total mass: beams' rhoA times length, plus the bodies'.
   double mass() const;
   // @throws InputError naming the first item that only a dynamic analysis can take (a rigid
@@ -147,7 +148,7 @@ class Model {
   void MakeLoads();
 
   ModelSpec spec_;
-  std::vector<double> element_length_;
+  std::vector<BeamMesh> meshes_;
   std::vector<int> beam_offset_;
   int body_offset_ = 0;
   std::vector<CoordinateMap> raw_;

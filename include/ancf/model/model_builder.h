@@ -30,7 +30,8 @@ namespace ancf {
 
 class ModelBuilder {
  public:
-  // Returns the beam's index (NodeRef::beam). `direction` is normalized.
+  // Returns the beam's index (NodeRef::beam). `direction` is normalized; an arc's length, and
+  // a curve's start, direction, length and elements, are set from its shape (model_spec.h).
   int AddBeam(BeamSpec beam);
   // Returns the body's index (PointRef::body).
   int AddBody(BodySpec body);
@@ -72,6 +73,7 @@ class ModelBuilder {
   double CoincidenceTolerance() const;
 
   ModelSpec spec_;
+  std::vector<BeamMesh> meshes_;  // of spec_.beams, for the reference positions of nodes
 };
 
 }  // namespace ancf

@@ -25,20 +25,39 @@ struct NodeRef {
   std::string path;
 };
 
-// A straight beam from `start` along `direction` (any nonzero length: ModelBuilder makes it a
-// unit vector), meshed into `elements` equal elements of length length / elements.
+// A beam and its reference (stress-free) shape, meshed into `elements` elements:
+//  - kStraight: from `start` along `direction` (any nonzero length: ModelBuilder makes it a
+//    unit vector), `length` long, in equal elements;
+//  - kArc: from `start`, tangent to `direction` there, a circular arc of `radius` turning
+//    through `angle` (radians, > 0 counterclockwise, < 0 clockwise), in equal elements;
+//    ModelBuilder sets `length` to radius |angle| (leave it 0);
+//  - kCurve: through `points` with tangents along `tangents` (one per point, any nonzero
+//    length), one element per interval whose length is the arc length of its Hermite cubic;
+//    ModelBuilder sets start, direction, length and elements (leave length 0, elements 1).
+// A curved beam's elements are stress-free in the interpolated shape itself.
 struct BeamSpec {
+  enum class Shape { kStraight, kArc, kCurve };
   std::string name;  // unique among the beams, not empty
+  Shape shape = Shape::kStraight;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
   Eigen::Vector2d direction = Eigen::Vector2d::UnitX();
   double length = 0;
   int elements = 1;
+  double radius = 0, angle = 0;                   // kArc
+  std::vector<Eigen::Vector2d> points, tangents;  // kCurve
   BeamSection section;
   std::string path;
 };
 
-// Reference position of node `node` (0 .. elements) of `beam`.
-Eigen::Vector2d ReferencePosition(const BeamSpec& beam, int node);
+// A beam's reference mesh: each node's position and unit tangent (its reference slope), and
+// each element's length.
+struct BeamMesh {
+  std::vector<Eigen::Vector2d> position, tangent;  // elements + 1
+  std::vector<double> element_length;              // elements
+};
+// @pre `beam` was checked (ModelBuilder::AddBeam). @throws InputError for a curve interval
+// whose element length cannot be found (a tangent turning back on the chord).
+BeamMesh MeshBeam(const BeamSpec& beam);
 
 // Joins two beam nodes at the same point. Revolute: positions shared, slopes independent
 // (Eq. 14). Rigid: positions shared and slope b = R(phi) slope a, phi the angle between
