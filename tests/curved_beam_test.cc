@@ -1,0 +1,239 @@
+// Curved beams against independent references: a quarter-circle cantilever under a small tip
+// load against Castigliano's theorem, the same cantilever bent far against a shooting
+// solution of the curved elastica, a parabola given as a general curve against Castigliano
+// by quadrature, and the mesh convergence order on the curved case.
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <ancf/ancf.h>
+
+#include "test_support.h"
+
+namespace ancf {
+namespace {
+
+using Entry = std::pair<std::string, std::string>;
+
+constexpr double kRadius = 1, kEI = 1;
+
+std::string Name(const Entry& entry) { return entry.first + "/" + entry.second; }
+
+// A cantilever of `beam`'s shape clamped at its start, under a dead tip force: the tip's
+// displacement after `steps` load steps.
+Eigen::Vector2d TipDisplacement(BeamSpec beam, const Eigen::Vector2d& force, int steps) {
+  ModelBuilder builder;
+  const int b = builder.AddBeam(std::move(beam));
+  SupportSpec clamp;
+  clamp.node = builder.Start(b);
+  builder.AddSupport(clamp);
+  LoadSpec tip;
+  tip.node = builder.End(b);
+  tip.value = force;
+  builder.AddLoad(tip);
+  const Model model = builder.Build();
+  StaticOptions options;
+  options.load_steps = steps;
+  const StaticSummary summary = SolveStatic(model, options);
+  EXPECT_TRUE(summary.usable()) << beam.section.formulation << " " << beam.elements << " elements: " << summary.message;
+  const int v = model.RawIndex(builder.End(b), kX);
+  return model.Expand(summary.q(), 1.0).segment<2>(v) - model.reference().segment<2>(v);
+}
+
+// The quarter circle of radius R from the origin, tangent to x there, turning left to (R, R).
+BeamSpec QuarterCircle(const Entry& entry, int elements, double EA) {
+  BeamSpec beam;
+  beam.name = "arc";
+  beam.shape = BeamSpec::Shape::kArc;
+  beam.radius = kRadius;
+  beam.angle = M_PI / 2;
+  beam.elements = elements;
+  beam.section.EA = EA;
+  beam.section.EI = kEI;
+  beam.section.formulation = entry.first;
+  beam.section.quadrature = entry.second;
+  return beam;
+}
+
+// The linear response to a tip force F: the small-load limit, by the central difference
+// (d(P F) - d(-P F)) / 2 at P = 1e-6, which removes the quadratic term of the load path.
+Eigen::Vector2d Compliance(const BeamSpec& beam, const Eigen::Vector2d& F) {
+  const double P = 1e-6;
+  return (TipDisplacement(beam, P * F, 1) - TipDisplacement(beam, -P * F, 1)) / (2 * P);
+}
+
+// Castigliano on the quarter circle (thin, Euler-Bernoulli, extensible): at the section at
+// angle phi the tip force F gives M = R[(1 - sin phi) F_y - cos phi F_x] and
+// N = F_x cos phi + F_y sin phi, U* = int (M^2/2EI + N^2/2EA) R dphi, and d = dU*/dF with
+// int (1 - sin)^2 = 3 pi/4 - 2, int (1 - sin) cos = 1/2, int cos^2 = int sin^2 = pi/4,
+// int sin cos = 1/2 over [0, pi/2].
+Eigen::Vector2d CastiglianoQuarterCircle(const Eigen::Vector2d& F, double EA) {
+  const double R = kRadius, b = R * R * R / kEI, a = R / EA;
+  return {b * (M_PI / 4 * F.x() - 0.5 * F.y()) + a * (M_PI / 4 * F.x() + 0.5 * F.y()),
+          b * ((3 * M_PI / 4 - 2) * F.y() - 0.5 * F.x()) + a * (0.5 * F.x() + M_PI / 4 * F.y())};
+}
+
+// Small tip loads along x and y on the quarter circle, EA R^2/EI = 1e4 (the axial term is
+// 2e-4 of the answer, so leaving it out would show). Bounds, from the measured errors at 16
+// and 32 elements (relative to |d|):
+//  - gerstmayr_irschik, every rule: its strains are the rod's own (stretch |r'| - 1 and the
+//    turning rate of the tangent per unit reference length), so the closed form is its exact
+//    answer; the mesh error falls at fourth order;
+//  - berzeri_shabana: curvature r' x r''/|r'|^3 turns a stretch eps into a curvature change
+//    -3 kappa0 eps where the rod has -2 kappa0 eps, so it misses the closed form by
+//    ~EI/(EA R^2) = 1e-4 at every mesh;
+//  - chord_frame, the seed's linear theory in each element's chord frame: its own order
+//    (measured 2.9e-3 and 1.7e-4).
+TEST(CurvedBeams, QuarterCircleMatchesCastigliano) {
+  const double EA = 1e4;
+  for (const Entry& entry : AvailableFormulations()) {
+    double error[2] = {0, 0};
+    for (int mesh = 0; mesh < 2; ++mesh) {
+      for (const Eigen::Vector2d& F : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1)}) {
+        const Eigen::Vector2d d = Compliance(QuarterCircle(entry, 16 << mesh, EA), F);
+        const Eigen::Vector2d exact = CastiglianoQuarterCircle(F, EA);
+        error[mesh] = std::max(error[mesh], (d - exact).norm() / exact.norm());
+      }
+    }
+    std::printf("%-30s quarter circle, small load: relative error %.1e (16 el.), %.1e (32 el.)\n", Name(entry).c_str(),
+                error[0], error[1]);
+    if (entry.first == "gerstmayr_irschik") {
+      EXPECT_LT(error[1], 1e-6) << Name(entry);
+    } else if (entry.first == "berzeri_shabana") {
+      EXPECT_LT(error[1], 3 * kEI / (EA * kRadius * kRadius)) << Name(entry);
+    } else {
+      EXPECT_LT(error[1], 1e-3) << Name(entry);
+      EXPECT_GT(error[0] / error[1], 3.0) << Name(entry);  // second order: 4 in the limit
+    }
+  }
+}
+
+// The curved elastica, inextensible: along the arc length s, x' = cos(theta),
+// y' = sin(theta), theta' = kappa0 + M/EI, and the moment of the tip force F about the section,
+// M = (r_tip - r) x F, has M' = -(cos(theta) F_y - sin(theta) F_x). From the clamp (x = y =
+// theta = 0) the unknown is M(0), found by secant iterations so that M(L) = 0; RK4 with
+// `steps` steps (error ~ steps^-4: 4000 and 8000 steps agree to 1e-13 here). Returns the
+// tip's displacement from the reference tip.
+Eigen::Vector2d ShootCurvedElastica(double kappa0, double length, const Eigen::Vector2d& F, int steps) {
+  using State = Eigen::Vector4d;  // x, y, theta, M
+  auto rate = [&](const State& u) {
+    return State(std::cos(u(2)), std::sin(u(2)), kappa0 + u(3) / kEI, -(std::cos(u(2)) * F.y() - std::sin(u(2)) * F.x()));
+  };
+  auto shoot = [&](double m0) {
+    State u(0, 0, 0, m0);
+    const double h = length / steps;
+    for (int k = 0; k < steps; ++k) {
+      const State k1 = rate(u), k2 = rate(u + 0.5 * h * k1), k3 = rate(u + 0.5 * h * k2), k4 = rate(u + h * k3);
+      u += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    return u;
+  };
+  // Starts: the clamp moment of the force at the reference tip, and 0.9 of it.
+  const Eigen::Vector2d reference_tip(std::sin(kappa0 * length) / kappa0, (1 - std::cos(kappa0 * length)) / kappa0);
+  double m0 = reference_tip.x() * F.y() - reference_tip.y() * F.x(), m1 = 0.9 * m0;
+  double f0 = shoot(m0)(3), f1 = shoot(m1)(3);
+  for (int iteration = 0; iteration < 100 && std::abs(f1) > 1e-15 * F.norm() * length; ++iteration) {
+    const double m2 = m1 - f1 * (m1 - m0) / (f1 - f0);
+    m0 = m1, f0 = f1, m1 = m2, f1 = shoot(m1)(3);
+  }
+  EXPECT_LE(std::abs(f1), 1e-13 * F.norm() * length) << "the shooting did not converge";
+  const State tip = shoot(m1);
+  return tip.head<2>() - reference_tip;
+}
+
+// The quarter circle bent far: a tip force of P R^2/EI = 3 along (2, -3) moves the tip by
+// (0.42, -1.64) R, past the clamp's level. The shooting solution is inextensible; at
+// EA R^2/EI = 1e9 the stretch changes the tip by ~P R/EA = 3e-9 R. Measured tip errors at 8,
+// 16 and 32 elements (4 elements of the Gauss rules and chord_frame stop at a spurious limit
+// point on the way):
+//  - lobatto_3_3: 1.0e-5, 6.6e-7, 4.0e-8 (gerstmayr_irschik) and 6.7e-5, 4.4e-6, 2.7e-7
+//    (berzeri_shabana): fourth order, the Hermite element's;
+//  - the Gauss rules of both formulations: 4.5e-3, 8.3e-4, 2.0e-4, second order: a curved
+//    element locks (its full axial rule cannot bend without stretching, docs/kernels.md);
+//  - chord_frame: 5.0e-2, 2.9e-3, 7.7e-4.
+TEST(CurvedBeams, LargeDeflectionMatchesTheCurvedElastica) {
+  const double EA = 1e9, P = 3;
+  const Eigen::Vector2d F = P * Eigen::Vector2d(2, -3).normalized();
+  const double length = kRadius * M_PI / 2;
+  const Eigen::Vector2d exact = ShootCurvedElastica(1 / kRadius, length, F, 4000);
+  ASSERT_LT((exact - ShootCurvedElastica(1 / kRadius, length, F, 8000)).norm(), 1e-12);
+  std::printf("curved elastica: tip displacement (%.12f, %.12f)\n", exact.x(), exact.y());
+  for (const Entry& entry : AvailableFormulations()) {
+    std::vector<double> error;
+    for (int n : {8, 16, 32}) error.push_back((TipDisplacement(QuarterCircle(entry, n, EA), F, 20) - exact).norm());
+    const double order_16 = std::log2(error[0] / error[1]), order_32 = std::log2(error[1] / error[2]);
+    std::printf("%-30s curved elastica: tip error %.1e %.1e %.1e (8, 16, 32 el.), orders %.2f %.2f\n",
+                Name(entry).c_str(), error[0], error[1], error[2], order_16, order_32);
+    if (entry.second == "lobatto_3_3") {
+      EXPECT_LT(error[2], 1e-6) << Name(entry);
+      EXPECT_GT(order_16, 3.7) << Name(entry);
+      EXPECT_GT(order_32, 3.7) << Name(entry);
+    } else {
+      EXPECT_LT(error[2], 1e-3) << Name(entry);  // converging, at the rate locking leaves
+      EXPECT_GT(order_32, 1.5) << Name(entry);
+    }
+  }
+}
+
+// The parabola y = a x^2 (a = 1/2, x in [0, 1]) as a general curve through n + 1 of its points
+// with their tangents (1, 2 a x), clamped at the vertex.
+BeamSpec Parabola(const Entry& entry, int elements, double EA) {
+  BeamSpec beam;
+  beam.name = "parabola";
+  beam.shape = BeamSpec::Shape::kCurve;
+  for (int k = 0; k <= elements; ++k) {
+    const double x = static_cast<double>(k) / elements;
+    beam.points.emplace_back(x, 0.5 * x * x);
+    beam.tangents.emplace_back(1, x);
+  }
+  beam.section.EA = EA;
+  beam.section.EI = kEI;
+  beam.section.formulation = entry.first;
+  beam.section.quadrature = entry.second;
+  return beam;
+}
+
+// Castigliano on the exact parabola, by 40-point Gauss quadrature in x (the integrand is
+// smooth: exact to round-off): with ds = sqrt(1 + x^2) dx, M = (1 - x) F_y - (a - a x^2) F_x
+// and N = F.t, t = (1, x)/sqrt(1 + x^2), d_i = int (M dM/dF_i / EI + N dN/dF_i / EA) ds.
+Eigen::Vector2d CastiglianoParabola(const Eigen::Vector2d& F, double EA) {
+  const double a = 0.5;
+  Eigen::Vector2d d = Eigen::Vector2d::Zero();
+  for (const auto& [x, w] : testing::GaussLegendreUnit(40)) {
+    const double ds = std::sqrt(1 + x * x);
+    const Eigen::Vector2d dM(-(a - a * x * x), 1 - x), t = Eigen::Vector2d(1, x) / ds;  // M = dM.F, N = t.F
+    d += w * ds * (dM * dM.dot(F) / kEI + t * t.dot(F) / EA);
+  }
+  return d;
+}
+
+// The general curve path (points and tangents, element lengths from the Hermite cubics' arc
+// lengths) converges to the exact parabola's answer: gerstmayr_irschik at EA L^2/EI = 1e4,
+// measured relative errors 16 / 32 elements: lobatto_3_3 1.9e-7 / 1.2e-8, gauss_5_3
+// 1.1e-6 / 3.3e-8 (fourth order and better: the reference shape is interpolated to O(h^4)).
+TEST(CurvedBeams, ParabolaAsAGeneralCurveMatchesCastigliano) {
+  const double EA = 1e4;
+  for (const Entry& entry : {Entry{"gerstmayr_irschik", "lobatto_3_3"}, Entry{"gerstmayr_irschik", "gauss_5_3"}}) {
+    double error[2] = {0, 0};
+    for (int mesh = 0; mesh < 2; ++mesh) {
+      for (const Eigen::Vector2d& F : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1)}) {
+        const Eigen::Vector2d d = Compliance(Parabola(entry, 16 << mesh, EA), F);
+        const Eigen::Vector2d exact = CastiglianoParabola(F, EA);
+        error[mesh] = std::max(error[mesh], (d - exact).norm() / exact.norm());
+      }
+    }
+    std::printf("%-30s parabola, small load: relative error %.1e (16 el.), %.1e (32 el.)\n", Name(entry).c_str(),
+                error[0], error[1]);
+    EXPECT_LT(error[1], 1e-6) << Name(entry);
+    EXPECT_GT(error[0] / error[1], 10.0) << Name(entry);  // fourth order: 16
+  }
+}
+
+}  // namespace
+}  // namespace ancf
