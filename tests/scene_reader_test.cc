@@ -222,6 +222,46 @@ TEST(SceneReader, EndPointGivesLengthAndDirection) {
   EXPECT_EQ(scene.model.spec().beams[0].direction, Eigen::Vector2d(-0.6, 0.8));
 }
 
+// An arc: nodes on the circle through start tangent to direction, unit tangents there, equal
+// elements of length radius |angle| / elements; clockwise for a negative angle.
+TEST(SceneReader, ArcPlacesItsNodesOnTheCircle) {
+  const Scene scene = ParseScene(Text(R"({"name": "arc", "start": [1, 2], "direction": [0, 2], "radius": 3,)"
+                                      R"( "angle": -1.5, "elements": 6, "EA": 1e7, "EI": 1,)"
+                                      R"( "formulation": "gerstmayr_irschik", "quadrature": "lobatto_3_3"})"));
+  const BeamSpec& arc = scene.model.beams()[0];
+  EXPECT_EQ(arc.shape, BeamSpec::Shape::kArc);
+  EXPECT_EQ(arc.length, 4.5);
+  const Eigen::Vector2d centre(4, 2);  // clockwise from (1, 2) heading +y: centre on the right
+  for (int node = 0; node <= 6; ++node) {
+    const Eigen::Vector2d p = scene.model.NodePosition(0, node);
+    EXPECT_NEAR((p - centre).norm(), 3, 1e-15) << node;
+    const double turn = -1.5 * node / 6;  // the tangent turns with the swept angle
+    const Eigen::Vector2d t = scene.model.reference().segment<2>(scene.model.RawIndex(0, node, kSlopeX));
+    EXPECT_NEAR(t.x(), -std::sin(turn), 1e-15) << node;
+    EXPECT_NEAR(t.y(), std::cos(turn), 1e-15) << node;
+    if (node < 6) {
+      EXPECT_EQ(scene.model.mesh(0).element_length[node], 0.75);
+    }
+  }
+  EXPECT_TRUE(scene.model.elements()[0].element.parameters().reference_shape.has_value());
+}
+
+// A general curve: one element per interval, nodes at the points with unit tangents; its
+// start, direction and length follow from them (a straight curve: its chord lengths).
+TEST(SceneReader, CurveTakesItsPointsAndTangents) {
+  const Scene scene = ParseScene(Text(R"({"name": "c", "points": [[0, 0], [1, 0], [3, 0]],)"
+                                      R"( "tangents": [[2, 0], [1, 0], [0.5, 0]], "EA": 1e7, "EI": 1})"));
+  const BeamSpec& c = scene.model.beams()[0];
+  EXPECT_EQ(c.shape, BeamSpec::Shape::kCurve);
+  EXPECT_EQ(c.elements, 2);
+  EXPECT_EQ(c.start, Eigen::Vector2d(0, 0));
+  EXPECT_EQ(c.direction, Eigen::Vector2d(1, 0));
+  EXPECT_NEAR(scene.model.mesh(0).element_length[0], 1, 1e-15);
+  EXPECT_NEAR(scene.model.mesh(0).element_length[1], 2, 1e-15);
+  EXPECT_NEAR(c.length, 3, 4e-15);  // the elements' arc lengths, each found to a few roundings
+  EXPECT_EQ(scene.model.reference().segment<2>(scene.model.RawIndex(0, 2, kSlopeX)), Eigen::Vector2d(1, 0));
+}
+
 struct BadScene {
   const char* name;
   std::string text;
@@ -270,6 +310,30 @@ const BadScene kBadScenes[] = {
     {"top_level_not_object", "[1, 2]", "scene: must be an object, got [1,2]"},
     {"unknown_top_level_field", Text(kBeamA, R"(, "beam": [])"),
      "beam: unknown field; known: beams, bodies, joints, supports, loads, drives, analysis, initial, output"},
+    {"arc_with_length", Text(With(kBeamA, R"("length": 1)", R"("length": 1, "radius": 1, "angle": 1)")),
+     "beams[0].length: does not apply to an arc (its length is radius |angle|)"},
+    {"arc_without_angle", Text(With(kBeamA, R"("length": 1)", R"("radius": 1)")), "beams[0].angle: required field missing"},
+    {"arc_zero_angle", Text(With(kBeamA, R"("length": 1)", R"("radius": 1, "angle": 0)")),
+     "beams[0].angle: must not be 0 (a straight beam has no radius)"},
+    {"arc_negative_radius", Text(With(kBeamA, R"("length": 1)", R"("radius": -2, "angle": 1)")),
+     "beams[0].radius: must be > 0, got -2"},
+    {"curve_with_start", Text(R"({"name": "c", "start": [0, 0], "points": [[0, 0], [1, 0]], "tangents": [[1, 0], [1, 0]], "EA": 1, "EI": 1})"),
+     "beams[0].start: does not apply to a curve (its points and tangents place it, one element per interval)"},
+    {"curve_one_point", Text(R"({"name": "c", "points": [[0, 0]], "tangents": [[1, 0]], "EA": 1, "EI": 1})"),
+     "beams[0].points: must list at least 2 points, got 1"},
+    {"curve_tangent_count", Text(R"({"name": "c", "points": [[0, 0], [1, 0]], "tangents": [[1, 0]], "EA": 1, "EI": 1})"),
+     "beams[0].tangents: must give one tangent per point (2), got 1"},
+    {"curve_zero_tangent", Text(R"({"name": "c", "points": [[0, 0], [1, 0]], "tangents": [[1, 0], [0, 0]], "EA": 1, "EI": 1})"),
+     "beams[0].tangents[1]: must be a nonzero finite direction, got (0, 0)"},
+    {"curve_repeated_point", Text(R"({"name": "c", "points": [[0, 0], [0, 0]], "tangents": [[1, 0], [1, 0]], "EA": 1, "EI": 1})"),
+     "beams[0].points[1]: equals the previous point (0, 0)"},
+    {"curve_turning_back", Text(R"({"name": "c", "points": [[0, 0], [1, 0]], "tangents": [[-1, 0], [-1, 0]], "EA": 1, "EI": 1})"),
+     "beams[0].tangents[0]: turns 90 degrees or more from the chord from points[0] to points[1]; add points "
+     "between them"},
+    {"curved_reference_curvature",
+     Text(R"({"name": "c", "points": [[0, 0], [1, 0]], "tangents": [[1, 0], [1, 0.5]], "EA": 1, "EI": 1,)"
+          R"( "formulation": "gerstmayr_irschik", "reference_curvature": 0.5})"),
+     "beams[0].reference_curvature: a curved beam is stress-free in its own shape; got 0.5"},
     {"unknown_beam_field", Text(With(kBeamA, R"("EI": 1)", R"("EIx": 1)")),
      "beams[0].EIx: unknown field; known: name, start, direction, end, length, elements, radius, "
      "angle, points, tangents, EA, EI, rhoA, formulation, quadrature, reference_strain, reference_curvature"},

@@ -134,6 +134,18 @@ void CheckCurve(BeamSpec* beam) {
       throw InputError(path + ".points" + index, "equals the previous point " + ShowPoint(beam->points[k]));
     }
   }
+  // One element bends through less than a half turn: each end's tangent within 90 degrees of
+  // its chord (a tangent against the chord is a typo or needs more points).
+  for (size_t k = 0; k + 1 < n; ++k) {
+    const Eigen::Vector2d chord = beam->points[k + 1] - beam->points[k];
+    for (size_t end : {k, k + 1}) {
+      if (!(beam->tangents[end].dot(chord) > 0)) {
+        throw InputError(path + ".tangents[" + std::to_string(end) + "]",
+                         "turns 90 degrees or more from the chord from points[" + std::to_string(k) + "] to points[" +
+                             std::to_string(k + 1) + "]; add points between them");
+      }
+    }
+  }
   beam->elements = static_cast<int>(n) - 1;
   beam->start = beam->points[0];
   beam->direction = beam->tangents[0].normalized();
