@@ -34,29 +34,41 @@ Eigen::Vector2d TipDisplacement(const Model& model, const StaticSummary& summary
 //  - the 64-element mesh error (5.1e-5 chord_frame, 2.5e-7 berzeri_shabana, 3e-8 g.-i.);
 //  - the axial effect, of order alpha / (EA L^2/EI) (measured 1.5x that for the Green
 //    strain, 3.4x for the chord-frame theory, whose extensible response differs most);
-//  - round-off: strains come from differences of absolute positions, good to ~eps relative
-//    to the element length, so the internal forces carry errors ~eps EA (L/l); acting on the
-//    soft bending modes (stiffness ~EI/L^3) they move the tip by ~eps (EA L^2/EI) n L. At
-//    1e9 that is 1.4e-5 L, and it is what is measured (1.1e-5; 5.6e-5 for chord_frame):
-//    the digits every absolute-coordinate formulation loses at extreme slenderness.
+//  - membrane locking of the Gauss rules from 1e7 on: their axial points leave a bent mesh
+//    too few ways to bend without stretching, so the answer tends to a stiffer, locked one
+//    (1.1e-5 L at 1e9 for both Gauss formulations, 5.6e-5 chord_frame; docs/locking-study.md).
+//    The lobatto_3_3 rules do not lock: their error stays that of the mesh.
+// It was once taken for round-off (~eps (EA L^2/EI) n L = 1.4e-5 L at 1e9); the Lobatto
+// rules on the same absolute coordinates show round-off is far below it.
 TEST(StaticExtreme, SlendernessFrom1e2To1e9) {
-  constexpr double kEps = 2.220446049250313e-16;
-  for (const char* formulation : {"chord_frame", "gerstmayr_irschik", "berzeri_shabana"}) {
+  const std::pair<const char*, const char*> rules[] = {{"chord_frame", "exact"},
+                                                       {"gerstmayr_irschik", "gauss_5_3"},
+                                                       {"gerstmayr_irschik", "lobatto_3_3"},
+                                                       {"berzeri_shabana", "gauss_5_3"},
+                                                       {"berzeri_shabana", "lobatto_3_3"}};
+  for (const auto& [formulation, rule] : rules) {
     const bool chord = std::string(formulation) == "chord_frame";
-    const double mesh_error = chord ? 1e-4 : 1e-6;
+    const bool lobatto = std::string(rule) == "lobatto_3_3";
+    const double mesh_error = chord ? 1e-4 : (lobatto ? 1e-7 : 1e-6);  // lobatto measured <= 3.1e-9 at 1e9
     for (double ratio : {1e2, 1e3, 1e5, 1e7, 1e9}) {
       if (chord && ratio < 1e3) continue;
-      const double bound = mesh_error + (chord ? 4 : 2) * 3.0 / ratio + 8 * kEps * ratio * 64;
+      const double locking = lobatto || ratio < 1e7 ? 0 : (chord ? 1e-4 : 3e-5);
+      const double bound = mesh_error + (chord ? 4 : 2) * 3.0 / ratio + locking;
       TestScene scene = testing::S1(formulation, 64, 3.0, 1, ratio);
+      scene.beams[0].section.quadrature = rule;
       const Model model = BuildModel(scene);
       const StaticSummary newton = SolveStatic(model, scene.analysis);
-      ASSERT_TRUE(newton.usable()) << formulation << " " << ratio << ": " << newton.BriefReport();
+      char what_buffer[96];
+      std::snprintf(what_buffer, sizeof what_buffer, "%s/%s EA L^2/EI = %.0e", formulation, rule, ratio);
+      const std::string what = what_buffer;
+      ASSERT_TRUE(newton.usable()) << what << ": " << newton.BriefReport();
       const Eigen::Vector2d tip = TipDisplacement(model, newton);
-      EXPECT_NEAR(-tip.y(), kW3, bound) << formulation << " EA L^2/EI = " << ratio;
+      std::printf("%-40s tip w/L error %.1e (bound %.1e)\n", what.c_str(), std::abs(-tip.y() - kW3), bound);
+      EXPECT_NEAR(-tip.y(), kW3, bound) << what;
       scene.analysis.solver = StaticOptions::Solver::kCeres;
       const StaticSummary ceres = SolveStatic(model, scene.analysis);
-      ASSERT_TRUE(ceres.usable()) << formulation << " " << ratio << ": " << ceres.BriefReport();
-      EXPECT_LE((TipDisplacement(model, ceres) - tip).norm(), 1e-6) << formulation << " " << ratio;
+      ASSERT_TRUE(ceres.usable()) << what << ": " << ceres.BriefReport();
+      EXPECT_LE((TipDisplacement(model, ceres) - tip).norm(), 1e-6) << what;
     }
   }
 }
