@@ -31,6 +31,34 @@ def test_builder_solve_matches_the_elastica():
     assert result.shape().shape == (17, 4)
 
 
+def test_arcs_and_curves_are_the_scene_files_and_stress_free():
+    """An arc and a curve from Python are the ones a scene file builds (same reference, bit for
+    bit), unloaded they stay put, and a field of another shape is refused by name."""
+    b = ancf.ModelBuilder()
+    b.add_beam("arch", start=(0, 0), direction=(1, 0), radius=2, angle=-1.0, elements=8, EA=1e6,
+               EI=1, formulation="gerstmayr_irschik", quadrature="lobatto_3_3")
+    b.add_beam("p", points=[(3, 0), (3.5, 0.125), (4, 0.5)], tangents=[(1, 0), (1, 0.5), (1, 1)],
+               EA=1e4, EI=1, formulation="berzeri_shabana")
+    from_python = b.build()
+    scene = ancf.load({"beams": [
+        {"name": "arch", "start": [0, 0], "direction": [1, 0], "radius": 2, "angle": -1.0,
+         "elements": 8, "EA": 1e6, "EI": 1, "formulation": "gerstmayr_irschik",
+         "quadrature": "lobatto_3_3"},
+        {"name": "p", "points": [[3, 0], [3.5, 0.125], [4, 0.5]],
+         "tangents": [[1, 0], [1, 0.5], [1, 1]], "EA": 1e4, "EI": 1,
+         "formulation": "berzeri_shabana"}], "analysis": {"type": "static"}})
+    assert np.array_equal(from_python.reference, scene.model.reference)
+    tip = from_python.reference[32:34]  # the arch's last node, clockwise on radius 2
+    assert np.allclose(tip, (2 * math.sin(1.0), -2 * (1 - math.cos(1.0))), atol=1e-15)
+    b.add_support("clamp", b.start(0))
+    b.add_support("clamp", b.start(1))
+    result = ancf.solve_static(b.build())
+    assert result.status == "converged"
+    assert np.abs(result.x[-1] - from_python.reference).max() < 1e-14  # no load: no motion
+    with pytest.raises(ancf.InputError, match=r"beams\[0\]\.length: does not apply to an arc"):
+        ancf.ModelBuilder().add_beam("a", direction=(1, 0), radius=1, angle=1, length=1, EA=1, EI=1)
+
+
 def test_dict_json_and_file_give_the_cli_answer(tmp_path):
     path = SOURCE / "examples" / "cantilever_tip_load" / "cantilever_tip_load.json"
     scene_dict = json.loads(path.read_text())
