@@ -235,5 +235,77 @@ TEST(CurvedBeams, ParabolaAsAGeneralCurveMatchesCastigliano) {
   }
 }
 
+// A circular ring of two half-circle arcs joined rigidly at both ends (their slopes shared:
+// the joints see collinear reference tangents), squeezed by two opposite forces P along a
+// diameter: the loaded diameter shortens by (pi/4 - 2/pi) P R^3/EI and the other lengthens by
+// (2/pi - 1/2) P R^3/EI (thin inextensible ring, Castigliano; at EA R^2/EI = 1e8 stretching
+// adds ~P R/EA = 1e-8 relative). Supports only remove the rigid motion (the bottom node's x
+// and y, the top node's x), which the symmetric loads leave without reactions. Measured
+// relative errors with lobatto_3_3: 3.2e-5 (2 x 16 elements), 2.0e-6 (2 x 32).
+TEST(CurvedBeams, RingUnderDiametralLoadsMatchesTheClosedForm) {
+  const double R = kRadius, EA = 1e8, P = 1e-6;
+  int elements = 0;  // per half
+  auto half = [&](const char* name, const Eigen::Vector2d& start, const Eigen::Vector2d& direction) {
+    BeamSpec beam;
+    beam.name = name;
+    beam.shape = BeamSpec::Shape::kArc;
+    beam.start = start;
+    beam.direction = direction;
+    beam.radius = R;
+    beam.angle = M_PI;
+    beam.elements = elements;
+    beam.section.EA = EA;
+    beam.section.EI = kEI;
+    beam.section.formulation = "gerstmayr_irschik";
+    beam.section.quadrature = "lobatto_3_3";
+    return beam;
+  };
+  auto diameters = [&](double load) {  // change of the vertical and horizontal diameters
+    ModelBuilder builder;
+    const int right = builder.AddBeam(half("right", {0, -R}, {1, 0}));  // bottom, (R, 0), top
+    const int left = builder.AddBeam(half("left", {0, R}, {-1, 0}));    // top, (-R, 0), bottom
+    for (const auto& [a, b] : {std::pair{builder.End(right), builder.Start(left)},
+                               std::pair{builder.End(left), builder.Start(right)}}) {
+      JointSpec joint;
+      joint.type = JointSpec::Type::kRigid;
+      joint.a = a;
+      joint.b = b;
+      builder.AddJoint(joint);
+    }
+    for (const auto& [node, coordinates] : {std::pair{builder.Start(right), std::vector<int>{kX, kY}},
+                                            std::pair{builder.End(right), std::vector<int>{kX}}}) {
+      SupportSpec support;
+      support.type = SupportSpec::Type::kFixed;
+      support.node = node;
+      support.coordinates = coordinates;
+      builder.AddSupport(support);
+    }
+    for (const auto& [node, sign] : {std::pair{builder.Start(right), 1.0}, std::pair{builder.End(right), -1.0}}) {
+      LoadSpec force;
+      force.node = node;
+      force.value = Eigen::Vector2d(0, sign * load);
+      builder.AddLoad(force);
+    }
+    const Model model = builder.Build();
+    const StaticSummary summary = SolveStatic(model, StaticOptions{});
+    EXPECT_TRUE(summary.usable()) << summary.BriefReport();
+    const Eigen::VectorXd x = model.Expand(summary.q(), 1.0);
+    auto at = [&](const NodeRef& node) { return Eigen::Vector2d(x.segment<2>(model.RawIndex(node, kX))); };
+    return Eigen::Vector2d((at(builder.End(right)) - at(builder.Start(right))).y() - 2 * R,
+                           (at(builder.Node(right, elements / 2)) - at(builder.Node(left, elements / 2))).x() - 2 * R);
+  };
+  const double unit = P * R * R * R / kEI;
+  const double loaded = -(M_PI / 4 - 2 / M_PI) * unit, other = (2 / M_PI - 0.5) * unit;
+  double error[2];
+  for (int mesh = 0; mesh < 2; ++mesh) {
+    elements = 16 << mesh;
+    const Eigen::Vector2d change = (diameters(P) - diameters(-P)) / 2;  // the linear response
+    error[mesh] = std::max(std::abs(change.x() / loaded - 1), std::abs(change.y() / other - 1));
+  }
+  std::printf("ring: relative error %.1e (2 x 16 el.), %.1e (2 x 32 el.)\n", error[0], error[1]);
+  EXPECT_LT(error[1], 3e-6);
+  EXPECT_GT(error[0] / error[1], 12.0);  // fourth order: 16
+}
+
 }  // namespace
 }  // namespace ancf

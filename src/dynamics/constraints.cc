@@ -109,7 +109,8 @@ ConstraintSet::ConstraintSet(const Model& model) : num_dofs_(model.num_dofs()) {
       case PointJointSpec::Type::kRigid:
         item.type = Item::Type::kRigid;
         item.rows = 3;
-        item.direction = Rotate(-angle_of(joint.b), model.beams()[joint.a.node.beam].direction);
+        item.direction = Rotate(-angle_of(joint.b),
+                                model.reference().segment<2>(model.RawIndex(joint.a.node, kSlopeX)).normalized());
         break;
       case PointJointSpec::Type::kPrismatic:
         item.type = Item::Type::kPrismatic;

@@ -129,7 +129,7 @@ std::vector<LinearConstraint> LinearConstraints(const Model& model) {
     const int a = model.RawIndex(joint.a, 0), b = model.RawIndex(joint.b, 0);
     for (int c = 0; c < 2; ++c) constraints.push_back({{{b + c, 1.0}, {a + c, -1.0}}, 0, 0, joint.path, "the joint"});
     if (joint.type == JointSpec::Type::kRigid) {
-      const double phi = TurnAngle(spec.beams[joint.a.beam].direction, spec.beams[joint.b.beam].direction);
+      const double phi = TurnAngle(reference.segment<2>(a + 2), reference.segment<2>(b + 2));
       const double c = std::cos(phi), s = std::sin(phi);
       constraints.push_back({{{b + 2, 1.0}, {a + 2, -c}, {a + 3, s}}, 0, 0, joint.path, "the joint"});
       constraints.push_back({{{b + 3, 1.0}, {a + 2, -s}, {a + 3, -c}}, 0, 0, joint.path, "the joint"});
