@@ -1,10 +1,14 @@
-// Element kernels, one benchmark per formulation, rule and variant:
-//   build/benchmarks/ancf_benchmarks --benchmark_repetitions=9 --benchmark_report_aggregates_only
+// Element kernels, one benchmark per formulation, rule, reference (straight or curved) and
+// variant:
+//   build/benchmarks/ancf_benchmarks --benchmark_filter='_(straight|curved)/'
+//       --benchmark_repetitions=9 --benchmark_report_aggregates_only
 // Each iteration evaluates one element at a fixed, strongly deformed state; the counter
 // "flops" is the kernel's emitted operation count divided by its time.
 
+#include <cmath>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 
 #include <ancf/element/beam_element.h>
@@ -12,16 +16,34 @@
 namespace ancf {
 namespace {
 
-Vector8 State() {
-  Vector8 e = RigidPlacement(0.1, -0.2, 0.3, 0.5);
+constexpr double kLength = 0.5;
+
+// A circular arc of length l turning by 0.6 rad: the curved elements' reference shape.
+Vector8 Arc(double l) {
+  const double a = 0.6;
+  Vector8 e0;
+  e0 << 0, 0, 1, 0, l * std::sin(a) / a, l * (1 - std::cos(a)) / a, std::cos(a), std::sin(a);
+  return e0;
+}
+
+// The element's reference shape (straight: [0, l] on the x axis) rotated by 0.3 rad and moved
+// to (0.1, -0.2), plus a strong deformation. Straight, this is RigidPlacement(0.1, -0.2, 0.3, l).
+Vector8 State(const BeamElement& element) {
+  const ElementParameters& p = element.parameters();
+  const Vector8 e0 = p.reference_shape.value_or(RigidPlacement(0, 0, 0, p.length));
+  const Eigen::Rotation2Dd rotation(0.3);
+  Vector8 e;
+  for (int k = 0; k < 4; ++k) e.segment<2>(2 * k) = rotation * e0.segment<2>(2 * k);
+  for (int k : {0, 4}) e.segment<2>(k) += Eigen::Vector2d(0.1, -0.2);
   Vector8 delta;
   delta << 0.0, 0.0, -0.05, 0.22, 0.015, 0.004, 0.07, -0.25;
   return e + delta;
 }
 
-BeamElement Element(const std::string& formulation, const std::string& rule) {
+BeamElement Element(const std::string& formulation, const std::string& rule, bool curved) {
   ElementParameters p;
-  p.length = 0.5;
+  p.length = kLength;
+  if (curved) p.reference_shape = Arc(kLength);
   p.EA = 1e4;
   p.EI = 10;
   p.rhoA = 1;
@@ -36,7 +58,7 @@ void SetFlopRate(benchmark::State& state, int flops) {
 }
 
 void Energy(benchmark::State& state, const BeamElement& element) {
-  Vector8 e = State();
+  Vector8 e = State(element);
   for (auto _ : state) {
     benchmark::DoNotOptimize(e);
     benchmark::DoNotOptimize(element.Energy(e));
@@ -45,7 +67,7 @@ void Energy(benchmark::State& state, const BeamElement& element) {
 }
 
 void EnergyForce(benchmark::State& state, const BeamElement& element) {
-  Vector8 e = State();
+  Vector8 e = State(element);
   Vector8 force;
   for (auto _ : state) {
     benchmark::DoNotOptimize(e);
@@ -56,7 +78,7 @@ void EnergyForce(benchmark::State& state, const BeamElement& element) {
 }
 
 void EnergyForceStiffness(benchmark::State& state, const BeamElement& element) {
-  Vector8 e = State();
+  Vector8 e = State(element);
   Vector8 force;
   Matrix8 stiffness;
   for (auto _ : state) {
@@ -68,7 +90,7 @@ void EnergyForceStiffness(benchmark::State& state, const BeamElement& element) {
 }
 
 void StrainResiduals(benchmark::State& state, const BeamElement& element) {
-  Vector8 e = State();
+  Vector8 e = State(element);
   double r[generated::kMaxStrainResiduals];
   for (auto _ : state) {
     benchmark::DoNotOptimize(e);
@@ -79,7 +101,7 @@ void StrainResiduals(benchmark::State& state, const BeamElement& element) {
 }
 
 void StrainResidualsJacobian(benchmark::State& state, const BeamElement& element) {
-  Vector8 e = State();
+  Vector8 e = State(element);
   double r[generated::kMaxStrainResiduals], J[8 * generated::kMaxStrainResiduals];
   for (auto _ : state) {
     benchmark::DoNotOptimize(e);
@@ -89,17 +111,20 @@ void StrainResidualsJacobian(benchmark::State& state, const BeamElement& element
   SetFlopRate(state, element.variants().flops[4]);
 }
 
-// Registers BM_<formulation>_<rule>/<variant> for every generated formulation and kernel
-// variant, so a new formulation is benchmarked without editing this file.
+// Registers BM_<formulation>_<rule>_<straight|curved>/<variant> for every generated
+// formulation, reference and kernel variant, so a new formulation is benchmarked without
+// editing this file.
 const bool kRegistered = [] {
   for (const auto& [formulation, rule] : AvailableFormulations()) {
-    const std::string name = "BM_" + formulation + "_" + rule + "/";
-    const BeamElement element = Element(formulation, rule);
-    benchmark::RegisterBenchmark((name + "Energy").c_str(), Energy, element);
-    benchmark::RegisterBenchmark((name + "EnergyForce").c_str(), EnergyForce, element);
-    benchmark::RegisterBenchmark((name + "EnergyForceStiffness").c_str(), EnergyForceStiffness, element);
-    benchmark::RegisterBenchmark((name + "StrainResiduals").c_str(), StrainResiduals, element);
-    benchmark::RegisterBenchmark((name + "StrainResidualsJacobian").c_str(), StrainResidualsJacobian, element);
+    for (const bool curved : {false, true}) {
+      const std::string name = "BM_" + formulation + "_" + rule + (curved ? "_curved/" : "_straight/");
+      const BeamElement element = Element(formulation, rule, curved);
+      benchmark::RegisterBenchmark((name + "Energy").c_str(), Energy, element);
+      benchmark::RegisterBenchmark((name + "EnergyForce").c_str(), EnergyForce, element);
+      benchmark::RegisterBenchmark((name + "EnergyForceStiffness").c_str(), EnergyForceStiffness, element);
+      benchmark::RegisterBenchmark((name + "StrainResiduals").c_str(), StrainResiduals, element);
+      benchmark::RegisterBenchmark((name + "StrainResidualsJacobian").c_str(), StrainResidualsJacobian, element);
+    }
   }
   return true;
 }();

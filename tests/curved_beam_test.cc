@@ -307,5 +307,35 @@ TEST(CurvedBeams, RingUnderDiametralLoadsMatchesTheClosedForm) {
   EXPECT_GT(error[0] / error[1], 12.0);  // fourth order: 16
 }
 
+// A Gauss rule where it locks is named in the solve's warning with the rule that does not:
+// a straight beam from EA L^2/EI = 1e5, a curved one from 1e3; Lobatto rules, stubby beams,
+// chord_frame and beams without bending stiffness are not warned about.
+TEST(CurvedBeams, GaussRulesWhereTheyLockAreWarnedAbout) {
+  auto warning = [](BeamSpec beam) {
+    ModelBuilder builder;
+    const int b = builder.AddBeam(std::move(beam));
+    SupportSpec clamp;
+    clamp.node = builder.Start(b);
+    builder.AddSupport(clamp);
+    return SolveStatic(builder.Build()).warning;
+  };
+  const Entry gauss{"gerstmayr_irschik", "gauss_5_3"}, lobatto{"gerstmayr_irschik", "lobatto_3_3"};
+  BeamSpec straight = QuarterCircle(gauss, 8, 1e7);
+  straight.shape = BeamSpec::Shape::kStraight;
+  straight.length = 1;
+  EXPECT_EQ(warning(straight),
+            "beams[0] (\"arc\"): gauss_5_3 on a slender beam (EA L^2/EI = 1e+07) locks: its answer converges only "
+            "at second order in the mesh; quadrature \"lobatto_3_3\" does not lock (docs/locking-study.md)");
+  straight.section.EA = 1e4;
+  EXPECT_EQ(warning(straight), "");
+  straight.section.quadrature = "";  // the default rule is gauss_5_3
+  straight.section.EA = 1e6;
+  EXPECT_NE(warning(straight).find("gauss_5_3 on a slender beam (EA L^2/EI = 1e+06)"), std::string::npos);
+  EXPECT_NE(warning(QuarterCircle(gauss, 8, 1e4)).find("gauss_5_3 on a curved beam (EA L^2/EI = 2e+04)"),
+            std::string::npos);
+  EXPECT_EQ(warning(QuarterCircle(lobatto, 8, 1e9)), "");
+  EXPECT_EQ(warning(QuarterCircle({"chord_frame", "exact"}, 8, 1e9)), "");
+}
+
 }  // namespace
 }  // namespace ancf

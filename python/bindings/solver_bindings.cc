@@ -95,6 +95,7 @@ py::dict StaticResult(const Model& model, const StaticSummary& s) {
   d["status"] = StatusName(s.status);
   d["usable"] = s.usable();
   d["message"] = s.message;
+  d["warning"] = s.warning;
   d["solver"] = s.solver;
   d["load_factor"] = s.load_factor;
   d["steps"] = s.steps;

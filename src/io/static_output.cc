@@ -56,6 +56,7 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
   json["status"] = StatusName(summary.status);
   json["usable"] = summary.usable();
   json["message"] = summary.message;
+  if (!summary.warning.empty()) json["warning"] = summary.warning;
   json["solver"] = summary.solver;
   json["load_factor"] = summary.load_factor;
   json["steps"] = summary.steps;

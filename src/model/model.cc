@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include <ancf/input_error.h>
 
+#include "common/format.h"
 #include "model/beam_mesh.h"
 
 namespace ancf {
@@ -321,6 +323,25 @@ RawKind Model::Kind(int v) const {
 std::string Model::FirstFollowerLoad() const {
   for (const NodalLoad& load : nodal_loads_) {
     if (load.type == LoadSpec::Type::kFollower) return load.path;
+  }
+  return "";
+}
+
+std::string Model::MembraneLockingWarning() const {
+  size_t first = 0;  // the beam's first element: its rule, resolved from the default
+  for (const BeamSpec& beam : spec_.beams) {
+    const ElementParameters& p = elements_[first].element.parameters();
+    first += beam.elements;
+    if (p.quadrature.rfind("gauss", 0) != 0 || !(p.EI > 0)) continue;
+    const bool curved = beam.shape != BeamSpec::Shape::kStraight;
+    const double slenderness = p.EA * beam.length * beam.length / p.EI;
+    if (slenderness < (curved ? 1e3 : 1e5)) continue;
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.0e", slenderness);
+    return beam.path + " (" + Quote(beam.name) + "): " + p.quadrature + " on a " + (curved ? "curved" : "slender") +
+           " beam (EA L^2/EI = " + ratio +
+           ") locks: its answer converges only at second order in the mesh; quadrature \"lobatto_3_3\" does not "
+           "lock (docs/locking-study.md)";
   }
   return "";
 }

@@ -72,6 +72,7 @@ std::string StaticSummary::BriefReport() const {
       << load_factor << ", " << steps << " steps (" << rejected_steps << " rejected), " << iterations
       << " iterations, residual " << residual_norm << " (force scale " << force_scale << "), "
       << wall_time_seconds * 1e3 << " ms";
+  if (!warning.empty()) out << "\n  warning: " << warning;
   return out.str();
 }
 
@@ -157,6 +158,7 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, cons
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   StaticSummary summary = FollowLoadPath(model, options, solver.get(), observe);
   summary.wall_time_seconds += setup;  // the solver's pattern and workspace are part of the solve
+  summary.warning = model.MembraneLockingWarning();
   if (model.driven()) {
     const ForceAssembler assembler(model);
     for (PathPoint& point : summary.path) point.reaction = assembler.DrivenReaction(point.q, point.load_factor);

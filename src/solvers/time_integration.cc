@@ -87,6 +87,8 @@ DynamicSummary Integrate(const Model& model, const DynamicOptions& options, cons
   DynamicSummary summary =
       IntegrateSystem(system, options, model.ReferenceDofs(), InitialVelocities(model, initial), observe);
   summary.wall_time_seconds += setup;
+  const std::string locking = model.MembraneLockingWarning();
+  if (!locking.empty()) summary.warning += (summary.warning.empty() ? "" : "; ") + locking;
   return summary;
 }
 

@@ -97,6 +97,11 @@ class Model {
   const BeamMesh& mesh(int beam) const { return meshes_[beam]; }
   // Total mass: beams' rhoA times length, plus the bodies'.
   double mass() const;
+  // Names the first beam whose Gauss axial rule will lock (membrane locking: the answer
+  // converges at second order in the mesh, to a stiffer one) and the rule that does not;
+  // empty if none. Gauss rules lock from EA L^2/EI ~ 1e5 on straight beams and ~1e3 on
+  // curved ones (docs/locking-study.md, docs/kernels.md).
+  std::string MembraneLockingWarning() const;
   // @throws InputError naming the first item that only a dynamic analysis can take (a rigid
   // body, a joint with points, a drive, a load's time function).
   void RequireStatic() const;

@@ -75,6 +75,7 @@ struct StaticSummary {
   double residual_norm = 0;      // at the last converged point
   double force_scale = 0;        // largest internal or external force entry there
   double wall_time_seconds = 0;  // the solve, the solver's setup included
+  std::string warning;           // e.g. a rule that locks (Model::MembraneLockingWarning)
   std::vector<PathPoint> path;   // starts with the reference state at lambda = 0
 
   bool usable() const { return status == SolveStatus::kConverged; }
