@@ -23,7 +23,9 @@ using Entry = std::pair<std::string, std::string>;
 
 constexpr double kRadius = 1, kEI = 1;
 
-std::string Name(const Entry& entry) { return entry.first + "/" + entry.second; }
+std::string Name(const Entry& entry) {
+  return entry.first + "/" + entry.second;
+}
 
 // A cantilever of `beam`'s shape clamped at its start, under a dead tip force: the tip's
 // displacement after `steps` load steps.
@@ -123,7 +125,8 @@ TEST(CurvedBeams, QuarterCircleMatchesCastigliano) {
 Eigen::Vector2d ShootCurvedElastica(double kappa0, double length, const Eigen::Vector2d& F, int steps) {
   using State = Eigen::Vector4d;  // x, y, theta, M
   auto rate = [&](const State& u) {
-    return State(std::cos(u(2)), std::sin(u(2)), kappa0 + u(3) / kEI, -(std::cos(u(2)) * F.y() - std::sin(u(2)) * F.x()));
+    return State(std::cos(u(2)), std::sin(u(2)), kappa0 + u(3) / kEI,
+                 -(std::cos(u(2)) * F.y() - std::sin(u(2)) * F.x()));
   };
   auto shoot = [&](double m0) {
     State u(0, 0, 0, m0);
@@ -264,8 +267,8 @@ TEST(CurvedBeams, RingUnderDiametralLoadsMatchesTheClosedForm) {
     ModelBuilder builder;
     const int right = builder.AddBeam(half("right", {0, -R}, {1, 0}));  // bottom, (R, 0), top
     const int left = builder.AddBeam(half("left", {0, R}, {-1, 0}));    // top, (-R, 0), bottom
-    for (const auto& [a, b] : {std::pair{builder.End(right), builder.Start(left)},
-                               std::pair{builder.End(left), builder.Start(right)}}) {
+    for (const auto& [a, b] :
+         {std::pair{builder.End(right), builder.Start(left)}, std::pair{builder.End(left), builder.Start(right)}}) {
       JointSpec joint;
       joint.type = JointSpec::Type::kRigid;
       joint.a = a;

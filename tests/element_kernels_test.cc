@@ -189,8 +189,7 @@ class StraightElementKernels : public ::testing::TestWithParam<Entry> {};
 
 TEST_P(StraightElementKernels, SmallDeformationBendingIsHermiteBeam) {
   const double l = 0.6, EA = 1e9, EI = 4.0;
-  const BeamElement element =
-      BeamElement::Create(testing::Parameters(GetParam().first, GetParam().second, l, EA, EI));
+  const BeamElement element = BeamElement::Create(testing::Parameters(GetParam().first, GetParam().second, l, EA, EI));
   for (double theta : {0.0, 0.7, M_PI / 2, 4.0}) {
     Vector8 force;
     Matrix8 K;
@@ -253,7 +252,8 @@ INSTANTIATE_TEST_SUITE_P(AllFormulations, ElementKernels,
                          ::testing::Combine(::testing::ValuesIn(AvailableFormulations()), ::testing::Bool()),
                          [](const ::testing::TestParamInfo<Param>& info) {
                            const Entry& entry = std::get<0>(info.param);
-                           return entry.first + "_" + entry.second + (std::get<1>(info.param) ? "_curved" : "_straight");
+                           return entry.first + "_" + entry.second +
+                                  (std::get<1>(info.param) ? "_curved" : "_straight");
                          });
 INSTANTIATE_TEST_SUITE_P(AllFormulations, StraightElementKernels, ::testing::ValuesIn(AvailableFormulations()),
                          [](const ::testing::TestParamInfo<Entry>& info) {

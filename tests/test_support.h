@@ -95,7 +95,7 @@ inline std::vector<WeightedStrain> IndependentStrains(const ElementParameters& p
     for (const auto& [xi, w] : GaussLegendreUnit(12)) {
       const Hermite H(xi, l);
       out.push_back({p.EA * w * l, Hermite::Apply(H.dN, e).dot(i) - 1, true});  // du_l/dx
-      out.push_back({p.EI * w * l, Hermite::Apply(H.ddN, e).dot(j), false});  // d2u_t/dx2
+      out.push_back({p.EI * w * l, Hermite::Apply(H.ddN, e).dot(j), false});    // d2u_t/dx2
     }
     return out;
   }

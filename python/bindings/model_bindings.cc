@@ -155,9 +155,12 @@ BeamSpec BeamShape(const std::string& path, std::optional<Eigen::Vector2d> start
   };
   if (points || tangents) {
     if (!points || !tangents) throw InputError(path, "a curve needs both points and tangents");
-    for (const auto& [given, field] : {std::pair{start.has_value(), "start"}, {direction.has_value(), "direction"},
-                                       {end.has_value(), "end"}, {length.has_value(), "length"},
-                                       {radius.has_value(), "radius"}, {angle.has_value(), "angle"}}) {
+    for (const auto& [given, field] : {std::pair{start.has_value(), "start"},
+                                       {direction.has_value(), "direction"},
+                                       {end.has_value(), "end"},
+                                       {length.has_value(), "length"},
+                                       {radius.has_value(), "radius"},
+                                       {angle.has_value(), "angle"}}) {
       refuse(given, field, "a curve (its points and tangents give it)");
     }
     beam.shape = BeamSpec::Shape::kCurve;

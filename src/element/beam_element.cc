@@ -36,8 +36,8 @@ const generated::FormulationKernels* FindKernels(const ElementParameters& p, con
 // refused rather than guessed at, and the strains at its points must exist.
 void CheckReferenceShape(const ElementParameters& p, const generated::FormulationKernels& kernels,
                          const std::string& path) {
-  for (const auto& [value, field] : {std::pair{p.reference_strain, ".reference_strain"},
-                                     std::pair{p.reference_curvature, ".reference_curvature"}}) {
+  for (const auto& [value, field] :
+       {std::pair{p.reference_strain, ".reference_strain"}, std::pair{p.reference_curvature, ".reference_curvature"}}) {
     if (value != 0) {
       throw InputError(path + field, "a curved beam is stress-free in its own shape; got " + Show(value));
     }

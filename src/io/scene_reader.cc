@@ -30,10 +30,23 @@ constexpr const char* kFunctionFields[] = {"type",      "value",     "rate",  "s
 constexpr const char* kFunctionTypes[] = {"constant", "ramp", "spin_up", "harmonic", "table"};
 constexpr const char* kDampingFields[] = {"strain_rate", "mass_proportional"};
 constexpr const char* kRelativeFields[] = {"beam", "node", "body"};
-constexpr const char* kBeamFields[] = {
-    "name",     "start", "direction", "end",  "length",      "elements",   "radius",           "angle",
-    "points",   "tangents", "EA",     "EI",   "rhoA",        "formulation", "quadrature", "reference_strain",
-    "reference_curvature"};
+constexpr const char* kBeamFields[] = {"name",
+                                       "start",
+                                       "direction",
+                                       "end",
+                                       "length",
+                                       "elements",
+                                       "radius",
+                                       "angle",
+                                       "points",
+                                       "tangents",
+                                       "EA",
+                                       "EI",
+                                       "rhoA",
+                                       "formulation",
+                                       "quadrature",
+                                       "reference_strain",
+                                       "reference_curvature"};
 constexpr const char* kJointFields[] = {"type", "nodes", "points", "axis"};
 constexpr const char* kJointTypes[] = {"revolute", "rigid", "prismatic"};
 constexpr const char* kNodeRefFields[] = {"beam", "node"};

@@ -10,7 +10,9 @@
 namespace ancf {
 namespace {
 
-Eigen::Vector2d LeftNormal(const Eigen::Vector2d& t) { return {-t.y(), t.x()}; }
+Eigen::Vector2d LeftNormal(const Eigen::Vector2d& t) {
+  return {-t.y(), t.x()};
+}
 
 // |dr/dxi| of the Hermite cubic from (p0, l t0) to (p1, l t1), integrated over xi in [0, 1]
 // by 16 three-point Gauss panels (exact for quintics on each panel; the integrand is smooth).

@@ -81,7 +81,8 @@ void CheckStart(BeamSpec* beam) {
   RequireFinite(beam->start, beam->path + ".start");
   const double norm = beam->direction.stableNorm();
   if (!(norm > 0) || !std::isfinite(norm)) {
-    throw InputError(beam->path + ".direction", "must be a nonzero finite direction, got " + ShowPoint(beam->direction));
+    throw InputError(beam->path + ".direction",
+                     "must be a nonzero finite direction, got " + ShowPoint(beam->direction));
   }
   if (norm != 1) beam->direction /= norm;
 }
@@ -90,8 +91,8 @@ void CheckStart(BeamSpec* beam) {
 // rather than silently replaced.
 void RequireNoLength(const BeamSpec& beam, const char* shape) {
   if (beam.length != 0) {
-    throw InputError(beam.path + ".length", std::string("is set by the ") + shape + "'s shape; leave it 0, got " +
-                                                Show(beam.length));
+    throw InputError(beam.path + ".length",
+                     std::string("is set by the ") + shape + "'s shape; leave it 0, got " + Show(beam.length));
   }
 }
 
@@ -119,8 +120,8 @@ void CheckCurve(BeamSpec* beam) {
   }
   RequireNoLength(*beam, "curve");
   if (beam->elements != 1 && beam->elements != static_cast<int>(n) - 1) {
-    throw InputError(path + ".elements", "a curve has one element per interval (" + std::to_string(n - 1) +
-                                             "), got " + std::to_string(beam->elements));
+    throw InputError(path + ".elements", "a curve has one element per interval (" + std::to_string(n - 1) + "), got " +
+                                             std::to_string(beam->elements));
   }
   for (size_t k = 0; k < n; ++k) {
     const std::string index = "[" + std::to_string(k) + "]";
@@ -182,7 +183,8 @@ int ModelBuilder::AddBeam(BeamSpec beam) {
       char length[32];  // a denormal has few digits: 3 show what was given
       std::snprintf(length, sizeof length, "%.3g", beam.length);
       throw InputError(beam.path + ".length", std::string("the element length ") + length + " / " +
-                                                  std::to_string(beam.elements) + " is below the smallest normal double");
+                                                  std::to_string(beam.elements) +
+                                                  " is below the smallest normal double");
     }
     // The element's own rules and messages; the elements are built again by Model::Build.
     // A straight beam's elements are all alike: one stands for them.
