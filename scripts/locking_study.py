@@ -31,13 +31,11 @@ run. The slowest, a 2048-element reference, takes up to ~1 s; the whole study ~4
 """
 
 import argparse
-import csv
 import datetime
 import math
 import os
 import shlex
 import statistics
-import subprocess
 import sys
 import time
 
@@ -47,6 +45,8 @@ import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from study_support import git_revision, machine, write_csv  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -193,41 +193,6 @@ CSV_FIELDS = ["scene", "formulation", "rule", "slenderness", "elements", "role",
               "load_steps", "status", "load_factor", "ux", "uy", "error", "slope_min",
               "slope_max", "wall_time_s", "iterations", "steps", "rejected_steps",
               "first_attempt", "first_load_factor", "message"]
-
-
-def write_csv(path, rows):
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, CSV_FIELDS, extrasaction="ignore", lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-
-
-def machine():
-    model, cpus = "unknown", str(os.cpu_count())
-    try:
-        text = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        for line in text.splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "Model name":
-                model = value.strip()
-            elif key.strip() == "CPU(s)":
-                cpus = value.strip()
-    except OSError:
-        pass
-    return model, cpus
-
-
-def git_revision():
-    """The commit, flagged when the code (this script included, even untracked) differs."""
-    try:
-        rev = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"],
-                             capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", REPO, "status", "--porcelain",
-                                "--", "src", "include", "python", "generated", "scripts"],
-                               capture_output=True, text=True).stdout.strip()
-        return rev + (" (with uncommitted changes)" if dirty else "") if rev else "unknown"
-    except OSError:
-        return "unknown"
 
 
 def fmt_err(x):
@@ -533,7 +498,7 @@ def write_md(path, rows, elements, reference, repetitions, command, study_second
         "time (the solve only, not model building); reference runs were solved once.\n",
         f"Machine: {model}, {cpus} CPUs (shared, noisy; load average {loads[0]:.2f} at the "
         f"start, {loads[1]:.2f} at the end), `{os.path.relpath(module, REPO)}` (CMake Release "
-        f"build, file dated {built}), git {git_revision()}; date "
+        f"build, file dated {built}), git {git_revision(REPO)}; date "
         f"{datetime.date.today().isoformat()}.\n",
         "## Headline\n",
         f"Error at EA L²/EI = {fmt_s(HEADLINE_SLENDERNESS)}, and growth with slenderness at the "
@@ -674,7 +639,7 @@ def main():
     set_errors(rows, reference)
     loads.append(os.getloadavg()[0])
 
-    write_csv(os.path.join(args.out, "locking-study.csv"), rows)
+    write_csv(os.path.join(args.out, "locking-study.csv"), rows, CSV_FIELDS)
     write_png(os.path.join(args.out, "locking-study.png"), rows, elements)
     study_seconds = time.monotonic() - start
     write_md(os.path.join(args.out, "locking-study.md"), rows, elements, reference, repetitions,

@@ -22,13 +22,11 @@ run. The slowest, S2 with Ceres at 256 elements, takes 1-2.5 s; the whole study 
 """
 
 import argparse
-import csv
 import datetime
 import math
 import os
 import shlex
 import statistics
-import subprocess
 import sys
 import time
 
@@ -37,6 +35,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from study_support import git_revision, machine, write_csv  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -138,40 +138,6 @@ CSV_FIELDS = ["problem", "formulation", "rule", "solver", "elements", "dofs", "s
               "error", "wall_time_s", "iterations", "steps", "rejected_steps", "residual_norm"]
 
 
-def write_csv(path, rows):
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, CSV_FIELDS, extrasaction="ignore", lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-
-
-def machine():
-    model, cpus = "unknown", str(os.cpu_count())
-    try:
-        text = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        for line in text.splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "Model name":
-                model = value.strip()
-            elif key.strip() == "CPU(s)":
-                cpus = value.strip()
-    except OSError:
-        pass
-    return model, cpus
-
-
-def git_revision():
-    try:
-        rev = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"],
-                             capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", REPO, "status", "--porcelain", "--untracked-files=no",
-                                "--", "src", "include", "python", "generated", "scripts"],
-                               capture_output=True, text=True).stdout.strip()
-        return rev + (" (with uncommitted changes)" if dirty else "") if rev else "unknown"
-    except OSError:
-        return "unknown"
-
-
 def fmt_err(x):
     return f"{x:.2e}"
 
@@ -247,7 +213,7 @@ def write_md(path, rows, elements, repetitions, command, study_seconds):
         f"{timing} (the solve only, not model building). `chord_frame` runs omit "
         "`quadrature` (its default, `exact`).\n",
         f"Machine: {model}, {cpus} CPUs (shared, noisy), `{os.path.relpath(module, REPO)}` "
-        f"(CMake Release build, file dated {built}), git {git_revision()}; "
+        f"(CMake Release build, file dated {built}), git {git_revision(REPO)}; "
         f"date {datetime.date.today().isoformat()}; the whole study took {study_seconds:.0f} s.\n",
         "Column groups: cf = chord_frame exact, gi53 = gerstmayr_irschik gauss_5_3, "
         "gi42 = gerstmayr_irschik gauss_4_2, bs53 = berzeri_shabana gauss_5_3; "
@@ -334,7 +300,7 @@ def main():
                           file=sys.stderr, flush=True)
     study_seconds = time.monotonic() - start
 
-    write_csv(os.path.join(args.out, "static-study.csv"), rows)
+    write_csv(os.path.join(args.out, "static-study.csv"), rows, CSV_FIELDS)
     write_md(os.path.join(args.out, "static-study.md"), rows, elements, repetitions, command,
              study_seconds)
     write_png(os.path.join(args.out, "static-study.png"), rows)

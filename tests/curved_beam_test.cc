@@ -3,6 +3,7 @@
 // solution of the curved elastica, a parabola given as a general curve against Castigliano
 // by quadrature, and the mesh convergence order on the curved case.
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -70,6 +71,19 @@ Eigen::Vector2d Compliance(const BeamSpec& beam, const Eigen::Vector2d& F) {
   return (TipDisplacement(beam, P * F, 1) - TipDisplacement(beam, -P * F, 1)) / (2 * P);
 }
 
+// The largest relative error of the small-load response to tip forces along x and y, against
+// `exact`, with 16 and 32 elements of the beam `mesh` makes.
+std::array<double, 2> ComplianceErrors(const std::function<BeamSpec(int)>& mesh,
+                                       const std::function<Eigen::Vector2d(const Eigen::Vector2d&)>& exact) {
+  std::array<double, 2> error = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    for (const Eigen::Vector2d& F : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1)}) {
+      error[k] = std::max(error[k], (Compliance(mesh(16 << k), F) - exact(F)).norm() / exact(F).norm());
+    }
+  }
+  return error;
+}
+
 // Castigliano on the quarter circle (thin, Euler-Bernoulli, extensible): at the section at
 // angle phi the tip force F gives M = R[(1 - sin phi) F_y - cos phi F_x] and
 // N = F_x cos phi + F_y sin phi, U* = int (M^2/2EI + N^2/2EA) R dphi, and d = dU*/dF with
@@ -95,14 +109,9 @@ Eigen::Vector2d CastiglianoQuarterCircle(const Eigen::Vector2d& F, double EA) {
 TEST(CurvedBeams, QuarterCircleMatchesCastigliano) {
   const double EA = 1e4;
   for (const Entry& entry : AvailableFormulations()) {
-    double error[2] = {0, 0};
-    for (int mesh = 0; mesh < 2; ++mesh) {
-      for (const Eigen::Vector2d& F : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1)}) {
-        const Eigen::Vector2d d = Compliance(QuarterCircle(entry, 16 << mesh, EA), F);
-        const Eigen::Vector2d exact = CastiglianoQuarterCircle(F, EA);
-        error[mesh] = std::max(error[mesh], (d - exact).norm() / exact.norm());
-      }
-    }
+    const std::array<double, 2> error =
+        ComplianceErrors([&](int n) { return QuarterCircle(entry, n, EA); },
+                         [&](const Eigen::Vector2d& F) { return CastiglianoQuarterCircle(F, EA); });
     std::printf("%-30s quarter circle, small load: relative error %.1e (16 el.), %.1e (32 el.)\n", Name(entry).c_str(),
                 error[0], error[1]);
     if (entry.first == "gerstmayr_irschik") {
@@ -223,14 +232,9 @@ Eigen::Vector2d CastiglianoParabola(const Eigen::Vector2d& F, double EA) {
 TEST(CurvedBeams, ParabolaAsAGeneralCurveMatchesCastigliano) {
   const double EA = 1e4;
   for (const Entry& entry : {Entry{"gerstmayr_irschik", "lobatto_3_3"}, Entry{"gerstmayr_irschik", "gauss_5_3"}}) {
-    double error[2] = {0, 0};
-    for (int mesh = 0; mesh < 2; ++mesh) {
-      for (const Eigen::Vector2d& F : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1)}) {
-        const Eigen::Vector2d d = Compliance(Parabola(entry, 16 << mesh, EA), F);
-        const Eigen::Vector2d exact = CastiglianoParabola(F, EA);
-        error[mesh] = std::max(error[mesh], (d - exact).norm() / exact.norm());
-      }
-    }
+    const std::array<double, 2> error =
+        ComplianceErrors([&](int n) { return Parabola(entry, n, EA); },
+                         [&](const Eigen::Vector2d& F) { return CastiglianoParabola(F, EA); });
     std::printf("%-30s parabola, small load: relative error %.1e (16 el.), %.1e (32 el.)\n", Name(entry).c_str(),
                 error[0], error[1]);
     EXPECT_LT(error[1], 1e-6) << Name(entry);
