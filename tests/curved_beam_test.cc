@@ -242,6 +242,31 @@ TEST(CurvedBeams, ParabolaAsAGeneralCurveMatchesCastigliano) {
   }
 }
 
+// A ring of radius R about the origin: two half circles, "right" from the bottom (0, -R)
+// through (R, 0) to the top and "left" back through (-R, 0), joined rigidly at both ends (the
+// joints see collinear reference tangents). Returns their indices.
+std::pair<int, int> AddRing(ModelBuilder* builder, const Entry& entry, int elements, double EA, double rhoA) {
+  auto half = [&](const char* name, const Eigen::Vector2d& start, const Eigen::Vector2d& direction) {
+    BeamSpec beam = QuarterCircle(entry, elements, EA);
+    beam.name = name;
+    beam.start = start;
+    beam.direction = direction;
+    beam.angle = M_PI;
+    beam.section.rhoA = rhoA;
+    return builder->AddBeam(beam);
+  };
+  const int right = half("right", {0, -kRadius}, {1, 0}), left = half("left", {0, kRadius}, {-1, 0});
+  for (const auto& [a, b] :
+       {std::pair{builder->End(right), builder->Start(left)}, std::pair{builder->End(left), builder->Start(right)}}) {
+    JointSpec joint;
+    joint.type = JointSpec::Type::kRigid;
+    joint.a = a;
+    joint.b = b;
+    builder->AddJoint(joint);
+  }
+  return {right, left};
+}
+
 // A circular ring of two half-circle arcs joined rigidly at both ends (their slopes shared:
 // the joints see collinear reference tangents), squeezed by two opposite forces P along a
 // diameter: the loaded diameter shortens by (pi/4 - 2/pi) P R^3/EI and the other lengthens by
@@ -251,34 +276,10 @@ TEST(CurvedBeams, ParabolaAsAGeneralCurveMatchesCastigliano) {
 // relative errors with lobatto_3_3: 3.2e-5 (2 x 16 elements), 2.0e-6 (2 x 32).
 TEST(CurvedBeams, RingUnderDiametralLoadsMatchesTheClosedForm) {
   const double R = kRadius, EA = 1e8, P = 1e-6;
-  int elements = 0;  // per half
-  auto half = [&](const char* name, const Eigen::Vector2d& start, const Eigen::Vector2d& direction) {
-    BeamSpec beam;
-    beam.name = name;
-    beam.shape = BeamSpec::Shape::kArc;
-    beam.start = start;
-    beam.direction = direction;
-    beam.radius = R;
-    beam.angle = M_PI;
-    beam.elements = elements;
-    beam.section.EA = EA;
-    beam.section.EI = kEI;
-    beam.section.formulation = "gerstmayr_irschik";
-    beam.section.quadrature = "lobatto_3_3";
-    return beam;
-  };
+  int elements = 0;                    // per half
   auto diameters = [&](double load) {  // change of the vertical and horizontal diameters
     ModelBuilder builder;
-    const int right = builder.AddBeam(half("right", {0, -R}, {1, 0}));  // bottom, (R, 0), top
-    const int left = builder.AddBeam(half("left", {0, R}, {-1, 0}));    // top, (-R, 0), bottom
-    for (const auto& [a, b] :
-         {std::pair{builder.End(right), builder.Start(left)}, std::pair{builder.End(left), builder.Start(right)}}) {
-      JointSpec joint;
-      joint.type = JointSpec::Type::kRigid;
-      joint.a = a;
-      joint.b = b;
-      builder.AddJoint(joint);
-    }
+    const auto [right, left] = AddRing(&builder, {"gerstmayr_irschik", "lobatto_3_3"}, elements, EA, 0);
     for (const auto& [node, coordinates] : {std::pair{builder.Start(right), std::vector<int>{kX, kY}},
                                             std::pair{builder.End(right), std::vector<int>{kX}}}) {
       SupportSpec support;
@@ -312,6 +313,30 @@ TEST(CurvedBeams, RingUnderDiametralLoadsMatchesTheClosedForm) {
   std::printf("ring: relative error %.1e (2 x 16 el.), %.1e (2 x 32 el.)\n", error[0], error[1]);
   EXPECT_LT(error[1], 3e-6);
   EXPECT_GT(error[0] / error[1], 12.0);  // fourth order: 16
+}
+
+// The free ring's in-plane flexural modes: n (n^2 - 1) / sqrt(n^2 + 1) sqrt(EI / (rhoA R^4))
+// for n = 2, 3, 4, each a pair (a mode and its copy turned by 90 / n degrees), above three
+// rigid modes (thin inextensible ring, no rotary inertia: the ANCF beam has none either).
+// At EA R^2/EI = 1e6 stretching lowers them by ~1e-6; lobatto_3_3 with 2 x 64 elements is
+// measured 1.1e-6 .. 1.5e-6 below (2 x 32: up to 9.2e-6 above at n = 4, the mesh); the rigid
+// modes come out at |omega| ~ 1e-3 (round-off of omega^2 ~ eps EA/l^2 / rhoA). gauss_5_3
+// locks here too: 1.6e-3 above at n = 2 with 2 x 32 elements.
+TEST(CurvedBeams, FreeRingModesMatchTheClosedForm) {
+  ModelBuilder builder;
+  AddRing(&builder, {"gerstmayr_irschik", "lobatto_3_3"}, 64, 1e6, 1.0);
+  const Model model = builder.Build();
+  const Modes modes = ComputeModes(model, model.ReferenceDofs(), 0);
+  const double unit = std::sqrt(kEI / std::pow(kRadius, 4));
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(modes.omega(k)), 1e-2) << "rigid mode " << k;
+  for (int n = 2; n <= 4; ++n) {
+    const double exact = n * (n * n - 1) / std::sqrt(n * n + 1.0) * unit;
+    for (int copy = 0; copy < 2; ++copy) {
+      const double omega = modes.omega(3 + 2 * (n - 2) + copy);
+      std::printf("ring mode n = %d: omega %.9f, closed form %.9f (%.1e)\n", n, omega, exact, omega / exact - 1);
+      EXPECT_NEAR(omega / exact, 1, 5e-6) << "n = " << n;
+    }
+  }
 }
 
 // A Gauss rule where it locks is named in the solve's warning with the rule that does not:
