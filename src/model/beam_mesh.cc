@@ -47,7 +47,7 @@ double CurveElementLength(const BeamSpec& beam, int k) {
   for (int iteration = 0; iteration < 100; ++iteration) {
     const double next = HermiteArcLength(p0, t0, p1, t1, l);
     if (!(next > 0) || !std::isfinite(next) || next > 1e3 * (p1 - p0).norm()) break;
-    if (std::abs(next - l) <= 4e-16 * next) return next;
+    if (std::abs(next - l) <= 1e-14 * next) return next;  // any l near the arc length serves: e0 is stress-free
     l = next;
   }
   throw InputError(beam.path + ".points[" + std::to_string(k + 1) + "]",
