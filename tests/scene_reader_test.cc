@@ -256,9 +256,10 @@ TEST(SceneReader, CurveTakesItsPointsAndTangents) {
   EXPECT_EQ(c.elements, 2);
   EXPECT_EQ(c.start, Eigen::Vector2d(0, 0));
   EXPECT_EQ(c.direction, Eigen::Vector2d(1, 0));
-  EXPECT_NEAR(scene.model.mesh(0).element_length[0], 1, 1e-15);
-  EXPECT_NEAR(scene.model.mesh(0).element_length[1], 2, 1e-15);
-  EXPECT_NEAR(c.length, 3, 4e-15);  // the elements' arc lengths, each found to a few roundings
+  // The arc lengths of the (straight) Hermite cubics, by quadrature: to a few dozen roundings.
+  EXPECT_NEAR(scene.model.mesh(0).element_length[0], 1, 1e-14);
+  EXPECT_NEAR(scene.model.mesh(0).element_length[1], 2, 2e-14);
+  EXPECT_NEAR(c.length, 3, 3e-14);
   EXPECT_EQ(scene.model.reference().segment<2>(scene.model.RawIndex(0, 2, kSlopeX)), Eigen::Vector2d(1, 0));
 }
 
