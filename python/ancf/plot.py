@@ -27,15 +27,33 @@ def _axes(ax, **labels):
 
 
 def _split_beams(shape_rows, beam_of_row):
-    """Consecutive rows of the same beam: one polyline per beam."""
+    """Consecutive rows (x, y, slope_x, slope_y) of the same beam: one curve per beam."""
     beams = {}
     for row, beam in zip(shape_rows, beam_of_row):
         beams.setdefault(beam, []).append(row)
-    return [np.array(rows) for rows in beams.values()]
+    return [_hermite(np.array(rows)) for rows in beams.values()]
+
+
+_U = np.linspace(0, 1, 9)[:-1]  # 8 points per element
+_HERMITE = np.stack([1 - 3 * _U**2 + 2 * _U**3, _U - 2 * _U**2 + _U**3, 3 * _U**2 - 2 * _U**3, _U**3 - _U**2], 1)
+
+
+def _hermite(nodes):
+    """A beam through its nodes (rows x, y, slope_x, slope_y) as cubic Hermite curves (Eq. 2),
+    so that a coarse curved mesh is drawn curved. Each element's parameter length is taken as
+    its chord: a drawing between the nodes, exact at them, not the model's interpolation."""
+    if len(nodes) < 2 or nodes.shape[1] < 4:
+        return nodes[:, :2]
+    parts = []
+    for a, b in zip(nodes[:-1], nodes[1:]):
+        l = np.hypot(*(b[:2] - a[:2]))
+        parts.append(_HERMITE @ np.array([a[:2], l * a[2:4], b[:2], l * b[2:4]]))
+    return np.vstack(parts + [nodes[-1:, :2]])
 
 
 def deformed_shapes(result, steps=None, ax=None):
-    """The beams' node positions at the given path points (all when None; the reference dashed)."""
+    """The beams at the given path points (all when None; the reference dashed), drawn through
+    their nodes and slopes."""
     fig, ax = _axes(ax, xlabel="x", ylabel="y", title="deformed shapes")
     count = len(result.load_factors)
     steps = range(count) if steps is None else steps
@@ -98,9 +116,9 @@ def mode_shapes(reference, raw_shapes, omega, beam_of_row, count=4, ax=None):
     for k in range(min(count, raw_shapes.shape[1])):
         amplitude = np.asarray(raw_shapes[:4 * nodes, k]).reshape(nodes, 4)
         scale = 0.1 * size / (np.abs(amplitude[:, :2]).max() or 1.0)
-        for beam in _split_beams(base[:, :2] + scale * amplitude[:, :2], beam_of_row):
+        for beam in _split_beams(base + scale * amplitude, beam_of_row):
             ax.plot(beam[:, 0], beam[:, 1], label=f"mode {k + 1}: ω = {omega[k]:.4g}")
-    for beam in _split_beams(base[:, :2], beam_of_row):
+    for beam in _split_beams(base, beam_of_row):
         ax.plot(beam[:, 0], beam[:, 1], "k--", lw=0.8)
     ax.legend(fontsize="small")
     return fig
@@ -136,11 +154,14 @@ def _columns(path):
 
 def _shape_polylines(path, node_columns=("x", "y")):
     header, rows = _read_csv(path)
-    ix, iy, ib = header.index(node_columns[0]), header.index(node_columns[1]), header.index("beam")
+    columns = [header.index(c) for c in node_columns]
+    if all(c in header for c in ("slope_x", "slope_y")):
+        columns += [header.index("slope_x"), header.index("slope_y")]
+    ib = header.index("beam")
     beams = {}
     for row in rows:
-        beams.setdefault(row[ib], []).append((float(row[ix]), float(row[iy])))
-    return {name: np.array(points) for name, points in beams.items()}
+        beams.setdefault(row[ib], []).append([float(row[c]) for c in columns])
+    return {name: _hermite(np.array(points)) for name, points in beams.items()}
 
 
 def plot_output_dir(directory):
@@ -160,7 +181,7 @@ def plot_output_dir(directory):
     if (directory / "shape.csv").exists():
         fig, ax = _axes(None, xlabel="x", ylabel="y", title="final shape")
         for name, points in _shape_polylines(directory / "shape.csv").items():
-            ax.plot(points[:, 0], points[:, 1], "o-", ms=2, label=name)
+            ax.plot(points[:, 0], points[:, 1], "o-", ms=2, markevery=len(_U), label=name)  # nodes marked
         ax.set_aspect("equal", adjustable="datalim")
         ax.legend()
         save(fig, "shape.png")
