@@ -248,6 +248,30 @@ TEST_P(ElementKernels, EnergyEqualsIndependentQuadrature) {
   }
 }
 
+// The curved kernels given a straight reference shape are the straight element: its
+// reference strains are those of an unstrained straight beam (0 to round-off), so energy,
+// force and stiffness agree with the straight kernels' at deformed states to round-off of the
+// strains (a few eps relative to the largest entry).
+TEST_P(StraightElementKernels, CurvedKernelsOnAStraightReferenceAreTheStraightOnes) {
+  const double l = 0.8;
+  ElementParameters p = testing::Parameters(GetParam().first, GetParam().second, l, 3e3, 2.0);
+  const BeamElement straight = BeamElement::Create(p);
+  p.reference_shape = RigidPlacement(1.5, -0.5, 2.0, l);
+  const BeamElement curved = BeamElement::Create(p);
+  ASSERT_NE(&straight.variants(), &curved.variants());
+  std::mt19937 rng(23);
+  for (int sample = 0; sample < 10; ++sample) {
+    const Vector8 e = testing::RandomDeformedState(rng, l, 0.25);
+    Vector8 f_straight, f_curved;
+    Matrix8 K_straight, K_curved;
+    const double U_straight = straight.EnergyForceStiffness(e, &f_straight, &K_straight);
+    const double U_curved = curved.EnergyForceStiffness(e, &f_curved, &K_curved);
+    EXPECT_NEAR(U_curved, U_straight, 1e-12 * U_straight) << "sample " << sample;
+    EXPECT_LE((f_curved - f_straight).cwiseAbs().maxCoeff(), 1e-12 * f_straight.cwiseAbs().maxCoeff());
+    EXPECT_LE((K_curved - K_straight).cwiseAbs().maxCoeff(), 1e-12 * K_straight.cwiseAbs().maxCoeff());
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllFormulations, ElementKernels,
                          ::testing::Combine(::testing::ValuesIn(AvailableFormulations()), ::testing::Bool()),
                          [](const ::testing::TestParamInfo<Param>& info) {
