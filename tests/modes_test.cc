@@ -35,6 +35,15 @@ const Case kCases[] = {
     {"pinned_pinned", Supports::kPinnedPinned, {M_PI, 2 * M_PI, 3 * M_PI, 4 * M_PI}, 0},
 };
 
+SupportSpec Support(SupportSpec::Type type, int node, const std::string& path) {
+  SupportSpec support;
+  support.type = type;
+  support.node.node = node;
+  support.node.path = path;
+  support.path = path;
+  return support;
+}
+
 TestScene Beam(const std::string& formulation, int elements, Supports supports) {
   // L = 1, EI = 1, rhoA = 1: omega_n = (beta_n L)^2. EA = 1e6 puts the first axial mode
   // (pi/2 sqrt(EA/rhoA) = 1571) above the fourth bending mode (clamped-free: 121).
@@ -42,10 +51,10 @@ TestScene Beam(const std::string& formulation, int elements, Supports supports) 
   scene.beams[0].section.rhoA = 1.0;
   scene.supports.clear();
   if (supports == Supports::kClampedFree) {
-    scene.supports.push_back({SupportSpec::Type::kClamp, {0, 0, "supports[0]"}, {}, "supports[0]"});
+    scene.supports.push_back(Support(SupportSpec::Type::kClamp, 0, "supports[0]"));
   } else if (supports == Supports::kPinnedPinned) {
-    scene.supports.push_back({SupportSpec::Type::kPin, {0, 0, "supports[0]"}, {}, "supports[0]"});
-    scene.supports.push_back({SupportSpec::Type::kPin, {0, elements, "supports[1]"}, {}, "supports[1]"});
+    scene.supports.push_back(Support(SupportSpec::Type::kPin, 0, "supports[0]"));
+    scene.supports.push_back(Support(SupportSpec::Type::kPin, elements, "supports[1]"));
   }
   return scene;
 }
@@ -61,8 +70,12 @@ TEST_P(Frequencies, MatchEulerBernoulli) {
   for (const char* formulation : {"chord_frame", "gerstmayr_irschik", "berzeri_shabana"}) {
     const Model model = BuildModel(Beam(formulation, 16, c.supports));
     const Modes modes = ComputeModes(model, model.ReferenceDofs(), 0.0);
-    for (int k = 0; k < c.rigid_modes; ++k) EXPECT_LT(modes.omega(k), 1e-2) << "rigid mode " << k;
+    for (int k = 0; k < c.rigid_modes; ++k) {
+      EXPECT_LT(std::abs(modes.omega(k)), 1e-2) << "rigid mode " << k;
+      EXPECT_EQ(modes.kinds[k], ModeKind::kZeroEnergy) << "rigid mode " << k;
+    }
     for (int n = 0; n < 4; ++n) {
+      EXPECT_EQ(modes.kinds[c.rigid_modes + n], ModeKind::kVibration) << "mode " << n + 1;
       const double exact = c.beta_L[n] * c.beta_L[n];
       const double error = std::abs(modes.omega(c.rigid_modes + n) - exact) / exact;
       std::printf("%s %s mode %d: omega %.10f, exact %.10f, relative error %.2e\n", c.name, formulation, n + 1,
@@ -106,6 +119,31 @@ TEST(Modes, AxialTensionStiffensBending) {
   // The string stretches by N/EA = 2e-5: the length and rhoA per length change at that order.
   const double exact = std::sqrt(std::pow(M_PI, 4) + M_PI * M_PI * 20.0);
   EXPECT_NEAR(modes.omega(0), exact, 1e-4 * exact);
+}
+
+// Past the Euler load the straight column is an equilibrium, but not a stable one: about the
+// pinned-pinned column under P = 1.5 pi^2 EI/L^2, omega_1^2 = (pi/L)^4 EI/rhoA - (pi/L)^2 P/rhoA
+// = -0.5 pi^4 is reported as it is, an unstable mode (omega_1 = -sqrt(0.5) pi^2, never clamped
+// to 0), and omega_2^2 = 16 pi^4 - 6 pi^4 = 10 pi^4 vibrates (same bound as above: the column
+// shortens by P/EA).
+TEST(Modes, CompressionPastTheEulerLoadIsAnUnstableMode) {
+  TestScene scene = Beam("gerstmayr_irschik", 16, Supports::kPinnedPinned);
+  scene.supports[1].type = SupportSpec::Type::kFixed;  // right end: y fixed, x free
+  scene.supports[1].coordinates = {kY};
+  LoadSpec push;
+  push.node = {0, 16, "loads[0]"};
+  push.value = Eigen::Vector2d(-1.5 * M_PI * M_PI, 0);
+  scene.loads.push_back(push);
+  const Model model = BuildModel(scene);
+  const StaticSummary compressed = SolveStatic(model, scene.analysis);
+  ASSERT_TRUE(compressed.usable()) << compressed.BriefReport();
+  const Modes modes = ComputeModes(model, compressed.q(), 1.0);
+  const double pi2 = M_PI * M_PI;
+  EXPECT_EQ(modes.kinds[0], ModeKind::kUnstable);
+  EXPECT_NEAR(modes.omega_squared(0), -0.5 * pi2 * pi2, 1e-4 * 0.5 * pi2 * pi2);
+  EXPECT_NEAR(modes.omega(0), -std::sqrt(0.5) * pi2, 1e-4 * pi2);
+  EXPECT_EQ(modes.kinds[1], ModeKind::kVibration);
+  EXPECT_NEAR(modes.omega(1), std::sqrt(10.0) * pi2, 1e-4 * std::sqrt(10.0) * pi2);
 }
 
 TEST(Modes, NeedMass) {

@@ -84,11 +84,18 @@ class DynamicResult:
 
 
 class ModesResult:
-    """Vibration modes: omega [rad/time] ascending, frequency [1/time], shapes (raw, per column)."""
+    """Modes: omega [rad/time] ascending (negative: an unstable mode, its growth rate),
+    omega_squared as computed, kinds ("vibration", "zero_energy", "unstable"), frequency
+    [1/time], shapes (raw, per column); `warning` when fewer modes exist than were asked for."""
 
     def __init__(self, model, fields, count):
         self.model = model
+        available = len(fields["omega"])
+        self.warning = (f"{count} modes asked for; the model has {available} dofs, all given"
+                        if count > available else "")
         self.omega = fields["omega"][:count]
+        self.omega_squared = fields["omega_squared"][:count]
+        self.kinds = fields["kinds"][:count]
         self.frequency = self.omega / (2 * _np.pi)
         self.shapes = fields["shapes"][:, :count]
         self.raw_shapes = fields["raw_shapes"][:, :count]

@@ -158,6 +158,10 @@ py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_facto
   }
   py::dict d;
   d["omega"] = modes.omega;
+  d["omega_squared"] = modes.omega_squared;
+  py::list kinds;
+  for (ModeKind kind : modes.kinds) kinds.append(kModeKindNames[static_cast<int>(kind)]);
+  d["kinds"] = kinds;
   d["shapes"] = modes.shapes;
   d["raw_shapes"] = raw;
   return d;

@@ -173,15 +173,27 @@ int RunModes(const ancf::Scene& scene, const std::string& scene_file, const std:
     if (!summary.usable()) return 1;
   }
   const ancf::Modes modes = ancf::ComputeModes(model, summary.q(), summary.load_factor);
-  const int count = std::min<int>(scene.analysis.modes, modes.omega.size());
-  ancf::WriteModes(model, summary, modes.omega, modes.shapes, count, directory);
+  const int available = static_cast<int>(modes.omega.size());
+  const int count = std::min<int>(scene.analysis.modes, available);
+  const std::string warning = scene.analysis.modes > available
+                                  ? "analysis.modes asks for " + std::to_string(scene.analysis.modes) +
+                                        " modes; the model has " + std::to_string(available) + " dofs, all given"
+                                  : "";
+  ancf::WriteModes(model, summary, modes, count, warning, directory);
   std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor " << summary.load_factor
             << "\n";
   std::cout.precision(10);
   for (int k = 0; k < count; ++k) {
     std::cout << "  mode " << k + 1 << ": omega " << modes.omega(k) << " rad/time, " << modes.omega(k) / (2 * M_PI)
-              << " cycles/time\n";
+              << " cycles/time";
+    if (modes.kinds[k] == ancf::ModeKind::kUnstable) {
+      std::cout << "  UNSTABLE (omega^2 = " << modes.omega_squared(k) << "): the state is not stable";
+    } else if (modes.kinds[k] == ancf::ModeKind::kZeroEnergy) {
+      std::cout << "  zero energy: a rigid motion or a mechanism";
+    }
+    std::cout << "\n";
   }
+  if (!warning.empty()) std::cout << "  warning: " << warning << "\n";
   std::cout << "  results in " << directory << "/\n";
   return 0;
 }

@@ -118,25 +118,30 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
   }
 }
 
-void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::VectorXd& omega,
-                const Eigen::MatrixXd& shapes, int count, const std::string& directory) {
+void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
+                const std::string& warning, const std::string& directory) {
   const std::vector<BeamSpec>& beams = model.beams();
-  count = std::min<int>(count, static_cast<int>(omega.size()));
+  count = std::min<int>(count, static_cast<int>(modes.omega.size()));
   std::ostringstream out;
-  out << std::setprecision(17) << "mode,omega,frequency\n";
+  out << std::setprecision(17) << "mode,omega,frequency,omega_squared,kind\n";
   nlohmann::ordered_json json;
   json["status"] = StatusName(summary.status);
   json["about_load_factor"] = summary.load_factor;
+  if (!warning.empty()) json["warning"] = warning;
   json["omega"] = nlohmann::json::array();
+  json["kinds"] = nlohmann::json::array();
   for (int k = 0; k < count; ++k) {
-    out << k + 1 << "," << omega(k) << "," << omega(k) / (2 * M_PI) << "\n";
-    json["omega"].push_back(omega(k));
+    const char* kind = kModeKindNames[static_cast<int>(modes.kinds[k])];
+    out << k + 1 << "," << modes.omega(k) << "," << modes.omega(k) / (2 * M_PI) << "," << modes.omega_squared(k) << ","
+        << kind << "\n";
+    json["omega"].push_back(modes.omega(k));
+    json["kinds"].push_back(kind);
   }
   WriteFileAtomically(directory + "/modes.csv", out.str());
   out.str("");
   out << "mode,beam,node,x,y,slope_x,slope_y\n";
   for (int k = 0; k < count; ++k) {
-    const Eigen::VectorXd x = model.ExpandVelocity(shapes.col(k));  // T phi: the shape in raw coordinates
+    const Eigen::VectorXd x = model.ExpandVelocity(modes.shapes.col(k));  // T phi: the shape in raw coordinates
     for (size_t b = 0; b < beams.size(); ++b) {
       for (int node = 0; node <= beams[b].elements; ++node) {
         const int v = model.RawIndex(static_cast<int>(b), node, 0);

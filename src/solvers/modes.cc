@@ -1,5 +1,8 @@
 #include "ancf/solvers/modes.h"
 
+#include <cmath>
+#include <limits>
+
 #include <Eigen/Eigenvalues>
 
 #include <ancf/input_error.h>
@@ -22,8 +25,16 @@ Modes ComputeModes(const Model& model, const Eigen::VectorXd& q, double lambda) 
   // Only the lower triangles are read; K's is exact (the kernels fill both from one value).
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K_dense, M_dense);
   Modes modes;
-  modes.omega = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  modes.omega_squared = solver.eigenvalues();
   modes.shapes = solver.eigenvectors();
+  const double zero = 100 * std::numeric_limits<double>::epsilon() * modes.omega_squared.cwiseAbs().maxCoeff();
+  modes.omega.resize(modes.omega_squared.size());
+  for (Eigen::Index k = 0; k < modes.omega_squared.size(); ++k) {
+    const double w2 = modes.omega_squared(k);
+    modes.omega(k) = std::copysign(std::sqrt(std::abs(w2)), w2);
+    modes.kinds.push_back(std::abs(w2) <= zero ? ModeKind::kZeroEnergy
+                                               : (w2 < 0 ? ModeKind::kUnstable : ModeKind::kVibration));
+  }
   return modes;
 }
 

@@ -124,6 +124,9 @@ def test_modes_of_the_clamped_free_beam(scenes):
     beam = scene["beams"][0]
     exact = 1.875104069 ** 2 * math.sqrt(beam["EI"] / (beam["rhoA"] * beam["length"] ** 4))
     assert result.omega[0] == pytest.approx(exact, rel=1e-6)
+    assert result.kinds[0] == "vibration" and result.omega_squared[0] == pytest.approx(exact**2, rel=1e-6)
+    assert result.warning == ""
+    assert "has 65 dofs, all given" in ancf.modes(result.model, count=100).warning
     assert result.frequency[0] == pytest.approx(exact / (2 * math.pi), rel=1e-6)
     assert result.shape(0).shape[1] == 4
 

@@ -14,6 +14,7 @@
 #include <ancf/io/result_files.h>
 #include <ancf/io/scene.h>
 #include <ancf/model/model.h>
+#include <ancf/solvers/modes.h>
 #include <ancf/solvers/static_solver.h>
 
 namespace ancf {
@@ -38,10 +39,12 @@ StaticResults ComputeResults(const Model& model, const std::vector<NodeRef>& nod
 void WriteStaticResults(const Model& model, const OutputSpec& output, const StaticSummary& summary,
                         const StaticResults& results, const std::string& directory);
 
-// modes.csv (mode, omega [rad/time], frequency [1/time]) and mode_shapes.csv (per mode and
-// node, the M-normalized shape in raw coordinates), and modes.json (status of the path to
-// the state, its load factor, the frequencies). `count` lowest modes.
-void WriteModes(const Model& model, const StaticSummary& summary, const Eigen::VectorXd& omega,
-                const Eigen::MatrixXd& shapes, int count, const std::string& directory);
+// modes.csv (mode, omega [rad/time], frequency [1/time], omega^2, kind: vibration,
+// zero_energy or unstable, whose omega is negative) and mode_shapes.csv (per mode and node,
+// the M-normalized shape in raw coordinates), and modes.json (status of the path to the
+// state, its load factor, the frequencies, kinds, and `warning` if not empty). The `count`
+// lowest modes.
+void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
+                const std::string& warning, const std::string& directory);
 
 }  // namespace ancf
