@@ -339,6 +339,41 @@ TEST(CurvedBeams, FreeRingModesMatchTheClosedForm) {
   }
 }
 
+// The free ring spun up rigidly (omega = 3 rad/s about its centre) and released: it breathes
+// about its centrifugally stretched state (hoop strain rhoA omega^2 R^2/EA = 9e-4). The
+// implicit midpoint rule conserves the angular momentum of a free system to the accuracy its
+// step equations are solved to and keeps the energy bounded (integrators_test.cc: 2e-12 of the
+// momentum with a fresh matrix every step). Measured over 2 s, h = 1e-3, 2 x 16 lobatto_3_3
+// elements: angular momentum drift 1.5e-12 of 18.85, energy drift 4.5e-6 of the kinetic
+// energy (bounded, not conserved: the rule is symplectic), largest hoop strain 1.80e-3.
+TEST(CurvedBeams, SpinningFreeRingConservesItsMomentum) {
+  ModelBuilder builder;
+  AddRing(&builder, {"gerstmayr_irschik", "lobatto_3_3"}, 16, 1e4, 1.0);
+  const Model model = builder.Build();
+  DynamicOptions options;
+  options.integrator = DynamicOptions::Integrator::kMidpoint;
+  options.modified_newton = false;
+  options.end_time = 2;
+  options.time_step = 1e-3;
+  options.output_interval = 0.01;
+  InitialMotion spin;
+  spin.angular_velocity = 3;
+  double stretch = 0;  // the largest hoop strain seen at the right half's mid node
+  const int mid = model.RawIndex(NodeRef{0, 8, ""}, kX);
+  const DynamicSummary summary = Integrate(model, options, spin, [&](const DynamicState& s) {
+    stretch = std::max(stretch, model.Expand(s.q, 1.0).segment<2>(mid).norm() / kRadius - 1);
+  });
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  const double angular_momentum = 2 * M_PI * kRadius * 1.0 * 3 * kRadius * kRadius;  // m R^2 omega
+  std::printf("spinning ring: angular momentum drift %.1e of %.2f, energy drift %.1e, largest hoop strain %.2e\n",
+              summary.angular_momentum_drift, angular_momentum, summary.energy_drift, stretch);
+  EXPECT_LT(summary.angular_momentum_drift, 1e-12 * angular_momentum);
+  EXPECT_LT(summary.energy_drift, 1e-5);
+  // Released unstretched, it overshoots the steady hoop strain rhoA omega^2 R^2/EA: up to twice.
+  EXPECT_GT(stretch, 9e-4);
+  EXPECT_LT(stretch, 2 * 9e-4 * 1.1);
+}
+
 // A Gauss rule where it locks is named in the solve's warning with the rule that does not:
 // a straight beam from EA L^2/EI = 1e5, a curved one from 1e3; Lobatto rules, stubby beams,
 // chord_frame and beams without bending stiffness are not warned about.
