@@ -75,6 +75,7 @@ constexpr const char* kOutputFields[] = {"nodes", "bodies", "relative", "vtk", "
 constexpr const auto& kIntegrators = kIntegratorNames;
 constexpr const auto& kAnalysisTypes = kAnalysisNames;
 
+// The required array of [x, y] pairs `key`.
 std::vector<Eigen::Vector2d> Vectors(const Fields& f, const std::string& key) {
   const std::string list_path = f.PathOf(key);
   const Json& list = AsArray(f.Required(key), list_path);
@@ -201,12 +202,9 @@ TimeFunction ReadFunction(const Json& json, const std::string& path) {
       fn.frequency = f.Number("frequency");
       fn.phase = f.Number("phase", 0);
       break;
-    case TimeFunction::Type::kTable: {
-      const std::string list_path = f.PathOf("points");
-      const Json& list = AsArray(f.Required("points"), list_path);
-      for (size_t k = 0; k < list.size(); ++k) fn.points.push_back(AsVector(list[k], ElementPath(list_path, k)));
+    case TimeFunction::Type::kTable:
+      fn.points = Vectors(f, "points");
       break;
-    }
     case TimeFunction::Type::kCustom:  // a C++ or Python callable: no scene file name
       break;
   }
