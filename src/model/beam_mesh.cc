@@ -42,7 +42,8 @@ double HermiteArcLength(const Eigen::Vector2d& p0, const Eigen::Vector2d& t0, co
 double CurveElementLength(const BeamSpec& beam, int k) {
   const Eigen::Vector2d& p0 = beam.points[k];
   const Eigen::Vector2d& p1 = beam.points[k + 1];
-  const Eigen::Vector2d t0 = beam.tangents[k].normalized(), t1 = beam.tangents[k + 1].normalized();
+  const Eigen::Vector2d& t0 = beam.tangents[k];
+  const Eigen::Vector2d& t1 = beam.tangents[k + 1];
   double l = (p1 - p0).norm();
   for (int iteration = 0; iteration < 100; ++iteration) {
     const double next = HermiteArcLength(p0, t0, p1, t1, l);
@@ -84,7 +85,7 @@ BeamMesh MeshBeam(const BeamSpec& beam) {
     case BeamSpec::Shape::kCurve:
       for (size_t k = 0; k < beam.points.size(); ++k) {
         mesh.position.push_back(beam.points[k]);
-        mesh.tangent.push_back(beam.tangents[k].normalized());
+        mesh.tangent.push_back(beam.tangents[k]);  // unit vectors (ModelBuilder::AddBeam)
       }
       for (int k = 0; k < n; ++k) mesh.element_length.push_back(CurveElementLength(beam, k));
       break;

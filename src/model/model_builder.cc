@@ -76,15 +76,19 @@ void CheckIndex(int index, size_t count, const char* what, const std::string& pa
   }
 }
 
-// A straight beam's or an arc's start point and direction; the direction is normalized.
+// A beam's direction or a curve's tangent: nonzero and finite, made a unit vector.
+void NormalizeDirection(Eigen::Vector2d* v, const std::string& path) {
+  const double norm = v->stableNorm();
+  if (!(norm > 0) || !std::isfinite(norm)) {
+    throw InputError(path, "must be a nonzero finite direction, got " + ShowPoint(*v));
+  }
+  if (norm != 1) *v /= norm;
+}
+
+// A straight beam's or an arc's start point and direction.
 void CheckStart(BeamSpec* beam) {
   RequireFinite(beam->start, beam->path + ".start");
-  const double norm = beam->direction.stableNorm();
-  if (!(norm > 0) || !std::isfinite(norm)) {
-    throw InputError(beam->path + ".direction",
-                     "must be a nonzero finite direction, got " + ShowPoint(beam->direction));
-  }
-  if (norm != 1) beam->direction /= norm;
+  NormalizeDirection(&beam->direction, beam->path + ".direction");
 }
 
 // The length of an arc or a curve comes from its shape: a length given as well is refused
@@ -126,11 +130,7 @@ void CheckCurve(BeamSpec* beam) {
   for (size_t k = 0; k < n; ++k) {
     const std::string index = "[" + std::to_string(k) + "]";
     RequireFinite(beam->points[k], path + ".points" + index);
-    const double norm = beam->tangents[k].stableNorm();
-    if (!(norm > 0) || !std::isfinite(norm)) {
-      throw InputError(path + ".tangents" + index,
-                       "must be a nonzero finite direction, got " + ShowPoint(beam->tangents[k]));
-    }
+    NormalizeDirection(&beam->tangents[k], path + ".tangents" + index);
     if (k > 0 && beam->points[k] == beam->points[k - 1]) {
       throw InputError(path + ".points" + index, "equals the previous point " + ShowPoint(beam->points[k]));
     }
@@ -149,7 +149,7 @@ void CheckCurve(BeamSpec* beam) {
   }
   beam->elements = static_cast<int>(n) - 1;
   beam->start = beam->points[0];
-  beam->direction = beam->tangents[0].normalized();
+  beam->direction = beam->tangents[0];
 }
 
 }  // namespace

@@ -32,8 +32,9 @@ struct NodeRef {
 //    through `angle` (radians, > 0 counterclockwise, < 0 clockwise), in equal elements;
 //    ModelBuilder sets `length` to radius |angle| (leave it 0);
 //  - kCurve: through `points` with tangents along `tangents` (one per point, any nonzero
-//    length), one element per interval whose length is the arc length of its Hermite cubic;
-//    ModelBuilder sets start, direction, length and elements (leave length 0, elements 1).
+//    length: ModelBuilder makes them unit vectors), one element per interval whose length is
+//    the arc length of its Hermite cubic; ModelBuilder sets start, direction, length and
+//    elements (leave length 0, elements 1).
 // A curved beam's elements are stress-free in the interpolated shape itself.
 struct BeamSpec {
   enum class Shape { kStraight, kArc, kCurve };
