@@ -1,5 +1,6 @@
 #include "ancf/element/beam_element.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <ancf/generated/element_loads.h>
@@ -33,26 +34,16 @@ const generated::FormulationKernels* FindKernels(const ElementParameters& p, con
 }
 
 // A curved element's stress-free shape is its geometry: a prescribed strain on top of it is
-// refused rather than guessed at, and the strains at its points must exist.
-void CheckReferenceShape(const ElementParameters& p, const generated::FormulationKernels& kernels,
-                         const std::string& path) {
+// refused rather than guessed at. (That the strains at its points exist is checked once they
+// are computed, in Create.)
+void CheckReferenceShape(const ElementParameters& p, const std::string& path) {
   for (const auto& [value, field] :
        {std::pair{p.reference_strain, ".reference_strain"}, std::pair{p.reference_curvature, ".reference_curvature"}}) {
     if (value != 0) {
       throw InputError(path + field, "a curved beam is stress-free in its own shape; got " + Show(value));
     }
   }
-  const Vector8& e0 = *p.reference_shape;
-  if (!e0.allFinite()) throw InputError(path + ".reference_shape", "must be finite");
-  generated::KernelInput in;
-  in.l = p.length;
-  double z[generated::kMaxStrainResiduals];
-  kernels.strains(e0, in, z);
-  for (int k = 0; k < kernels.num_strain_residuals; ++k) {
-    if (!std::isfinite(z[k])) {
-      throw InputError(path + ".reference_shape", "its strains are not finite (a slope of zero length?)");
-    }
-  }
+  if (!p.reference_shape->allFinite()) throw InputError(path + ".reference_shape", "must be finite");
 }
 
 }  // namespace
@@ -73,7 +64,7 @@ BeamElement BeamElement::Create(const ElementParameters& p, const std::string& p
   RequireFinite(p.reference_strain, path + ".reference_strain");
   RequireFinite(p.reference_curvature, path + ".reference_curvature");
   const generated::FormulationKernels* kernels = FindKernels(p, path);
-  if (p.reference_shape) CheckReferenceShape(p, *kernels, path);
+  if (p.reference_shape) CheckReferenceShape(p, path);
   if (!kernels->uses_reference_strain) {
     if (p.reference_strain != 0) {
       throw InputError(path + ".reference_strain", "formulation \"" + p.formulation +
@@ -88,7 +79,14 @@ BeamElement BeamElement::Create(const ElementParameters& p, const std::string& p
                                                           Show(p.reference_curvature));
     }
   }
-  return BeamElement(p, kernels);
+  BeamElement element(p, kernels);
+  if (p.reference_shape) {
+    const double* z0 = element.input_.reference_strains;
+    if (!std::all_of(z0, z0 + kernels->num_strain_residuals, [](double z) { return std::isfinite(z); })) {
+      throw InputError(path + ".reference_shape", "its strains are not finite (a slope of zero length?)");
+    }
+  }
+  return element;
 }
 
 BeamElement::BeamElement(const ElementParameters& p, const generated::FormulationKernels* kernels)
