@@ -55,7 +55,7 @@ ancf_layer(ancf_solvers solvers
 target_link_libraries(ancf_solvers PUBLIC ancf_model PRIVATE Ceres::ceres)
 target_link_libraries(ancf_solvers PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
 
-ancf_layer(ancf_io io io/json_fields.cc io/scene_reader.cc io/result_files.cc io/static_output.cc
+ancf_layer(ancf_io io io/json_fields.cc io/scene_reader.cc io/result_files.cc io/run_folder.cc io/static_output.cc
            io/dynamic_output.cc)
 target_link_libraries(ancf_io PUBLIC ancf_solvers PRIVATE nlohmann_json::nlohmann_json)
 
@@ -65,7 +65,8 @@ add_library(ancf::ancf ALIAS ancf_library)
 set_target_properties(ancf_library PROPERTIES EXPORT_NAME ancf)
 target_link_libraries(ancf_library INTERFACE ancf_io)
 
-add_executable(ancf cli/ancf_main.cc)
+add_executable(ancf cli/ancf_main.cc cli/interrupt.cc cli/progress.cc)
+target_include_directories(ancf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ancf PRIVATE ancf::ancf)
 # `ancf plot` hands over to the Python package: the build tree's, or the one installed beside
 # the tool (bin/../<ANCF_PYTHON_INSTALL_DIR>).

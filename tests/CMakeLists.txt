@@ -148,3 +148,14 @@ if(ANCF_BUILD_PYTHON)
   set_tests_properties(python_package PROPERTIES TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ANCF_SOURCE_DIR=${PROJECT_SOURCE_DIR};ANCF_TOOL=$<TARGET_FILE:ancf>;MPLBACKEND=Agg")
 endif()
+
+# Fault injection on the results folder (docs/results-folder.md): runs killed at random points
+# and rerun, several runs into one folder, a full file system, unwritable targets and each
+# out-of-range setting; after every run the folder must hold one run's files, each whole.
+find_program(ANCF_FAULTS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+foreach(case kill_static kill_dynamic concurrent full_disk unwritable ranges)
+  add_test(NAME faults_${case}
+           COMMAND ${ANCF_FAULTS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults.py ${case}
+                   --ancf $<TARGET_FILE:ancf> --work ${CMAKE_CURRENT_BINARY_DIR}/faults)
+  set_tests_properties(faults_${case} PROPERTIES LABELS faults SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()

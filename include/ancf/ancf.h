@@ -10,6 +10,7 @@
 #include <ancf/input_error.h>
 #include <ancf/io/dynamic_output.h>
 #include <ancf/io/result_files.h>
+#include <ancf/io/run_folder.h>
 #include <ancf/io/scene.h>
 #include <ancf/io/scene_reader.h>
 #include <ancf/io/static_output.h>

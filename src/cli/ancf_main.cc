@@ -9,12 +9,17 @@
 //                                     a deformed element for every formulation
 //   ancf --version, ancf --help, ancf <command> --help
 //
-// Exit status: 0 converged, 1 the solve stopped early (its results are still written),
-// 2 bad input: "error: <path>: <problem>".
+// Exit status (docs/results-folder.md): 0 converged; 1 the solve stopped early (its results,
+// complete for the part computed, are written); 2 bad input, "error: <path>: <problem>"
+// (nothing was run, unless summary.json says "bad_input"); 3 a result file could not be
+// written (summary.json names it and the system's reason); 130 / 143 stopped by SIGINT /
+// SIGTERM, the results so far written and marked "interrupted".
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +33,9 @@
 #include <Eigen/Core>
 
 #include <ancf/ancf.h>
+
+#include "cli/interrupt.h"
+#include "cli/progress.h"
 
 namespace {
 
@@ -52,15 +60,21 @@ constexpr const char* kUsage =
     "  --version                    the version\n"
     "  --help                       this text (ancf <command> --help: that command's)\n"
     "\n"
-    "exit status: 0 converged, 1 stopped early (results written), 2 bad input\n"
+    "options of the scene commands: -o DIR, --quiet (no progress on stderr)\n"
+    "\n"
+    "exit status: 0 converged, 1 stopped early (results written), 2 bad input,\n"
+    "3 results not written in full, 130/143 interrupted by SIGINT/SIGTERM (results written)\n"
+    "results folder: docs/results-folder.md\n"
     "scene format: docs/scene-format.md\n";
 
 constexpr const char* kSceneCommandUsage =
-    "usage: ancf %s SCENE.json [-o DIR | --output DIR]\n"
+    "usage: ancf %s SCENE.json [-o DIR | --output DIR] [--quiet]\n"
     "\n"
     "%s\n"
-    "Options may come in any order. Results go to DIR (default: SCENE.out next to the scene);\n"
-    "exit status: 0 converged, 1 stopped early (results written), 2 bad input.\n";
+    "Options may come in any order. Results go to DIR (default: SCENE.out next to the scene),\n"
+    "which the run owns: it is locked, replaced whole, and its summary.json says how the run\n"
+    "ended. Progress goes to stderr (--quiet: none). Exit status: 0 converged, 1 stopped early\n"
+    "(results written), 2 bad input, 3 results not written in full, 130/143 interrupted.\n";
 
 // A fixed, strongly deformed element: rigid placement at 0.3 rad, stretched ~3 %,
 // end slopes turned by about +-0.25 rad.
@@ -105,6 +119,7 @@ struct Arguments {
   std::string scene_file;
   std::string directory;  // default: SCENE.out next to the scene
   bool help = false;
+  bool quiet = false;
 };
 
 Arguments ParseArguments(const std::vector<std::string>& args) {
@@ -113,6 +128,8 @@ Arguments ParseArguments(const std::vector<std::string>& args) {
     const std::string& arg = args[k];
     if (arg == "-h" || arg == "--help") {
       parsed.help = true;
+    } else if (arg == "-q" || arg == "--quiet") {
+      parsed.quiet = true;
     } else if (arg == "-o" || arg == "--output") {
       if (k + 1 == args.size()) throw ancf::InputError("command line", arg + " needs a directory");
       parsed.directory = args[++k];
@@ -141,10 +158,78 @@ void PrintTracked(const ancf::Model& model, const ancf::StaticResults& results) 
   }
 }
 
+// How a run ended: what its folder's summary records, and the exit status.
+struct Outcome {
+  int exit_code = 0;
+  ancf::RunFolder::End end = ancf::RunFolder::End::kFinished;
+  std::string detail;
+};
+
+// What long solves report to: progress, and the stop a signal asks for.
+class Monitor {
+ public:
+  explicit Monitor(bool quiet) : progress_(quiet) {}
+  ancf::cli::Progress& progress() { return progress_; }
+  // @throws StopRun when a signal asked the run to stop.
+  void Check() {
+    if (const int signal = ancf::cli::InterruptSignal()) {
+      stopped_by_ = signal;
+      throw ancf::StopRun{std::string("interrupted by ") + ancf::cli::SignalName(signal)};
+    }
+  }
+  bool stopped() const { return stopped_by_ != 0; }
+  // The outcome of a solve that reached its end (`usable`) or stopped.
+  Outcome Ended(bool usable) const {
+    if (stopped_by_ == 0) return {usable ? 0 : 1, ancf::RunFolder::End::kFinished, ""};
+    return {128 + stopped_by_, ancf::RunFolder::End::kInterrupted,
+            std::string("stopped by ") + ancf::cli::SignalName(stopped_by_) +
+                "; the results computed until then are written"};
+  }
+
+ private:
+  ancf::cli::Progress progress_;
+  int stopped_by_ = 0;
+};
+
+std::string Printf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* format, ...) {
+  char text[256];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(text, sizeof text, format, args);
+  va_end(args);
+  return text;
+}
+
+// The load path, reporting each converged step and, within a long step, its iterations.
+ancf::StaticSummary SolveStatic(const ancf::Model& model, const ancf::StaticOptions& options, Monitor* monitor) {
+  ancf::cli::Progress& progress = monitor->progress();
+  int step = 0;
+  double reached = 0;
+  const ancf::StaticSummary summary = ancf::SolveStatic(
+      model, options,
+      [&](const ancf::PathPoint& point) {
+        reached = point.load_factor;
+        progress.Show(Printf("static: step %d at load factor %.6g: %d iterations, residual %.3g", ++step,
+                             point.load_factor, point.iterations, point.residual_norm),
+                      reached, true);
+        monitor->Check();
+      },
+      [&](const ancf::IterationReport& report) {
+        progress.Show(Printf("static: load factor %.6g, iteration %d, residual %.3g", report.load_factor,
+                             report.iteration, report.residual_norm),
+                      reached, false);
+        monitor->Check();
+      });
+  progress.Done();
+  return summary;
+}
+
 // Steps: solve the load path, write, report.
-int RunStatic(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory) {
+Outcome RunStatic(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory,
+                  Monitor* monitor) {
   const ancf::Model& model = scene.model;
-  const ancf::StaticSummary summary = ancf::SolveStatic(model, scene.analysis.statics);
+  const ancf::StaticSummary summary = SolveStatic(model, scene.analysis.statics, monitor);
   const ancf::StaticResults results = ancf::ComputeResults(model, scene.output.nodes, summary);
   ancf::WriteStaticResults(model, scene.output, summary, results, directory);
   std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.num_dofs() << " dofs\n"
@@ -153,35 +238,10 @@ int RunStatic(const ancf::Scene& scene, const std::string& scene_file, const std
   PrintTracked(model, results);
   if (model.driven()) std::cout << "  reaction at the driven coordinate: " << summary.path.back().reaction << "\n";
   std::cout << "  results in " << directory << "/\n";
-  return summary.usable() ? 0 : 1;
+  return monitor->Ended(summary.usable());
 }
 
-// Steps: reach the state (the load path if the model has loads), compute the modes, write,
-// report.
-int RunModes(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory) {
-  const ancf::Model& model = scene.model;
-  ancf::StaticSummary summary;
-  if (model.loads().empty()) {
-    summary.status = ancf::SolveStatus::kConverged;
-    summary.solver = "none (unloaded reference)";
-    summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
-  } else {
-    summary = ancf::SolveStatic(model, scene.analysis.statics);
-    ancf::WriteStaticResults(model, scene.output, summary, ancf::ComputeResults(model, scene.output.nodes, summary),
-                             directory);
-    std::cout << summary.BriefReport() << "\n";
-    if (!summary.usable()) return 1;
-  }
-  const ancf::Modes modes = ancf::ComputeModes(model, summary.q(), summary.load_factor);
-  const int available = static_cast<int>(modes.omega.size());
-  const int count = std::min<int>(scene.analysis.modes, available);
-  const std::string warning = scene.analysis.modes > available
-                                  ? "analysis.modes asks for " + std::to_string(scene.analysis.modes) +
-                                        " modes; the model has " + std::to_string(available) + " dofs, all given"
-                                  : "";
-  ancf::WriteModes(model, summary, modes, count, warning, directory);
-  std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor " << summary.load_factor
-            << "\n";
+void PrintModes(const ancf::Modes& modes, int count) {
   std::cout.precision(10);
   for (int k = 0; k < count; ++k) {
     std::cout << "  mode " << k + 1 << ": omega " << modes.omega(k) << " rad/time, " << modes.omega(k) / (2 * M_PI)
@@ -193,30 +253,76 @@ int RunModes(const ancf::Scene& scene, const std::string& scene_file, const std:
     }
     std::cout << "\n";
   }
-  if (!warning.empty()) std::cout << "  warning: " << warning << "\n";
-  std::cout << "  results in " << directory << "/\n";
-  return 0;
 }
 
-// Steps: integrate (recording each sample, reporting progress every tenth of the run), write,
+// Steps: reach the state (the load path if the model has loads), compute the modes, write,
 // report.
-int RunDynamic(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory) {
+Outcome RunModes(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory,
+                 Monitor* monitor) {
+  const ancf::Model& model = scene.model;
+  ancf::StaticSummary summary;
+  if (model.loads().empty()) {
+    summary.status = ancf::SolveStatus::kConverged;
+    summary.solver = "none (unloaded reference)";
+    summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+  } else {
+    summary = SolveStatic(model, scene.analysis.statics, monitor);
+    ancf::WriteStaticResults(model, scene.output, summary, ancf::ComputeResults(model, scene.output.nodes, summary),
+                             directory);
+    std::cout << summary.BriefReport() << "\n";
+    if (!summary.usable()) return monitor->Ended(false);
+  }
+  try {
+    monitor->Check();
+  } catch (const ancf::StopRun&) {
+    return monitor->Ended(false);
+  }
+  monitor->progress().Show(Printf("modes: eigen-solve of %d dofs (dense; its time grows as dofs^3)", model.num_dofs()),
+                           -1, true);
+  const ancf::Modes modes = ancf::ComputeModes(model, summary.q(), summary.load_factor);
+  monitor->progress().Show("modes: writing", 1, true);
+  monitor->progress().Done();
+  const int available = static_cast<int>(modes.omega.size());
+  const int count = std::min<int>(scene.analysis.modes, available);
+  const std::string warning = scene.analysis.modes > available
+                                  ? "analysis.modes asks for " + std::to_string(scene.analysis.modes) +
+                                        " modes; the model has " + std::to_string(available) + " dofs, all given"
+                                  : "";
+  ancf::WriteModes(model, summary, modes, count, warning, directory);
+  std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor " << summary.load_factor
+            << "\n";
+  PrintModes(modes, count);
+  if (!warning.empty()) std::cout << "  warning: " << warning << "\n";
+  std::cout << "  results in " << directory << "/\n";
+  return {0, ancf::RunFolder::End::kFinished, ""};
+}
+
+// Steps: integrate (recording each sample, reporting progress), write, report.
+Outcome RunDynamic(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory,
+                   Monitor* monitor) {
   const ancf::Model& model = scene.model;
   const ancf::DynamicOptions& options = scene.analysis.dynamic;
   ancf::DynamicRecorder recorder(model, scene.output, directory);
-  int reported = 0;
+  ancf::cli::Progress& progress = monitor->progress();
+  const auto start = std::chrono::steady_clock::now();
+  int tenths = 0, steps = 0;
   ancf::DynamicSummary summary;
   try {
     summary = ancf::Integrate(model, options, scene.analysis.initial, [&](const ancf::DynamicState& state) {
       recorder.Observe(state);
-      while (reported < 10 && state.t >= options.end_time * (reported + 1) / 10 * (1 - 1e-12)) {
-        std::fprintf(stderr, "\r  t = %g of %g (%d %%)", state.t, options.end_time, 10 * ++reported);
-      }
+      const double fraction = state.t / options.end_time;
+      const bool milestone = fraction >= (tenths + 1) / 10.0 * (1 - 1e-12);
+      if (milestone) tenths = static_cast<int>(std::floor(fraction * 10 * (1 + 1e-12)));
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      progress.Show(Printf("dynamic: t = %.6g of %.6g, %d steps, %.1f s, about %.0f s left", state.t, options.end_time,
+                           steps++, elapsed, fraction > 0 ? elapsed * (1 - fraction) / fraction : 0.0),
+                    fraction, milestone);
+      monitor->Check();
     });
   } catch (const std::bad_alloc&) {
     summary.message = "out of memory during the run";
   }
-  std::fputs("\n", stderr);
+  progress.Done();
   recorder.Write(summary, options);
   std::cout << scene_file << ": " << model.elements().size() << " elements, " << model.bodies().size() << " bodies, "
             << model.num_dofs() << " dofs, " << ancf::MultiplierNames(model).size() << " multipliers\n  "
@@ -228,7 +334,35 @@ int RunDynamic(const ancf::Scene& scene, const std::string& scene_file, const st
             << " of the largest kinetic energy\n";
   if (!summary.warning.empty()) std::cout << "  warning: " << summary.warning << "\n";
   std::cout << "  results in " << directory << "/\n";
-  return summary.usable() ? 0 : 1;
+  if (!recorder.output_error().empty()) return {3, ancf::RunFolder::End::kOutputError, recorder.output_error()};
+  return monitor->Ended(summary.usable());
+}
+
+std::string CommandLine(const std::string& command, const std::vector<std::string>& args) {
+  std::string line = "ancf " + command;
+  for (const std::string& arg : args) line += " " + arg;
+  return line;
+}
+
+// The analysis, in the folder it owns; whatever happens, the folder's summary says how it ended.
+Outcome RunInFolder(const ancf::Scene& scene, const Arguments& parsed, Monitor* monitor) {
+  try {
+    switch (scene.analysis.type) {
+      case Analysis::Type::kStatic: return RunStatic(scene, parsed.scene_file, parsed.directory, monitor);
+      case Analysis::Type::kModes: return RunModes(scene, parsed.scene_file, parsed.directory, monitor);
+      case Analysis::Type::kDynamic: return RunDynamic(scene, parsed.scene_file, parsed.directory, monitor);
+    }
+  } catch (const ancf::InputError& error) {  // found only once the run started (e.g. its start)
+    std::fprintf(stderr, "error: %s\n", error.what());
+    return {2, ancf::RunFolder::End::kBadInput, error.what()};
+  } catch (const std::bad_alloc&) {
+    std::fputs("error: out of memory (the scene is too large for this machine)\n", stderr);
+    return {2, ancf::RunFolder::End::kBadInput, "out of memory (the scene is too large for this machine)"};
+  } catch (const std::runtime_error& error) {  // a result file that cannot be written
+    std::fprintf(stderr, "error: %s\n", error.what());
+    return {3, ancf::RunFolder::End::kOutputError, error.what()};
+  }
+  return {};
 }
 
 // "run" takes any analysis; "static", "modes" and "dynamic" insist on theirs.
@@ -242,6 +376,7 @@ int RunScene(const std::string& command, const std::vector<std::string>& args) {
     std::printf(kSceneCommandUsage, command.c_str(), what.c_str());
     return 0;
   }
+  ancf::cli::InstallInterruptHandlers();
   const ancf::Scene scene = ancf::ReadSceneFile(parsed.scene_file);
   const Analysis::Type type = scene.analysis.type;
   if (found != std::end(ancf::kAnalysisNames) && static_cast<int>(type) != found - names) {
@@ -249,13 +384,15 @@ int RunScene(const std::string& command, const std::vector<std::string>& args) {
                                                 ancf::kAnalysisNames[static_cast<int>(type)] +
                                                 "\" (ancf run takes any)");
   }
-  ancf::PrepareOutputDirectory(parsed.directory);
-  switch (type) {
-    case Analysis::Type::kStatic: return RunStatic(scene, parsed.scene_file, parsed.directory);
-    case Analysis::Type::kModes: return RunModes(scene, parsed.scene_file, parsed.directory);
-    case Analysis::Type::kDynamic: break;
+  // What statics refuses is refused before the folder is touched.
+  if (type == Analysis::Type::kStatic || (type == Analysis::Type::kModes && !scene.model.loads().empty())) {
+    scene.model.RequireStatic();
   }
-  return RunDynamic(scene, parsed.scene_file, parsed.directory);
+  ancf::RunFolder folder(parsed.directory, CommandLine(command, args));
+  Monitor monitor(parsed.quiet);
+  const Outcome outcome = RunInFolder(scene, parsed, &monitor);
+  folder.Finish(outcome.end, outcome.detail, outcome.exit_code);
+  return outcome.exit_code;
 }
 
 // "ancf plot DIR": runs `python3 -m ancf.plot DIR` with the package found beside this tool
@@ -315,8 +452,8 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "error: out of memory (the scene is too large for this machine)\n");
     return 2;
-  } catch (const std::exception& error) {  // e.g. a result file that cannot be written
+  } catch (const std::exception& error) {  // e.g. the final summary cannot be written
     std::fprintf(stderr, "error: %s\n", error.what());
-    return 1;
+    return 3;
   }
 }

@@ -1,6 +1,7 @@
 #include "ancf/io/dynamic_output.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -48,13 +49,12 @@ DynamicRecorder::DynamicRecorder(const Model& model, const OutputSpec& output, c
     columns_.push_back(label + "_uy");
   }
   if (directory_.empty()) return;
-  csv_.open(directory_ + "/time_series.csv", std::ios::trunc);
-  if (!csv_) throw std::runtime_error("cannot write " + directory_ + "/time_series.csv");
-  csv_ << std::setprecision(17);
-  for (size_t k = 0; k < columns_.size(); ++k) csv_ << (k ? "," : "") << columns_[k];
-  csv_ << "\n" << std::flush;
+  csv_ = RowFile(directory_ + "/time_series.csv");
+  std::string header;
+  for (size_t k = 0; k < columns_.size(); ++k) header += (k ? "," : "") + columns_[k];
+  csv_.Append(header + "\n");
   if (output_.vtk && ::mkdir((directory_ + "/vtk").c_str(), 0755) != 0 && errno != EEXIST) {
-    throw std::runtime_error("cannot create " + directory_ + "/vtk");
+    throw std::runtime_error("cannot create " + directory_ + "/vtk: " + SystemError());
   }
 }
 
@@ -90,13 +90,32 @@ void DynamicRecorder::Observe(const DynamicState& s) {
     row.push_back(local.x() - local_ref.x());
     row.push_back(local.y() - local_ref.y());
   }
-  if (csv_.is_open()) {
-    for (size_t k = 0; k < row.size(); ++k) csv_ << (k ? "," : "") << row[k];
-    csv_ << "\n" << std::flush;
-    if (!csv_) throw std::runtime_error("cannot write " + directory_ + "/time_series.csv");
+  if (!directory_.empty()) {
+    try {
+      WriteSample(s, x, row);
+    } catch (const std::runtime_error& error) {
+      // The run cannot go on without its results: stop it here, keeping what was written.
+      output_error_ = error.what();
+      throw StopRun{output_error_};
+    }
   }
   rows_.push_back(std::move(row));
-  if (output_.vtk && !directory_.empty()) WriteVtk(s, x);
+}
+
+// The frame first, then the row: a sample is on disk when its row is, and a row that cannot
+// be written takes its frame back, so frames and rows always match.
+void DynamicRecorder::WriteSample(const DynamicState& s, const Eigen::VectorXd& x, const std::vector<double>& row) {
+  if (output_.vtk) WriteVtk(s, x);
+  std::ostringstream line;
+  line << std::setprecision(17);
+  for (size_t k = 0; k < row.size(); ++k) line << (k ? "," : "") << row[k];
+  try {
+    csv_.Append(line.str() + "\n");
+  } catch (const std::runtime_error&) {
+    if (output_.vtk) DropLastFrame();
+    throw;
+  }
+  if (output_.vtk && vtk_files_.size() % 100 == 0) WriteSeries();  // a killed run keeps most of its series
 }
 
 void DynamicRecorder::WriteVtk(const DynamicState& s, const Eigen::VectorXd& x) {
@@ -139,7 +158,11 @@ void DynamicRecorder::WriteVtk(const DynamicState& s, const Eigen::VectorXd& x) 
   std::snprintf(name, sizeof name, "frame_%06zu.vtp", vtk_files_.size());
   WriteFileAtomically(directory_ + "/vtk/" + name, out.str());
   vtk_files_.emplace_back(s.t, name);
-  if (vtk_files_.size() % 100 == 0) WriteSeries();  // a killed run still has most of its series
+}
+
+void DynamicRecorder::DropLastFrame() {
+  std::remove((directory_ + "/vtk/" + vtk_files_.back().second).c_str());
+  vtk_files_.pop_back();
 }
 
 void DynamicRecorder::WriteSeries() const {

@@ -77,7 +77,6 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
                              {"rotation", h.rotation.back()}});
   }
   if (driven) json["reaction"] = summary.path.back().reaction;
-  WriteFileAtomically(directory + "/summary.json", json.dump(2) + "\n");
 
   std::ostringstream out;
   out << std::setprecision(17);
@@ -116,6 +115,8 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
     }
     WriteFileAtomically(directory + "/load_path.csv", out.str());
   }
+  // Last: a summary on disk means the files it describes are there.
+  WriteFileAtomically(directory + "/summary.json", json.dump(2) + "\n");
 }
 
 void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <optional>
+#include <utility>
 
 #include <ceres/ceres.h>
 
@@ -257,6 +260,34 @@ ceres::LinearSolverType LinearSolverOf(CeresOptions::LinearSolver solver) {
   return ceres::SPARSE_NORMAL_CHOLESKY;
 }
 
+// Hands each Ceres iteration to a function; a StopRun it throws aborts the solve (exceptions
+// must not cross Ceres) and is kept to be thrown again once Ceres has returned.
+class IterationForwarder : public ceres::IterationCallback {
+ public:
+  explicit IterationForwarder(std::function<void(const ceres::IterationSummary&)> forward)
+      : forward_(std::move(forward)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    try {
+      forward_(summary);
+    } catch (const StopRun& stop) {
+      stop_ = stop;
+      return ceres::SOLVER_ABORT;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  // Throws the StopRun caught during the last solve, if any.
+  void Rethrow() {
+    if (!stop_) return;
+    const StopRun stop = *stop_;
+    stop_.reset();
+    throw stop;
+  }
+
+ private:
+  std::function<void(const ceres::IterationSummary&)> forward_;
+  std::optional<StopRun> stop_;
+};
+
 class CeresStepSolver : public StepSolver {
  public:
   CeresStepSolver(const Model& model, const StaticOptions& options)
@@ -272,6 +303,7 @@ class CeresStepSolver : public StepSolver {
       problem_->AddParameterBlock(q_.data() + layout_.block_start[b], layout_.block_size[b]);
     }
     ConfigureSolver(options);
+    solver_options_.callbacks.push_back(&forwarder_);
     if (equilibrium) {
       for (size_t b = 0; b < layout_.block_start.size(); ++b) {
         auto* cost = new NodeEquilibriumCost(static_cast<int>(b), layout_, system_.pattern(), *assembled_);
@@ -332,6 +364,7 @@ class CeresStepSolver : public StepSolver {
         options_.ceres.form == CeresOptions::Form::kEnergy ? options_.tolerance * start_scale : 0.0;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options_, problem_.get(), &summary);
+    forwarder_.Rethrow();
     // Ceres evaluates the energy form's residuals element by element: counted here, once.
     if (options_.ceres.form == CeresOptions::Form::kEnergy) {
       kernel_counters::Add(kernel_counters::kStrainResiduals,
@@ -389,6 +422,9 @@ class CeresStepSolver : public StepSolver {
   std::vector<NodeLoadCost*> node_costs_;  // owned by problem_
   std::vector<int> node_raw_;
   ceres::Solver::Options solver_options_;
+  IterationForwarder forwarder_{[this](const ceres::IterationSummary& s) {
+    if (s.iteration > 0) Report(state_.lambda, s.iteration, s.gradient_max_norm);
+  }};
 };
 
 }  // namespace

@@ -108,7 +108,12 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
   state.v = v0;
   state.qdd = accel(0, q0, v0);
   state.a = state.qdd;
-  observe(&state);
+  std::string failure;
+  try {
+    observe(&state);
+  } catch (const StopRun& stop) {  // e.g. the first row cannot be written
+    failure = stop.reason;
+  }
 
   // Per-component error scale (dopri5): positions against the structure's size, velocities
   // against that size per unit of the run's duration.
@@ -116,8 +121,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
   atol << options.absolute_tolerance * model.StepScale(),
       options.absolute_tolerance * model.StepScale() / options.end_time;
   double h = options.time_step;
-  std::string failure;
-  while (state.t < options.end_time) {
+  while (failure.empty() && state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
       failure = "max_steps (" + std::to_string(options.max_steps) + ") reached";
       break;

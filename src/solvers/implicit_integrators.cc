@@ -188,12 +188,17 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   state.qdd = consistent.qdd;
   state.a = state.qdd;
   state.lambda = consistent.lambda;
-  observe(&state);
+  bool stopped = false;
+  try {
+    observe(&state);
+  } catch (const StopRun& stop) {  // e.g. the first row cannot be written
+    summary.message = stop.reason;
+    stopped = true;
+  }
 
   Workspace workspace;
-  bool stopped = false;
   double h = options.time_step;
-  while (state.t < options.end_time) {
+  while (!stopped && state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
       summary.message =
           "max_steps (" + std::to_string(options.max_steps) + ") reached at t = " + std::to_string(state.t);

@@ -26,6 +26,7 @@ class NewtonStepSolver : public StepSolver {
     for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
       result.force_scale = system_.Evaluate(*q, lambda, &R, &K_);
       result.residual_norm = R.lpNorm<Eigen::Infinity>();
+      Report(lambda, iteration, result.residual_norm);
       if (!std::isfinite(result.residual_norm))
         return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
       if (result.residual_norm <= options_.tolerance * result.force_scale) {

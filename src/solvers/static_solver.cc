@@ -99,7 +99,14 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
     if (previous_step > 0 && increment <= kMaxExtrapolation * previous_step) {
       q += (q - previous_q) * (increment / previous_step);
     }
-    const StepSolver::Result result = solver->Solve(trial, &q);
+    StepSolver::Result result;
+    try {
+      result = solver->Solve(trial, &q);
+    } catch (const StopRun& stop) {
+      summary.message = stop.reason;
+      stopped = true;
+      break;
+    }
     summary.iterations += result.iterations;
     if (result.status == SolveStatus::kConverged) {
       previous_q = summary.path.back().q;
@@ -148,13 +155,15 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
   return summary;
 }
 
-StaticSummary SolveStatic(const Model& model, const StaticOptions& options, const StaticObserver& observe) {
+StaticSummary SolveStatic(const Model& model, const StaticOptions& options, const StaticObserver& observe,
+                          const IterationObserver& iterate) {
   options.Validate();
   model.RequireStatic();
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<StepSolver> solver = options.solver == StaticOptions::Solver::kCeres
                                            ? MakeCeresStepSolver(model, options)
                                            : MakeNewtonStepSolver(model, options);
+  solver->set_iteration_observer(iterate);
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   StaticSummary summary = FollowLoadPath(model, options, solver.get(), observe);
   summary.wall_time_seconds += setup;  // the solver's pattern and workspace are part of the solve

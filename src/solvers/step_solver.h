@@ -29,7 +29,17 @@ class StepSolver {
   };
   virtual ~StepSolver() = default;
   virtual const char* name() const = 0;
+  // May throw StopRun from the iteration observer.
   virtual Result Solve(double lambda, Eigen::VectorXd* q) = 0;
+  void set_iteration_observer(const IterationObserver& observer) { observer_ = observer; }
+
+ protected:
+  void Report(double lambda, int iteration, double residual_norm) const {
+    if (observer_) observer_({lambda, iteration, residual_norm});
+  }
+
+ private:
+  IterationObserver observer_;
 };
 
 // @pre options.Validate() passed.

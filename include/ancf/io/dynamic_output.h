@@ -8,7 +8,8 @@
 //                    and every multiplier; the tracked nodes' displacements, bodies'
 //                    coordinates and nodes seen from a body's frame. Rows are written whole
 //                    and flushed as the run goes, so a run that stops or is killed leaves a
-//                    valid file up to its last row.
+//                    valid file up to its last row; a row that cannot be written (full disk)
+//                    stops the run (StopRun) with the file cut back to its last whole row.
 //   summary.json     status, message, integrator, steps, rejected steps, Newton iterations,
 //                    force evaluations, time reached, wall time, energy and momentum drift;
 //                    atomic.
@@ -16,10 +17,10 @@
 //                    their cubic shape functions, and series.pvd listing them.
 // The recorder only writes: the energies come computed in each sampled DynamicState.
 
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include <ancf/io/result_files.h>
 #include <ancf/io/scene.h>
 #include <ancf/model/model.h>
 #include <ancf/solvers/time_integration.h>
@@ -31,8 +32,11 @@ class DynamicRecorder {
   // `directory` empty: rows are kept in memory only (tests). @throws std::runtime_error when
   // the files cannot be created.
   DynamicRecorder(const Model& model, const OutputSpec& output, const std::string& directory = "");
-  // Call with every state Integrate reports: a sampled state becomes a row.
+  // Call with every state Integrate reports: a sampled state becomes a row. @throws StopRun
+  // when a row or frame cannot be written (output_error() then says why).
   void Observe(const DynamicState& state);
+  // Why the files could not be written ("cannot write …: No space left on device"), or "".
+  const std::string& output_error() const { return output_error_; }
   const std::vector<std::string>& columns() const { return columns_; }
   const std::vector<std::vector<double>>& rows() const { return rows_; }
   // The column named `name`, or -1.
@@ -41,14 +45,17 @@ class DynamicRecorder {
   void Write(const DynamicSummary& summary, const DynamicOptions& options) const;
 
  private:
+  void WriteSample(const DynamicState& state, const Eigen::VectorXd& x, const std::vector<double>& row);
   void WriteVtk(const DynamicState& state, const Eigen::VectorXd& x);
+  void DropLastFrame();
   void WriteSeries() const;
 
   const Model& model_;
   OutputSpec output_;
   std::string directory_;
   int num_multipliers_ = 0;
-  std::ofstream csv_;
+  RowFile csv_;
+  std::string output_error_;
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;
   std::vector<std::pair<double, std::string>> vtk_files_;

@@ -7,7 +7,8 @@
 //   load_path.csv   one row per converged step: load factor, iterations, residual, and the
 //                   tracked nodes' displacements and rotations (and the reaction)
 // Every file is written to a temporary name and renamed into place, so a reader never sees
-// half a file, and a failed solve still leaves complete files for what it computed.
+// half a file, and a failed solve still leaves complete files for what it computed;
+// summary.json comes last, so a summary on disk means its files are there too.
 
 #include <string>
 

@@ -88,10 +88,20 @@ struct StaticSummary {
 // there (e.g. on Ctrl-C), keeping the path so far.
 using StaticObserver = std::function<void(const PathPoint&)>;
 
+// One equilibrium iteration as it is made: progress within a load step (a stiff step can take
+// many Ceres iterations).
+struct IterationReport {
+  double load_factor = 0;    // the one being tried
+  int iteration = 0;         // within this attempt, from 1
+  double residual_norm = 0;  // Newton: max-norm of R before the iteration; Ceres: max-norm of the gradient
+};
+// Sees each iteration; may throw StopRun, which ends the solve at the last converged point.
+using IterationObserver = std::function<void(const IterationReport&)>;
+
 // The load path with the solver the options name. @throws InputError for invalid options,
 // and for a model that statics cannot solve (rigid bodies, joints with points or drives,
 // time functions: those need Integrate), naming the item.
 StaticSummary SolveStatic(const Model& model, const StaticOptions& options = {},
-                          const StaticObserver& observe = nullptr);
+                          const StaticObserver& observe = nullptr, const IterationObserver& iterate = nullptr);
 
 }  // namespace ancf
