@@ -5,7 +5,7 @@ include(GoogleTest)
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
               element_validation scene_reader static_solver static_extreme
               static_structures modes generalized_alpha mechanisms integrators
-              assembly_threads kernel_counters sparse_ldlt library_api curved_beam)
+              assembly_threads kernel_counters sparse_ldlt library_api curved_beam run_folder)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -132,6 +132,12 @@ add_test(NAME cli_version_and_command_help
          COMMAND sh -c "$<TARGET_FILE:ancf> --version; $<TARGET_FILE:ancf> dynamic --help")
 set_tests_properties(cli_version_and_command_help PROPERTIES
   PASS_REGULAR_EXPRESSION "ancf ${PROJECT_VERSION}\n.*usage: ancf dynamic SCENE.json")
+
+# Progress in a log (stderr not a terminal): one plain line per load step, no carriage
+# returns; --quiet: nothing on stderr; the report on stdout either way.
+add_test(NAME cli_progress_in_a_log_is_lines
+         COMMAND sh -c "d=${CMAKE_CURRENT_BINARY_DIR}/progress; $<TARGET_FILE:ancf> run ${_s1} -o $d/s > $d.out 2> $d.err; test $(grep -c '^\\[.*\\] *[0-9]* % static: step [0-9]* at load factor' $d.err) -eq 10 && ! grep -q \"$(printf '\\r')\" $d.err && grep -q 'static: step 10 at load factor 1:' $d.err && $<TARGET_FILE:ancf> run ${_s1} -o $d/q --quiet > $d.out 2> $d.quiet && test ! -s $d.quiet && grep -q 'results in' $d.out && echo lines")
+set_tests_properties(cli_progress_in_a_log_is_lines PROPERTIES PASS_REGULAR_EXPRESSION "^lines")
 
 # The installed package as a user meets it (README, "Using the library"): install into a
 # temporary prefix, build examples/cantilever_tip_load against it with find_package(ancf),

@@ -138,7 +138,8 @@ py::dict SolveStaticPy(const Model& model, const StaticOptions& options) {
   InterruptCheck check;
   {
     py::gil_scoped_release release;
-    summary = SolveStatic(model, options, [&](const PathPoint&) { check(); });
+    summary = SolveStatic(
+        model, options, [&](const PathPoint&) { check(); }, [&](const IterationReport&) { check(); });
   }
   py::dict d = StaticResult(model, summary);
   d["interrupted"] = check.interrupted;
