@@ -49,19 +49,19 @@ def load_scene(name):
 
 
 def static_scene():
-    """S1 on 4096 elements in 40 load steps: long enough (~1 s) to be killed anywhere."""
+    """S1 on 2048 elements in 40 load steps: long enough (~0.5 s) to be killed anywhere."""
     scene = load_scene("s1_tip_load_gerstmayr_irschik.json")
-    scene["beams"][0]["elements"] = 4096
+    scene["beams"][0]["elements"] = 2048
     del scene["analysis"]["load_factors"]
     scene["analysis"]["load_steps"] = 40
     return scene
 
 
 def dynamic_scene():
-    """D1 on 32 elements over 5 s with VTK frames (~1 s): rows and frames stream out as it goes."""
+    """D1 on 32 elements over 3 s with VTK frames (~0.5 s): rows and frames stream out as it goes."""
     scene = load_scene("d1_flexible_pendulum.json")
     scene["beams"][0]["elements"] = 32
-    scene["analysis"]["end_time"] = 5.0
+    scene["analysis"]["end_time"] = 3.0
     scene["output"]["vtk"] = True
     return scene
 
