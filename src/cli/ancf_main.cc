@@ -314,7 +314,7 @@ Outcome RunDynamic(const ancf::Scene& scene, const std::string& scene_file, cons
       const bool milestone = fraction >= (tenths + 1) / 10.0 * (1 - 1e-12);
       if (milestone) tenths = static_cast<int>(std::floor(fraction * 10 * (1 + 1e-12)));
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      progress.Show(Printf("dynamic: t = %.6g of %.6g, %d steps, %.1f s, about %.0f s left", state.t, options.end_time,
+      progress.Show(Printf("dynamic: t = %.6g of %.6g, %d steps, %.1f s, about %.1f s left", state.t, options.end_time,
                            steps++, elapsed, fraction > 0 ? elapsed * (1 - fraction) / fraction : 0.0),
                     fraction, milestone);
       monitor->Check();

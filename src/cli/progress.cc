@@ -16,7 +16,8 @@ std::string Bar(double fraction) {
   if (fraction < 0) return "";
   const int filled = static_cast<int>(std::lround(std::min(1.0, fraction) * kBarWidth));
   char percent[16];
-  std::snprintf(percent, sizeof percent, "] %3d %% ", static_cast<int>(std::floor(100 * std::min(1.0, fraction))));
+  std::snprintf(percent, sizeof percent, "] %3d %% ",
+                static_cast<int>(std::floor(100 * std::min(1.0, fraction) + 1e-6)));
   return "[" + std::string(filled, '#') + std::string(kBarWidth - filled, ' ') + percent;
 }
 
