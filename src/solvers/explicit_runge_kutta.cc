@@ -116,6 +116,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
   atol << options.absolute_tolerance * model.StepScale(),
       options.absolute_tolerance * model.StepScale() / options.end_time;
   double h = options.time_step;
+  StepClock clock;
   std::string failure;
   while (state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
@@ -127,7 +128,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
     const double t = state.t;
     const Eigen::VectorXd &q = state.q, &v = state.v;
     DynamicState next;
-    next.t = last ? options.end_time : t + step;
+    next.t = last ? options.end_time : clock.After(step);
     if (!adaptive) {
       // Classical RK4 on (q, v); k_i = (v_i, a_i).
       const Eigen::VectorXd& a1 = state.qdd;
@@ -202,6 +203,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
       break;
     }
     next.a = next.qdd;
+    clock.Accept(step, next.t);
     state = std::move(next);
     ++summary.steps;
     try {

@@ -193,6 +193,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   Workspace workspace;
   bool stopped = false;
   double h = options.time_step;
+  StepClock clock;
   while (state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
       summary.message =
@@ -202,7 +203,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     const bool last = options.end_time - state.t <= h * (1 + 1e-9);
     const double step = last ? options.end_time - state.t : h;
     DynamicState next = state;
-    next.t = last ? options.end_time : state.t + step;  // land on end_time exactly
+    next.t = last ? options.end_time : clock.After(step);  // land on end_time exactly
     EvaluationPoint point;
     NewtonOutcome outcome;
     if (midpoint) {
@@ -267,6 +268,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       }
       continue;
     }
+    clock.Accept(step, next.t);
     state = std::move(next);
     ++summary.steps;
     ++workspace.matrix_age;

@@ -17,6 +17,29 @@ namespace ancf {
 
 using StepObserver = std::function<void(DynamicState*)>;
 
+// The time of accepted steps: anchor + n h while the step h stays the same, so a fixed-step
+// run's times are n h (one rounding) rather than a sum whose round-off grows with n; when h
+// changes (a step cut or regrown, an adaptive scheme) the count restarts from the time reached.
+class StepClock {
+ public:
+  // The time after a step of `step` from now.
+  double After(double step) const { return step == h_ ? anchor_ + static_cast<double>(n_ + 1) * step : now_ + step; }
+  // A step of `step` that reached `t` (After(step), or the end time) was accepted.
+  void Accept(double step, double t) {
+    if (step != h_) {
+      anchor_ = now_;
+      h_ = step;
+      n_ = 0;
+    }
+    ++n_;
+    now_ = t;
+  }
+
+ private:
+  double anchor_ = 0, h_ = 0, now_ = 0;
+  long n_ = 0;
+};
+
 // @pre options.Validate() passed.
 DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
                                  const Eigen::VectorXd& v0, const StepObserver& observe);
