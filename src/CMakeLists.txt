@@ -34,7 +34,7 @@ set_source_files_properties(${ANCF_KERNEL_SOURCES} PROPERTIES COMPILE_OPTIONS -f
 ancf_layer(ancf_element element element/beam_element.cc ${ANCF_KERNEL_SOURCES})
 target_link_libraries(ancf_element PUBLIC Eigen3::Eigen)
 
-ancf_layer(ancf_model model model/beam_mesh.cc model/model.cc model/model_builder.cc model/time_function.cc)
+ancf_layer(ancf_model model model/beam_mesh.cc model/beam_sampling.cc model/model.cc model/model_builder.cc model/time_function.cc)
 target_link_libraries(ancf_model PUBLIC ancf_element)
 
 ancf_layer(ancf_solvers solvers

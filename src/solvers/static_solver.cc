@@ -10,6 +10,7 @@
 #include "assembly/force_assembler.h"
 #include "common/format.h"
 #include "common/require.h"
+#include "model/beam_sampling.h"
 #include "solvers/ceres_solver.h"
 #include "solvers/step_solver.h"
 
@@ -148,6 +149,20 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
   return summary;
 }
 
+namespace {
+
+// The first converged point of the path with a strain outside the elements' range, described;
+// empty when every point is within it.
+std::string FirstStrainExcess(const Model& model, const std::vector<PathPoint>& path) {
+  for (const PathPoint& point : path) {
+    const std::optional<StrainExcess> excess = CheckStrains(model, model.Expand(point.q, point.load_factor));
+    if (excess) return "at load factor " + Show(point.load_factor) + ": " + DescribeStrainExcess(model, *excess);
+  }
+  return "";
+}
+
+}  // namespace
+
 StaticSummary SolveStatic(const Model& model, const StaticOptions& options, const StaticObserver& observe) {
   options.Validate();
   model.RequireStatic();
@@ -159,6 +174,8 @@ StaticSummary SolveStatic(const Model& model, const StaticOptions& options, cons
   StaticSummary summary = FollowLoadPath(model, options, solver.get(), observe);
   summary.wall_time_seconds += setup;  // the solver's pattern and workspace are part of the solve
   summary.warning = model.MembraneLockingWarning();
+  const std::string strains = FirstStrainExcess(model, summary.path);
+  if (!strains.empty()) summary.warning += (summary.warning.empty() ? "" : "; ") + strains;
   if (model.driven()) {
     const ForceAssembler assembler(model);
     for (PathPoint& point : summary.path) point.reaction = assembler.DrivenReaction(point.q, point.load_factor);

@@ -9,6 +9,7 @@
 #include "common/require.h"
 #include "dynamics/dynamic_system.h"
 #include "dynamics/energy_balance.h"
+#include "model/beam_sampling.h"
 #include "solvers/integrators.h"
 
 namespace ancf {
@@ -62,12 +63,57 @@ Eigen::VectorXd InitialVelocities(const Model& model, const InitialMotion& m) {
   return v;
 }
 
+namespace {
+
+// "at t = 0.25: beams[0] ... axial strain 0.3 ...", or empty when the state is within the band.
+std::string CheckSampledStrains(const Model& model, const DynamicState& state) {
+  const std::optional<StrainExcess> excess = CheckStrains(model, model.Expand(state.q, 1.0));
+  return excess ? "at t = " + Show(state.t) + ": " + DescribeStrainExcess(model, *excess) : "";
+}
+
+// Item paths that keep the momentum from being conserved, as "what (path)".
+void AddObstacle(const std::string& what, const std::string& path, std::vector<std::string>* obstacles) {
+  obstacles->push_back(what + " (" + path + ")");
+}
+
+}  // namespace
+
+std::string MomentumNotConserved(const Model& model, const DynamicOptions& options, bool angular) {
+  std::vector<std::string> obstacles;
+  const ModelSpec& spec = model.spec();
+  if (!spec.supports.empty()) AddObstacle("supports", spec.supports.front().path, &obstacles);
+  for (const PointJointSpec& joint : spec.point_joints) {
+    if (joint.a.kind == PointRef::Kind::kGround || joint.b.kind == PointRef::Kind::kGround) {
+      AddObstacle("a joint to the ground", joint.path, &obstacles);
+      break;
+    }
+  }
+  if (!spec.drives.empty()) AddObstacle("drives", spec.drives.front().path, &obstacles);
+  for (const LoadSpec& load : spec.loads) {
+    const bool moment = load.type == LoadSpec::Type::kMoment;
+    if (moment && !angular) continue;  // a couple leaves the linear momentum alone
+    AddObstacle(load.type == LoadSpec::Type::kGravity ? "gravity"
+                : moment                              ? "moments"
+                                                      : "loads",
+                load.path, &obstacles);
+    break;
+  }
+  if (options.damping.mass_proportional > 0) {
+    AddObstacle("mass-proportional damping", "analysis.damping.mass_proportional", &obstacles);
+  }
+  std::string text;
+  for (const std::string& obstacle : obstacles) text += (text.empty() ? "" : ", ") + obstacle;
+  return text;
+}
+
 DynamicSummary IntegrateSystem(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
                                const Eigen::VectorXd& v0, const DynamicObserver& observe) {
   options.Validate();
   EnergyBalance balance(system, options);
+  std::string strain_warning;  // the first sampled state outside the strain band
   const StepObserver step = [&](DynamicState* state) {
     balance.Step(state);
+    if (state->sampled && strain_warning.empty()) strain_warning = CheckSampledStrains(system.model(), *state);
     if (observe) observe(*state);
   };
   const bool implicit = options.integrator == DynamicOptions::Integrator::kGeneralizedAlpha ||
@@ -75,6 +121,7 @@ DynamicSummary IntegrateSystem(const DynamicSystem& system, const DynamicOptions
   DynamicSummary summary =
       implicit ? IntegrateImplicit(system, options, q0, v0, step) : IntegrateExplicit(system, options, q0, v0, step);
   balance.Summarize(&summary);
+  if (!strain_warning.empty()) summary.warning += (summary.warning.empty() ? "" : "; ") + strain_warning;
   return summary;
 }
 

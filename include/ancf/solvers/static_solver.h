@@ -75,8 +75,11 @@ struct StaticSummary {
   double residual_norm = 0;      // at the last converged point
   double force_scale = 0;        // largest internal or external force entry there
   double wall_time_seconds = 0;  // the solve, the solver's setup included
-  std::string warning;           // e.g. a rule that locks (Model::MembraneLockingWarning)
-  std::vector<PathPoint> path;   // starts with the reference state at lambda = 0
+  // A rule that locks (Model::MembraneLockingWarning); the first converged point with a strain
+  // outside the elements' range (|strain| > 0.1, model/beam_sampling.h), naming the beam,
+  // element and value; joined by "; ".
+  std::string warning;
+  std::vector<PathPoint> path;  // starts with the reference state at lambda = 0
 
   bool usable() const { return status == SolveStatus::kConverged; }
   const Eigen::VectorXd& q() const { return path.back().q; }

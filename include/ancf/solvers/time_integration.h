@@ -128,7 +128,10 @@ struct DynamicState {
 struct DynamicSummary {
   SolveStatus status = SolveStatus::kNotConverged;
   std::string message;
-  std::string warning;  // e.g. an explicit scheme's step held down by stiffness
+  // e.g. an explicit scheme's step held down by stiffness; the first sampled state with a
+  // strain outside the elements' range (model/beam_sampling.h, kStrainBand), its time, beam,
+  // element and value
+  std::string warning;
   int steps = 0, rejected_steps = 0, iterations = 0;
   int factorizations = 0;      // implicit schemes: iteration matrices formed and factorized
   long force_evaluations = 0;  // explicit schemes
@@ -156,6 +159,13 @@ Eigen::VectorXd InitialVelocities(const Model& model, const InitialMotion& initi
 // mass, follower loads, an inconsistent start), naming the field.
 DynamicSummary Integrate(const Model& model, const DynamicOptions& options, const InitialMotion& initial = {},
                          const DynamicObserver& observe = nullptr);
+
+// Why the model does not conserve linear (`angular` false) or angular momentum about the
+// origin, so that its drift says nothing of the integrator: "supports (supports[0]), gravity
+// (loads[1])"; empty when it is conserved. Linear momentum needs a free system: no supports,
+// joints to the ground, drives, loads other than moments, or mass-proportional damping;
+// angular momentum also no moments (strain-rate damping conserves both).
+std::string MomentumNotConserved(const Model& model, const DynamicOptions& options, bool angular);
 
 // The names of the multipliers, one per constraint row: "<item path>_<row within the item>"
 // ("joints[2]_0", "drives[0]_0").
