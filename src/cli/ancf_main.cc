@@ -180,6 +180,7 @@ int RunModes(const ancf::Scene& scene, const std::string& scene_file, const std:
                                         " modes; the model has " + std::to_string(available) + " dofs, all given"
                                   : "";
   ancf::WriteModes(model, summary, modes, count, warning, directory);
+  if (scene.output.vtk) ancf::WriteModeSeries(model, summary, modes, count, directory);
   std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor " << summary.load_factor
             << "\n";
   std::cout.precision(10);

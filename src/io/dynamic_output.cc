@@ -13,14 +13,34 @@
 #include <ancf/io/result_files.h>
 
 #include "common/planar.h"
+#include "io/csv.h"
+#include "io/vtk_files.h"
 
 namespace ancf {
 namespace {
 
-constexpr int kVtkSamples = 4;  // points per element along the cubic shape functions
-
 std::string NodeLabel(const Model& model, const NodeRef& node) {
   return model.beams()[node.beam].name + "_" + std::to_string(node.node);
+}
+
+// The tracked nodes' and bodies' values in the last sampled state, as the static summary has
+// them.
+void AddFinalValues(const Model& model, const OutputSpec& output, const Eigen::VectorXd& x,
+                    nlohmann::ordered_json* json) {
+  const Eigen::VectorXd& reference = model.reference();
+  (*json)["nodes"] = nlohmann::json::array();
+  for (const NodeRef& node : output.nodes) {
+    const int v = model.RawIndex(node, 0);
+    (*json)["nodes"].push_back({{"beam", model.beams()[node.beam].name},
+                                {"node", node.node},
+                                {"position", {x(v), x(v + 1)}},
+                                {"displacement", {x(v) - reference(v), x(v + 1) - reference(v + 1)}}});
+  }
+  (*json)["bodies"] = nlohmann::json::array();
+  for (int b : output.bodies) {
+    const int v = model.BodyRawIndex(b, 0);
+    (*json)["bodies"].push_back({{"body", model.bodies()[b].name}, {"x", x(v)}, {"y", x(v + 1)}, {"angle", x(v + 2)}});
+  }
 }
 
 }  // namespace
@@ -50,13 +70,11 @@ DynamicRecorder::DynamicRecorder(const Model& model, const OutputSpec& output, c
   if (directory_.empty()) return;
   csv_.open(directory_ + "/time_series.csv", std::ios::trunc);
   if (!csv_) throw std::runtime_error("cannot write " + directory_ + "/time_series.csv");
-  csv_ << std::setprecision(17);
-  for (size_t k = 0; k < columns_.size(); ++k) csv_ << (k ? "," : "") << columns_[k];
-  csv_ << "\n" << std::flush;
-  if (output_.vtk && ::mkdir((directory_ + "/vtk").c_str(), 0755) != 0 && errno != EEXIST) {
-    throw std::runtime_error("cannot create " + directory_ + "/vtk");
-  }
+  csv_ << std::setprecision(17) << CsvRow(columns_) << std::flush;
+  if (output_.vtk) vtk_ = std::make_unique<VtkSeries>(directory_, "frame", "series.pvd");
 }
+
+DynamicRecorder::~DynamicRecorder() = default;
 
 int DynamicRecorder::Column(const std::string& name) const {
   const auto found = std::find(columns_.begin(), columns_.end(), name);
@@ -96,64 +114,17 @@ void DynamicRecorder::Observe(const DynamicState& s) {
     if (!csv_) throw std::runtime_error("cannot write " + directory_ + "/time_series.csv");
   }
   rows_.push_back(std::move(row));
-  if (output_.vtk && !directory_.empty()) WriteVtk(s, x);
-}
-
-void DynamicRecorder::WriteVtk(const DynamicState& s, const Eigen::VectorXd& x) {
-  const std::vector<BeamSpec>& beams = model_.beams();
-  const size_t bodies = model_.bodies().size();
-  std::vector<Eigen::Vector2d> points;
-  std::vector<int> line_ends;
-  for (size_t b = 0; b < beams.size(); ++b) {
-    for (int e = 0; e < beams[b].elements; ++e) {
-      const double l = model_.mesh(static_cast<int>(b)).element_length[e];
-      const int v0 = model_.RawIndex(static_cast<int>(b), e, 0), v1 = model_.RawIndex(static_cast<int>(b), e + 1, 0);
-      for (int k = (e == 0 ? 0 : 1); k <= kVtkSamples; ++k) {
-        const double u = static_cast<double>(k) / kVtkSamples;
-        const double h1 = 1 - 3 * u * u + 2 * u * u * u, h2 = u - 2 * u * u + u * u * u;
-        const double h3 = 3 * u * u - 2 * u * u * u, h4 = -u * u + u * u * u;
-        points.push_back(h1 * x.segment<2>(v0) + h2 * l * x.segment<2>(v0 + 2) + h3 * x.segment<2>(v1) +
-                         h4 * l * x.segment<2>(v1 + 2));
-      }
-    }
-    line_ends.push_back(static_cast<int>(points.size()));
+  last_x_ = x;
+  if (vtk_) {
+    const Eigen::VectorXd x_dot = model_.ExpandVelocity(s.v);
+    vtk_->Add(s.t, model_, x, &x_dot);
+    if (vtk_->size() % 100 == 0) vtk_->WriteCollection();  // a killed run still has most of its series
   }
-  for (size_t b = 0; b < bodies; ++b) {
-    points.push_back(x.segment<2>(model_.BodyRawIndex(static_cast<int>(b), 0)));
-  }
-  std::ostringstream out;
-  out << std::setprecision(12) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
-      << "<Piece NumberOfPoints=\"" << points.size() << "\" NumberOfVerts=\"" << bodies << "\" NumberOfLines=\""
-      << line_ends.size() << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const Eigen::Vector2d& p : points) out << p.x() << " " << p.y() << " 0\n";
-  out << "</DataArray>\n</Points>\n<Verts>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (size_t b = 0; b < bodies; ++b) out << line_ends.back() + static_cast<int>(b) << "\n";
-  out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
-  for (size_t b = 0; b < bodies; ++b) out << b + 1 << "\n";
-  out << "</DataArray>\n</Verts>\n<Lines>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (int p = 0; p < (line_ends.empty() ? 0 : line_ends.back()); ++p) out << p << "\n";
-  out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
-  for (int end : line_ends) out << end << "\n";
-  out << "</DataArray>\n</Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%06zu.vtp", vtk_files_.size());
-  WriteFileAtomically(directory_ + "/vtk/" + name, out.str());
-  vtk_files_.emplace_back(s.t, name);
-  if (vtk_files_.size() % 100 == 0) WriteSeries();  // a killed run still has most of its series
-}
-
-void DynamicRecorder::WriteSeries() const {
-  std::ostringstream out;
-  out << std::setprecision(17)
-      << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-  for (const auto& [t, name] : vtk_files_) out << "<DataSet timestep=\"" << t << "\" file=\"vtk/" << name << "\"/>\n";
-  out << "</Collection>\n</VTKFile>\n";
-  WriteFileAtomically(directory_ + "/series.pvd", out.str());
 }
 
 void DynamicRecorder::Write(const DynamicSummary& summary, const DynamicOptions& options) const {
   if (directory_.empty()) return;
-  if (output_.vtk) WriteSeries();
+  if (vtk_) vtk_->WriteCollection();
   nlohmann::ordered_json json;
   json["status"] = StatusName(summary.status);
   json["usable"] = summary.usable();
@@ -169,9 +140,20 @@ void DynamicRecorder::Write(const DynamicSummary& summary, const DynamicOptions&
   json["force_evaluations"] = summary.force_evaluations;
   if (summary.omega_max > 0) json["omega_max"] = summary.omega_max;
   json["wall_time_s"] = summary.wall_time_seconds;
+  json["dofs"] = model_.num_dofs();
+  json["elements"] = model_.elements().size();
+  if (last_x_.size() > 0) AddFinalValues(model_, output_, last_x_, &json);
   json["energy_drift"] = summary.energy_drift;
-  json["linear_momentum_drift"] = summary.linear_momentum_drift;
-  json["angular_momentum_drift"] = summary.angular_momentum_drift;
+  // A drift measures the integrator only where the momentum is conserved.
+  const std::string linear = MomentumNotConserved(model_, options, false);
+  const std::string angular = MomentumNotConserved(model_, options, true);
+  if (linear.empty()) json["linear_momentum_drift"] = summary.linear_momentum_drift;
+  if (angular.empty()) json["angular_momentum_drift"] = summary.angular_momentum_drift;
+  if (!linear.empty()) {
+    json["momentum_drift"] = "omitted: the model has " + linear;
+  } else if (!angular.empty()) {
+    json["momentum_drift"] = "angular omitted: the model has " + angular;
+  }
   WriteFileAtomically(directory_ + "/summary.json", json.dump(2) + "\n");
 }
 

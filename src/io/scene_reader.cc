@@ -464,8 +464,7 @@ OutputSpec ReadOutput(const Json& json, const ModelBuilder& builder, bool dynami
     output.nodes.push_back(ReadNodeRef(Fields(node, path, kNodeRefFields), builder));
   });
   if (!dynamic) {
-    for (const char* key : {"bodies", "relative", "vtk"})
-      f.Forbid(key, "only a \"dynamic\" analysis writes this output");
+    for (const char* key : {"bodies", "relative"}) f.Forbid(key, "only a \"dynamic\" analysis writes this output");
   }
   f.ForEach("bodies", [&](const Json& body, const std::string& path) {
     output.bodies.push_back(builder.FindBody(AsString(body, path), path));

@@ -1,5 +1,6 @@
 #include "ancf/io/static_output.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -14,11 +15,36 @@
 
 #include <ancf/input_error.h>
 
+#include "io/csv.h"
+#include "io/vtk_files.h"
+
 namespace ancf {
 namespace {
 
 std::string NodeLabel(const Model& model, const NodeRef& ref) {
   return model.beams()[ref.beam].name + "_" + std::to_string(ref.node);
+}
+
+// One frame per converged point of the path, its timestep the load factor.
+void WriteLoadPathSeries(const Model& model, const StaticSummary& summary, const std::string& directory) {
+  VtkSeries series(directory, "load_path", "load_path.pvd");
+  for (const PathPoint& point : summary.path) {
+    series.Add(point.load_factor, model, model.Expand(point.q, point.load_factor));
+  }
+  series.WriteCollection();
+}
+
+// The amplitude that makes the largest nodal displacement of `shape` (raw coordinates)
+// kModeAmplitude times the structure's size.
+constexpr double kModeAmplitude = 0.1;
+double ModeScale(const Model& model, const Eigen::VectorXd& shape) {
+  double largest = 0;
+  for (size_t b = 0; b < model.beams().size(); ++b) {
+    for (int node = 0; node <= model.beams()[b].elements; ++node) {
+      largest = std::max(largest, shape.segment<2>(model.RawIndex(static_cast<int>(b), node, 0)).norm());
+    }
+  }
+  return largest > 0 ? kModeAmplitude * model.length_scale() / largest : 0.0;
 }
 
 }  // namespace
@@ -86,7 +112,7 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
     for (size_t b = 0; b < beams.size(); ++b) {
       for (int node = 0; node <= beams[b].elements; ++node) {
         const int v = model.RawIndex(static_cast<int>(b), node, 0);
-        out << beams[b].name << "," << node;
+        out << CsvField(beams[b].name) << "," << node;
         for (int c = 0; c < 4; ++c) out << "," << x(v + c);
         out << "\n";
       }
@@ -95,16 +121,15 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
   }
   if (output.load_path) {
     out.str("");
-    out << "step,load_factor,iterations,residual_norm";
+    std::vector<std::string> header = {"step", "load_factor", "iterations", "residual_norm"};
     for (const NodeHistory& h : tracked) {
-      const std::string label = NodeLabel(model, h.node);
-      out << "," << label << "_ux," << label << "_uy," << label << "_rotation";
+      for (const char* c : {"_ux", "_uy", "_rotation"}) header.push_back(NodeLabel(model, h.node) + c);
     }
     if (driven) {
-      out << ",reaction_" << NodeLabel(model, model.driven()->node) << "_"
-          << kCoordinateNames[model.driven()->coordinate];
+      header.push_back("reaction_" + NodeLabel(model, model.driven()->node) + "_" +
+                       kCoordinateNames[model.driven()->coordinate]);
     }
-    out << "\n";
+    out << CsvRow(header);
     for (size_t k = 0; k < summary.path.size(); ++k) {
       const PathPoint& point = summary.path[k];
       out << k << "," << point.load_factor << "," << point.iterations << "," << point.residual_norm;
@@ -116,6 +141,7 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
     }
     WriteFileAtomically(directory + "/load_path.csv", out.str());
   }
+  if (output.vtk) WriteLoadPathSeries(model, summary, directory);
 }
 
 void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
@@ -145,7 +171,7 @@ void WriteModes(const Model& model, const StaticSummary& summary, const Modes& m
     for (size_t b = 0; b < beams.size(); ++b) {
       for (int node = 0; node <= beams[b].elements; ++node) {
         const int v = model.RawIndex(static_cast<int>(b), node, 0);
-        out << k + 1 << "," << beams[b].name << "," << node;
+        out << k + 1 << "," << CsvField(beams[b].name) << "," << node;
         for (int c = 0; c < 4; ++c) out << "," << x(v + c);
         out << "\n";
       }
@@ -153,6 +179,24 @@ void WriteModes(const Model& model, const StaticSummary& summary, const Modes& m
   }
   WriteFileAtomically(directory + "/mode_shapes.csv", out.str());
   WriteFileAtomically(directory + "/modes.json", json.dump(2) + "\n");
+}
+
+void WriteModeSeries(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
+                     const std::string& directory) {
+  const Eigen::VectorXd state = model.Expand(summary.q(), summary.load_factor);
+  count = std::min<int>(count, static_cast<int>(modes.omega.size()));
+  for (int k = 0; k < count; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "mode_%02d", k + 1);
+    const Eigen::VectorXd shape = model.ExpandVelocity(modes.shapes.col(k));
+    const double a = ModeScale(model, shape);
+    VtkSeries series(directory, name, std::string(name) + ".pvd");
+    for (int j = 0; j < kModeFrames; ++j) {
+      const double phase = static_cast<double>(j) / kModeFrames;
+      series.Add(phase, model, state + a * std::sin(2 * M_PI * phase) * shape);
+    }
+    series.WriteCollection();
+  }
 }
 
 }  // namespace ancf

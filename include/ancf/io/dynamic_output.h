@@ -9,14 +9,20 @@
 //                    coordinates and nodes seen from a body's frame. Rows are written whole
 //                    and flushed as the run goes, so a run that stops or is killed leaves a
 //                    valid file up to its last row.
-//   summary.json     status, message, integrator, steps, rejected steps, Newton iterations,
-//                    force evaluations, time reached, wall time, energy and momentum drift;
-//                    atomic.
-//   vtk/             (output.vtk) one .vtp polyline file per sample, beams sampled along
-//                    their cubic shape functions, and series.pvd listing them.
+//   summary.json     status, message, warning, integrator, steps, rejected steps, Newton
+//                    iterations, force evaluations, time reached, wall time, dofs, elements,
+//                    the tracked nodes' and bodies' final values, energy drift, and the
+//                    momentum drifts where the model conserves momentum (else
+//                    "momentum_drift" says why they are omitted); atomic.
+//   vtk/             (output.vtk) one .vtp file per sample (io/vtk_files.h: beams sampled
+//                    along their cubics, bodies as vertices, with point data), and series.pvd
+//                    listing them.
+// Names in the CSV header are quoted as RFC 4180 has it when they hold a comma, quote or
+// line break.
 // The recorder only writes: the energies come computed in each sampled DynamicState.
 
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,11 +32,14 @@
 
 namespace ancf {
 
+class VtkSeries;
+
 class DynamicRecorder {
  public:
   // `directory` empty: rows are kept in memory only (tests). @throws std::runtime_error when
   // the files cannot be created.
   DynamicRecorder(const Model& model, const OutputSpec& output, const std::string& directory = "");
+  ~DynamicRecorder();
   // Call with every state Integrate reports: a sampled state becomes a row.
   void Observe(const DynamicState& state);
   const std::vector<std::string>& columns() const { return columns_; }
@@ -41,9 +50,6 @@ class DynamicRecorder {
   void Write(const DynamicSummary& summary, const DynamicOptions& options) const;
 
  private:
-  void WriteVtk(const DynamicState& state, const Eigen::VectorXd& x);
-  void WriteSeries() const;
-
   const Model& model_;
   OutputSpec output_;
   std::string directory_;
@@ -51,7 +57,8 @@ class DynamicRecorder {
   std::ofstream csv_;
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;
-  std::vector<std::pair<double, std::string>> vtk_files_;
+  Eigen::VectorXd last_x_;  // the last sampled state, raw
+  std::unique_ptr<VtkSeries> vtk_;
 };
 
 }  // namespace ancf

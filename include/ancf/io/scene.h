@@ -43,9 +43,11 @@ struct OutputSpec {
   std::vector<NodeRef> nodes;
   std::vector<int> bodies;               // dynamic: tracked bodies' x, y, angle
   std::vector<RelativeOutput> relative;  // dynamic
-  bool vtk = false;                      // dynamic: a VTK series for ParaView (vtk/*.vtp, series.pvd)
-  bool shape = true;                     // shape.csv: every node's coordinates
-  bool load_path = true;                 // load_path.csv: one row per converged step
+  // VTK series for ParaView (vtk/*.vtp): dynamic series.pvd (one frame per sample), static
+  // load_path.pvd (one per converged point), modes mode_KK.pvd (an animated period per mode).
+  bool vtk = false;
+  bool shape = true;      // shape.csv: every node's coordinates
+  bool load_path = true;  // load_path.csv: one row per converged step
 };
 
 struct Scene {

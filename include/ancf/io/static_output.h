@@ -6,6 +6,9 @@
 //   shape.csv       every node's coordinates in the last converged state
 //   load_path.csv   one row per converged step: load factor, iterations, residual, and the
 //                   tracked nodes' displacements and rotations (and the reaction)
+//   load_path.pvd   (output.vtk) a VTK series, one frame vtk/load_path_NNNNNN.vtp per
+//                   converged point of the path, its timestep the load factor
+// Names in CSV files are quoted as RFC 4180 has it when they hold a comma, quote or line break.
 // Every file is written to a temporary name and renamed into place, so a reader never sees
 // half a file, and a failed solve still leaves complete files for what it computed.
 
@@ -46,5 +49,15 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
 // lowest modes.
 void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                 const std::string& warning, const std::string& directory);
+
+// Frames per period of a mode's animation.
+inline constexpr int kModeFrames = 16;
+
+// Per mode k (of the `count` lowest), a VTK series mode_KK.pvd of kModeFrames frames
+// vtk/mode_KK_NNNNNN.vtp: the state the modes are about plus a sin(2 pi phase) phi, phase =
+// j / kModeFrames the timestep, a scaled so the largest nodal displacement of a phi is a
+// tenth of the structure's size (Model::length_scale).
+void WriteModeSeries(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
+                     const std::string& directory);
 
 }  // namespace ancf
