@@ -5,7 +5,7 @@ include(GoogleTest)
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
               element_validation scene_reader static_solver static_extreme
               static_structures modes generalized_alpha mechanisms integrators
-              assembly_threads kernel_counters sparse_ldlt library_api curved_beam)
+              assembly_threads kernel_counters sparse_ldlt library_api curved_beam result_files)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -29,6 +29,7 @@ foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism
   gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 endforeach()
 target_link_libraries(stress_malformed_test PRIVATE nlohmann_json::nlohmann_json)  # reads its data file
+target_link_libraries(result_files_test PRIVATE nlohmann_json::nlohmann_json)  # reads summary.json
 # The command line's result files do not depend on the thread count: a static cantilever of
 # 5 000 elements and a dynamic one of 2 000 (the assembly is threaded from 1 000 elements,
 # src/assembly/force_assembler.cc), each run with OMP_NUM_THREADS=1 and 2, compared byte for

@@ -69,3 +69,27 @@ def test_ancf_plot_turns_an_output_folder_into_pngs(scene, expected, tmp_path):
 
 def test_ancf_plot_of_a_missing_folder_fails_loudly(tmp_path):
     assert plot.main([str(tmp_path / "nothing")]) == 2
+
+
+def test_names_with_commas_and_quotes_survive_the_csv_files(tmp_path):
+    """A beam named `tip, "A"` is quoted in shape.csv and load_path.csv (RFC 4180); the plots
+    read the files with the csv module and keep the name whole."""
+    import csv
+    import json
+    name = 'tip, "A"'
+    scene = {"beams": [{"name": name, "start": [0, 0], "direction": [1, 0], "length": 1, "elements": 4,
+                        "EA": 1e4, "EI": 1, "formulation": "gerstmayr_irschik"}],
+             "supports": [{"type": "clamp", "beam": name, "node": "start"}],
+             "loads": [{"type": "force", "beam": name, "node": "end", "value": [0, -1]}],
+             "analysis": {"type": "static", "load_steps": 2},
+             "output": {"nodes": [{"beam": name, "node": "end"}]}}
+    (tmp_path / "scene.json").write_text(json.dumps(scene))
+    tool = os.environ.get("ANCF_TOOL", str(SOURCE / "build" / "src" / "ancf"))
+    out = tmp_path / "out"
+    subprocess.run([tool, "run", str(tmp_path / "scene.json"), "-o", str(out)], check=True, capture_output=True)
+    with open(out / "shape.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert all(len(row) == 6 for row in rows) and {row[0] for row in rows[1:]} == {name}
+    assert plot._read_csv(out / "load_path.csv")[0][4:] == [name + "_4_ux", name + "_4_uy", name + "_4_rotation"]
+    assert list(plot._shape_polylines(out / "shape.csv")) == [name]
+    assert {p.name for p in plot.plot_output_dir(out)} == {"shape.png", "load_path.png"}
