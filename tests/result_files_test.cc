@@ -177,9 +177,9 @@ TEST(SectionForces, TipMomentBendsAtConstantCurvature) {
   const std::vector<double> u = VtkArray(vtp, "displacement");
   ASSERT_EQ(kappa.size(), 32u * kVtkSamplesPerElement + 1);
   for (size_t p = 0; p < kappa.size(); ++p) {
-    // The cubic's curvature departs from the circle's by 3.6e-4 between nodes at 32
-    // elements (2.9e-3 at 8 elements, 1.4e-3 at 16, 3.6e-4 at 32: second order).
-    EXPECT_NEAR(kappa[p], M / EI, 5e-4 * M / EI) << p;
+    // The cubic's curvature departs from the circle's between nodes, at second order:
+    // 3.2e-3 relative at 8 elements, 8.0e-4 at 16, 2.0e-4 at 32.
+    EXPECT_NEAR(kappa[p], M / EI, 3e-4 * M / EI) << p;
     EXPECT_NEAR(moment[p], EI * kappa[p], 1e-9 * M) << p;
   }
   const double k = M / EI;

@@ -6,7 +6,6 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
-#include <sys/stat.h>
 
 #include <nlohmann/json.hpp>
 
