@@ -34,7 +34,7 @@ set_source_files_properties(${ANCF_KERNEL_SOURCES} PROPERTIES COMPILE_OPTIONS -f
 ancf_layer(ancf_element element element/beam_element.cc ${ANCF_KERNEL_SOURCES})
 target_link_libraries(ancf_element PUBLIC Eigen3::Eigen)
 
-ancf_layer(ancf_model model model/beam_mesh.cc model/model.cc model/model_builder.cc model/time_function.cc)
+ancf_layer(ancf_model model model/beam_mesh.cc model/beam_sampling.cc model/model.cc model/model_builder.cc model/time_function.cc)
 target_link_libraries(ancf_model PUBLIC ancf_element)
 
 ancf_layer(ancf_solvers solvers
@@ -56,7 +56,7 @@ target_link_libraries(ancf_solvers PUBLIC ancf_model PRIVATE Ceres::ceres)
 target_link_libraries(ancf_solvers PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
 
 ancf_layer(ancf_io io io/json_fields.cc io/scene_reader.cc io/result_files.cc io/run_folder.cc io/static_output.cc
-           io/dynamic_output.cc)
+           io/dynamic_output.cc io/vtk_files.cc io/csv.cc)
 target_link_libraries(ancf_io PUBLIC ancf_solvers PRIVATE nlohmann_json::nlohmann_json)
 
 # ancf::ancf: the whole library.

@@ -198,6 +198,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
 
   Workspace workspace;
   double h = options.time_step;
+  StepClock clock;
   while (!stopped && state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
       summary.message =
@@ -207,7 +208,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     const bool last = options.end_time - state.t <= h * (1 + 1e-9);
     const double step = last ? options.end_time - state.t : h;
     DynamicState next = state;
-    next.t = last ? options.end_time : state.t + step;  // land on end_time exactly
+    next.t = last ? options.end_time : clock.After(step);  // land on end_time exactly
     EvaluationPoint point;
     NewtonOutcome outcome;
     if (midpoint) {
@@ -272,6 +273,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       }
       continue;
     }
+    clock.Accept(step, next.t);
     state = std::move(next);
     ++summary.steps;
     ++workspace.matrix_age;

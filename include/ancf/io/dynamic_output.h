@@ -10,13 +10,19 @@
 //                    and flushed as the run goes, so a run that stops or is killed leaves a
 //                    valid file up to its last row; a row that cannot be written (full disk)
 //                    stops the run (StopRun) with the file cut back to its last whole row.
-//   summary.json     status, message, integrator, steps, rejected steps, Newton iterations,
-//                    force evaluations, time reached, wall time, energy and momentum drift;
-//                    atomic.
-//   vtk/             (output.vtk) one .vtp polyline file per sample, beams sampled along
-//                    their cubic shape functions, and series.pvd listing them.
+//   summary.json     status, message, warning, integrator, steps, rejected steps, Newton
+//                    iterations, force evaluations, time reached, wall time, dofs, elements,
+//                    the tracked nodes' and bodies' final values, energy drift, and the
+//                    momentum drifts where the model conserves momentum (else
+//                    "momentum_drift" says why they are omitted); atomic.
+//   vtk/             (output.vtk) one .vtp file per sample (io/vtk_files.h: beams sampled
+//                    along their cubics, bodies as vertices, with point data), and series.pvd
+//                    listing them.
+// Names in the CSV header are quoted as RFC 4180 has it when they hold a comma, quote or
+// line break.
 // The recorder only writes: the energies come computed in each sampled DynamicState.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,11 +33,14 @@
 
 namespace ancf {
 
+class VtkSeries;
+
 class DynamicRecorder {
  public:
   // `directory` empty: rows are kept in memory only (tests). @throws std::runtime_error when
   // the files cannot be created.
   DynamicRecorder(const Model& model, const OutputSpec& output, const std::string& directory = "");
+  ~DynamicRecorder();
   // Call with every state Integrate reports: a sampled state becomes a row. @throws StopRun
   // when a row or frame cannot be written (output_error() then says why).
   void Observe(const DynamicState& state);
@@ -46,9 +55,6 @@ class DynamicRecorder {
 
  private:
   void WriteSample(const DynamicState& state, const Eigen::VectorXd& x, const std::vector<double>& row);
-  void WriteVtk(const DynamicState& state, const Eigen::VectorXd& x);
-  void DropLastFrame();
-  void WriteSeries() const;
 
   const Model& model_;
   OutputSpec output_;
@@ -58,7 +64,8 @@ class DynamicRecorder {
   std::string output_error_;
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;
-  std::vector<std::pair<double, std::string>> vtk_files_;
+  Eigen::VectorXd last_x_;  // the last sampled state, raw
+  std::unique_ptr<VtkSeries> vtk_;
 };
 
 }  // namespace ancf
