@@ -17,6 +17,19 @@ inline std::string Show(double value) {
   }
 }
 
+// A memory size for messages, in decimal units: "320 MB".
+inline std::string ShowBytes(double bytes) {
+  const char* units[] = {"B", "kB", "MB", "GB", "TB"};
+  int k = 0;
+  while (k < 4 && bytes >= 1000) {
+    bytes /= 1000;
+    ++k;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g %s", bytes, units[k]);
+  return text;
+}
+
 // `text` in double quotes, escaped as JSON escapes it (\", \\, \n, \u001b, ...), so a name
 // in a message reads as the scene file wrote it and cannot drive the terminal.
 inline std::string Quote(const std::string& text) {

@@ -202,9 +202,7 @@ TimeFunction ReadFunction(const Json& json, const std::string& path) {
       fn.frequency = f.Number("frequency");
       fn.phase = f.Number("phase", 0);
       break;
-    case TimeFunction::Type::kTable:
-      fn.points = Vectors(f, "points");
-      break;
+    case TimeFunction::Type::kTable: fn.points = Vectors(f, "points"); break;
     case TimeFunction::Type::kCustom:  // a C++ or Python callable: no scene file name
       break;
   }
@@ -543,6 +541,7 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
   }
   scene.output = ReadOutput(f.Has("output") ? f.Required("output") : Json::object(), builder, dynamic);
   scene.model = builder.Build();
+  if (!dynamic) scene.analysis.statics.ValidateFor(scene.model, "analysis");
   return scene;
 }
 

@@ -11,6 +11,7 @@
 #include "common/format.h"
 #include "common/require.h"
 #include "solvers/ceres_solver.h"
+#include "solvers/option_ranges.h"
 #include "solvers/step_solver.h"
 
 namespace ancf {
@@ -42,6 +43,8 @@ const char* StatusName(SolveStatus status) {
 
 void StaticOptions::Validate(const std::string& path) const {
   const std::string factors_path = path + ".load_factors";
+  RequireCount(static_cast<long>(load_factors.size()), 0, kMaxLoadSteps, factors_path,
+               "each converged step keeps a state");
   for (size_t k = 0; k < load_factors.size(); ++k) {
     const std::string item = factors_path + "[" + std::to_string(k) + "]";
     const double factor = load_factors[k];
@@ -54,15 +57,26 @@ void StaticOptions::Validate(const std::string& path) const {
     throw InputError(factors_path + "[" + std::to_string(load_factors.size() - 1) + "]",
                      "the last load factor must be 1, got " + Show(load_factors.back()));
   }
-  if (load_steps < 1) throw InputError(path + ".load_steps", "must be >= 1, got " + std::to_string(load_steps));
-  if (max_iterations < 1) {
-    throw InputError(path + ".max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
-  }
-  RequirePositive(min_step, path + ".min_step");
-  RequirePositive(tolerance, path + ".tolerance");
+  RequireCount(load_steps, 1, kMaxLoadSteps, path + ".load_steps", "each converged step keeps a state");
+  RequireIterations(max_iterations, path + ".max_iterations");
+  // Steps of lambda below 1e-12 are a few thousand roundings of it; 1 allows no cut-back.
+  RequirePositiveIn(min_step, 1e-12, 1, path + ".min_step");
+  RequireNewtonTolerance(tolerance, path + ".tolerance");
   if (ceres.trust_region == CeresOptions::TrustRegion::kDogleg &&
       ceres.linear_solver == CeresOptions::LinearSolver::kCgnr) {
     throw InputError(path + ".ceres.trust_region", "dogleg needs a factorizing linear solver, not \"cgnr\"");
+  }
+}
+
+void StaticOptions::ValidateFor(const Model& model, const std::string& path) const {
+  Validate(path);
+  const bool listed = !load_factors.empty();
+  const double states = (listed ? load_factors.size() : load_steps) + 1.0;  // and the reference
+  const double bytes = states * (8.0 * model.num_dofs() + sizeof(PathPoint));
+  if (bytes > kStoredStateBudget) {
+    throw InputError(path + (listed ? ".load_factors" : ".load_steps"),
+                     "the load path would keep " + Show(states) + " states of " + std::to_string(model.num_dofs()) +
+                         " dofs, " + ShowBytes(bytes) + ", more than the " + ShowBytes(kStoredStateBudget) + " budget");
   }
 }
 
@@ -149,7 +163,7 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
 }
 
 StaticSummary SolveStatic(const Model& model, const StaticOptions& options, const StaticObserver& observe) {
-  options.Validate();
+  options.ValidateFor(model);
   model.RequireStatic();
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<StepSolver> solver = options.solver == StaticOptions::Solver::kCeres

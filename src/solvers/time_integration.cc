@@ -10,32 +10,62 @@
 #include "dynamics/dynamic_system.h"
 #include "dynamics/energy_balance.h"
 #include "solvers/integrators.h"
+#include "solvers/option_ranges.h"
 
 namespace ancf {
 
+namespace {
+
+// The runs refused before they start: one that max_steps would stop (the step is regrown to
+// time_step at most; dopri5 chooses its own), and one whose samples, each a row of
+// time_series kept in memory, exceed kMaxSamples.
+void CheckRunLength(const DynamicOptions& o, const std::string& path) {
+  const bool adaptive = o.integrator == DynamicOptions::Integrator::kDopri5;
+  const double steps = std::ceil(o.end_time / o.time_step);
+  if (!adaptive && steps > static_cast<double>(o.max_steps)) {
+    throw InputError(path + ".time_step", "end_time / time_step = " + Show(steps) + " steps, more than max_steps " +
+                                              std::to_string(o.max_steps));
+  }
+  if (adaptive && o.output_interval == 0) return;  // as many samples as steps: max_steps bounds them
+  const bool every_step = o.output_interval == 0;
+  const double samples = std::ceil(o.end_time / (every_step ? o.time_step : o.output_interval));
+  if (samples > static_cast<double>(kMaxSamples)) {
+    throw InputError(path + (every_step ? ".time_step" : ".output_interval"),
+                     "end_time / " + std::string(every_step ? "time_step" : "output_interval") + " = " + Show(samples) +
+                         " samples, at most " + std::to_string(kMaxSamples) +
+                         " (each keeps a row of time_series in memory): sample less often with output_interval");
+  }
+}
+
+}  // namespace
+
 void DynamicOptions::Validate(const std::string& path) const {
-  RequirePositive(end_time, path + ".end_time");
-  RequirePositive(time_step, path + ".time_step");
-  RequirePositive(min_time_step, path + ".min_time_step");
+  RequireMagnitude(end_time, path + ".end_time");
+  RequireMagnitude(time_step, path + ".time_step");
+  RequireMagnitude(min_time_step, path + ".min_time_step");
   if (min_time_step > time_step) {
     throw InputError(path + ".min_time_step",
                      "must not exceed time_step " + Show(time_step) + ", got " + Show(min_time_step));
   }
+  // A smaller step would not advance t near end_time: eps end_time is t's rounding there.
+  if (min_time_step < 1e-15 * end_time) {
+    throw InputError(path + ".min_time_step", "must be >= 1e-15 end_time = " + Show(1e-15 * end_time) +
+                                                  " (t's rounding near end_time), got " + Show(min_time_step));
+  }
   if (!(rho_infinity >= 0 && rho_infinity <= 1)) {
     throw InputError(path + ".rho_infinity", "must be in [0, 1], got " + Show(rho_infinity));
   }
-  if (max_iterations < 1) {
-    throw InputError(path + ".max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
-  }
-  RequirePositive(tolerance, path + ".tolerance");
-  if (!(output_interval >= 0) || !std::isfinite(output_interval)) {
-    throw InputError(path + ".output_interval", "must be >= 0 and finite, got " + Show(output_interval));
-  }
-  RequirePositive(relative_tolerance, path + ".relative_tolerance");
-  RequirePositive(absolute_tolerance, path + ".absolute_tolerance");
-  if (max_steps < 1) throw InputError(path + ".max_steps", "must be >= 1, got " + std::to_string(max_steps));
-  RequireNonNegative(damping.strain_rate, path + ".damping.strain_rate");
-  RequireNonNegative(damping.mass_proportional, path + ".damping.mass_proportional");
+  RequireIterations(max_iterations, path + ".max_iterations");
+  RequireNewtonTolerance(tolerance, path + ".tolerance");
+  RequireMagnitudeOrZero(output_interval, path + ".output_interval");
+  // dopri5's error per step: below ~500 eps round-off dominates it; above 1 % the error
+  // control no longer follows the motion.
+  RequirePositiveIn(relative_tolerance, 1e-13, 1e-2, path + ".relative_tolerance");
+  RequirePositiveIn(absolute_tolerance, 1e-16, 1e-2, path + ".absolute_tolerance");
+  RequireCount(max_steps, 1, 1000000000, path + ".max_steps", "the step counters are int");
+  RequireMagnitudeOrZero(damping.strain_rate, path + ".damping.strain_rate");
+  RequireMagnitudeOrZero(damping.mass_proportional, path + ".damping.mass_proportional");
+  CheckRunLength(*this, path);
 }
 
 Eigen::VectorXd InitialVelocities(const Model& model, const InitialMotion& m) {

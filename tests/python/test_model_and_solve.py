@@ -168,7 +168,7 @@ def test_ctrl_c_stops_a_long_static_path_and_keeps_it(tmp_path):
     script.write_text(
         "import os, signal, threading, ancf\n"
         "from conftest import cantilever\n"
-        "model, tip = cantilever(elements=400)\n"
+        "model, tip = cantilever(elements=200)\n"
         "threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()\n"
         "r = ancf.solve_static(model, load_steps=100000)\n"
         "print(r.status, r.interrupted, 0 < r.load_factor < 1, len(r.load_factors) > 1, r.message)\n")
@@ -186,7 +186,7 @@ def test_ctrl_c_stops_a_long_run_and_keeps_what_was_computed(tmp_path):
         "from conftest import cantilever\n"
         "model, tip = cantilever(rhoA=1, tip=(0, -1))\n"
         "threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()\n"
-        "r = ancf.simulate(model, end_time=1e3, time_step=1e-4)\n"
+        "r = ancf.simulate(model, end_time=1e2, time_step=1e-4)\n"
         "print(r.status, r.interrupted, r.time_reached > 0, len(r['t']) > 1, r.message)\n")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env, timeout=120,

@@ -51,8 +51,13 @@ struct StaticOptions {
   double tolerance = 1e-10;          // relative step size at convergence (docs/static-solver.md)
   CeresOptions ceres;                // solver kCeres only
 
-  // Throws InputError("<path>.<field>", ...) naming the first field that breaks its rule.
+  // Throws InputError("<path>.<field>", ...) naming the first field that breaks its rule
+  // (docs/scene-format.md, "Ranges").
   void Validate(const std::string& path = "static_options") const;
+  // Validate, and the memory the path keeps on `model`: one state per step (8 bytes a dof)
+  // within 1 GiB (1.07 GB), else load_steps (load_factors) is named with the estimate. SolveStatic
+  // calls this; so does the scene reader, with the JSON path.
+  void ValidateFor(const Model& model, const std::string& path = "static_options") const;
 };
 
 // One converged point of the load path.

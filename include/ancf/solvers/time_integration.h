@@ -85,7 +85,9 @@ struct DynamicOptions {
   // and the divergence guard's checks); 0: every step.
   double output_interval = 0;
 
-  // Throws InputError("<path>.<field>", ...) naming the first field that breaks its rule.
+  // Throws InputError("<path>.<field>", ...) naming the first field that breaks its rule:
+  // ranges, and runs max_steps would stop or whose samples exceed 1e6 rows
+  // (docs/scene-format.md, "Ranges").
   void Validate(const std::string& path = "dynamic_options") const;
 };
 
