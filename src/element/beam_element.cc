@@ -57,12 +57,12 @@ std::vector<std::pair<std::string, std::string>> AvailableFormulations() {
 }
 
 BeamElement BeamElement::Create(const ElementParameters& p, const std::string& path) {
-  RequirePositive(p.length, path + ".length");
-  RequirePositive(p.EA, path + ".EA");
-  RequireNonNegative(p.EI, path + ".EI");
-  RequireNonNegative(p.rhoA, path + ".rhoA");
+  RequireMagnitude(p.length, path + ".length");
+  RequireMagnitude(p.EA, path + ".EA");
+  RequireMagnitudeOrZero(p.EI, path + ".EI");
+  RequireMagnitudeOrZero(p.rhoA, path + ".rhoA");
   RequireFinite(p.reference_strain, path + ".reference_strain");
-  RequireFinite(p.reference_curvature, path + ".reference_curvature");
+  RequireBounded(p.reference_curvature, path + ".reference_curvature");
   const generated::FormulationKernels* kernels = FindKernels(p, path);
   if (p.reference_shape) CheckReferenceShape(p, path);
   if (!kernels->uses_reference_strain) {

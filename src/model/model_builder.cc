@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <ancf/input_error.h>
 
@@ -14,9 +13,12 @@
 namespace ancf {
 namespace {
 
-// A bound far above any real mesh (10 000 elements solve in 0.3 s) that keeps a typo from
-// asking for gigabytes.
-constexpr int kMaxElements = 10000000;
+// Elements in a model, all beams together: far above any real mesh (10 000 elements solve in
+// 0.3 s), and within ~1 GB for a static solve at ~4 kB an element (model, tangent and its
+// factorization; measured: 200 000 elements, 0.81 GB). A typo is refused before it allocates.
+constexpr long kMaxElements = 250000;
+// Names become CSV column prefixes and message text: no control characters, a sane length.
+constexpr size_t kMaxNameLength = 128;
 
 std::string ShowPoint(const Eigen::Vector2d& p) {
   return "(" + Show(p.x()) + ", " + Show(p.y()) + ")";
@@ -39,7 +41,16 @@ std::string Names(const std::vector<Item>& items) {
 
 template <typename Item>
 void RequireUniqueName(const Item& item, const std::vector<Item>& earlier) {
-  if (item.name.empty()) throw InputError(item.path + ".name", "must not be empty");
+  const std::string path = item.path + ".name";
+  if (item.name.empty()) throw InputError(path, "must not be empty");
+  if (item.name.size() > kMaxNameLength) {
+    throw InputError(path,
+                     "at most " + std::to_string(kMaxNameLength) + " bytes, got " + std::to_string(item.name.size()));
+  }
+  const auto control = [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; };
+  if (std::any_of(item.name.begin(), item.name.end(), control)) {
+    throw InputError(path, "must not contain control characters (newline, tab, ...), got " + Quote(item.name));
+  }
   for (const Item& other : earlier) {
     if (other.name == item.name) {
       throw InputError(item.path + ".name", Quote(item.name) + " is already the name of " + other.path);
@@ -51,11 +62,21 @@ void RequireUniqueName(const Item& item, const std::vector<Item>& earlier) {
 // least two points with t ascending.
 void CheckFunction(const TimeFunction& fn, const std::string& path) {
   switch (fn.type) {
+    case TimeFunction::Type::kConstant: RequireBounded(fn.value, path + ".value"); break;
+    case TimeFunction::Type::kRamp: RequireBounded(fn.rate, path + ".rate"); break;
     case TimeFunction::Type::kSpinUp:
-      if (!(fn.time > 0)) throw InputError(path + ".time", "must be > 0, got " + Show(fn.time));
+      RequireBounded(fn.speed, path + ".speed");
+      RequireMagnitude(fn.time, path + ".time");
+      break;
+    case TimeFunction::Type::kHarmonic:
+      RequireBounded(fn.amplitude, path + ".amplitude");
+      RequireBounded(fn.frequency, path + ".frequency");
+      RequireBounded(fn.phase, path + ".phase");
       break;
     case TimeFunction::Type::kTable:
       if (fn.points.size() < 2) throw InputError(path + ".points", "must list at least 2 [t, f] points");
+      for (size_t k = 0; k < fn.points.size(); ++k)
+        RequireBounded(fn.points[k], path + ".points[" + std::to_string(k) + "]");
       for (size_t k = 1; k < fn.points.size(); ++k) {
         if (!(fn.points[k].x() > fn.points[k - 1].x())) {
           throw InputError(
@@ -87,7 +108,7 @@ void NormalizeDirection(Eigen::Vector2d* v, const std::string& path) {
 
 // A straight beam's or an arc's start point and direction.
 void CheckStart(BeamSpec* beam) {
-  RequireFinite(beam->start, beam->path + ".start");
+  RequireBounded(beam->start, beam->path + ".start");
   NormalizeDirection(&beam->direction, beam->path + ".direction");
 }
 
@@ -103,12 +124,13 @@ void RequireNoLength(const BeamSpec& beam, const char* shape) {
 void CheckArc(BeamSpec* beam) {
   CheckStart(beam);
   RequireNoLength(*beam, "arc");
-  RequirePositive(beam->radius, beam->path + ".radius");
-  RequireFinite(beam->angle, beam->path + ".angle");
+  RequireMagnitude(beam->radius, beam->path + ".radius");
+  RequireBounded(beam->angle, beam->path + ".angle");
   if (beam->angle == 0) throw InputError(beam->path + ".angle", "must not be 0 (a straight beam has no radius)");
   beam->length = beam->radius * std::abs(beam->angle);
-  if (!std::isfinite(beam->length)) {
-    throw InputError(beam->path + ".radius", "radius |angle| overflows, got " + Show(beam->radius));
+  if (!(beam->length <= kMaxMagnitude)) {
+    throw InputError(beam->path + ".radius", "radius |angle| = " + Show(beam->length) + " exceeds " +
+                                                 Show(kMaxMagnitude) + ", got radius " + Show(beam->radius));
   }
 }
 
@@ -129,7 +151,7 @@ void CheckCurve(BeamSpec* beam) {
   }
   for (size_t k = 0; k < n; ++k) {
     const std::string index = "[" + std::to_string(k) + "]";
-    RequireFinite(beam->points[k], path + ".points" + index);
+    RequireBounded(beam->points[k], path + ".points" + index);
     NormalizeDirection(&beam->tangents[k], path + ".tangents" + index);
     if (k > 0 && beam->points[k] == beam->points[k - 1]) {
       throw InputError(path + ".points" + index, "equals the previous point " + ShowPoint(beam->points[k]));
@@ -152,6 +174,19 @@ void CheckCurve(BeamSpec* beam) {
   beam->direction = beam->tangents[0];
 }
 
+// At least one element; at most kMaxElements in the model, this beam's with the earlier ones'.
+void CheckElementCount(const BeamSpec& beam, const std::vector<BeamSpec>& earlier) {
+  const std::string path = beam.path + ".elements";
+  RequireCount(beam.elements, 1, kMaxElements, path);
+  long total = beam.elements;
+  for (const BeamSpec& other : earlier) total += other.elements;
+  if (total > kMaxElements) {
+    throw InputError(path, "the model would have " + std::to_string(total) + " elements, at most " +
+                               std::to_string(kMaxElements) + " (all beams together), got " +
+                               std::to_string(beam.elements) + " here");
+  }
+}
+
 }  // namespace
 
 int ModelBuilder::AddBeam(BeamSpec beam) {
@@ -160,18 +195,12 @@ int ModelBuilder::AddBeam(BeamSpec beam) {
   switch (beam.shape) {
     case BeamSpec::Shape::kStraight:
       CheckStart(&beam);
-      RequirePositive(beam.length, beam.path + ".length");
+      RequireMagnitude(beam.length, beam.path + ".length");
       break;
     case BeamSpec::Shape::kArc: CheckArc(&beam); break;
     case BeamSpec::Shape::kCurve: CheckCurve(&beam); break;
   }
-  if (beam.elements < 1) {
-    throw InputError(beam.path + ".elements", "must be >= 1, got " + std::to_string(beam.elements));
-  }
-  if (beam.elements > kMaxElements) {
-    throw InputError(beam.path + ".elements",
-                     "at most " + std::to_string(kMaxElements) + ", got " + std::to_string(beam.elements));
-  }
+  CheckElementCount(beam, spec_.beams);
   BeamMesh mesh = MeshBeam(beam);
   if (beam.shape == BeamSpec::Shape::kCurve) {
     beam.length = 0;
@@ -179,18 +208,19 @@ int ModelBuilder::AddBeam(BeamSpec beam) {
   }
   for (int k = 0; k < beam.elements; ++k) {
     const ElementParameters element = ElementOf(beam, mesh, k);
-    if (!(element.length >= std::numeric_limits<double>::min())) {
-      char length[32];  // a denormal has few digits: 3 show what was given
-      std::snprintf(length, sizeof length, "%.3g", beam.length);
-      throw InputError(beam.path + ".length", std::string("the element length ") + length + " / " +
-                                                  std::to_string(beam.elements) +
-                                                  " is below the smallest normal double");
+    if (!(element.length >= kMinMagnitude)) {
+      throw InputError(beam.path + ".length", "the element length " + Show(beam.length) + " / " +
+                                                  std::to_string(beam.elements) + " = " + Show(element.length) +
+                                                  " is below " + Show(kMinMagnitude));
     }
     // The element's own rules and messages; the elements are built again by Model::Build.
     // A straight beam's elements are all alike: one stands for them.
     BeamElement::Create(element, beam.path);
     if (beam.shape == BeamSpec::Shape::kStraight) break;
   }
+  // Once the section's values are in range: the beam's length sets its softest bending mode.
+  const double shortest = *std::min_element(mesh.element_length.begin(), mesh.element_length.end());
+  RequireResolvableBending(beam.section.EA, beam.section.EI, beam.length, shortest, beam.path + ".EI");
   spec_.beams.push_back(std::move(beam));
   meshes_.push_back(std::move(mesh));
   return static_cast<int>(spec_.beams.size()) - 1;
@@ -199,10 +229,10 @@ int ModelBuilder::AddBeam(BeamSpec beam) {
 int ModelBuilder::AddBody(BodySpec body) {
   NameOnce(&body.path, "bodies", spec_.bodies.size());
   RequireUniqueName(body, spec_.bodies);
-  RequireFinite(body.position, body.path + ".position");
-  RequireFinite(body.angle, body.path + ".angle");
-  RequirePositive(body.mass, body.path + ".mass");
-  RequirePositive(body.inertia, body.path + ".inertia");
+  RequireBounded(body.position, body.path + ".position");
+  RequireBounded(body.angle, body.path + ".angle");
+  RequireMagnitude(body.mass, body.path + ".mass");
+  RequireMagnitude(body.inertia, body.path + ".inertia");
   spec_.bodies.push_back(std::move(body));
   return static_cast<int>(spec_.bodies.size()) - 1;
 }
@@ -251,9 +281,9 @@ void ModelBuilder::CheckPoint(PointRef* point, const std::string& default_path) 
     case PointRef::Kind::kNode: CheckNode(&point->node, point->path); break;
     case PointRef::Kind::kBody:
       CheckIndex(point->body, spec_.bodies.size(), "body", point->path + ".body");
-      RequireFinite(point->point, point->path + ".point");
+      RequireBounded(point->point, point->path + ".point");
       break;
-    case PointRef::Kind::kGround: RequireFinite(point->point, point->path + ".ground"); break;
+    case PointRef::Kind::kGround: RequireBounded(point->point, point->path + ".ground"); break;
   }
 }
 
@@ -374,13 +404,13 @@ void ModelBuilder::AddSupport(SupportSpec support) {
 void ModelBuilder::AddLoad(LoadSpec load) {
   NameOnce(&load.path, "loads", spec_.loads.size());
   if (load.function) CheckFunction(*load.function, load.path + ".time_function");
-  RequireFinite(load.value, load.path + ".value");
+  RequireBounded(load.value, load.path + ".value");
   switch (load.type) {
     case LoadSpec::Type::kForce:
     case LoadSpec::Type::kFollower: CheckNode(&load.node, load.path); break;
     case LoadSpec::Type::kMoment:
       CheckNode(&load.node, load.path);
-      RequireFinite(load.moment, load.path + ".value");
+      RequireBounded(load.moment, load.path + ".value");
       break;
     case LoadSpec::Type::kDistributed: CheckIndex(load.beam, spec_.beams.size(), "beam", load.path + ".beam"); break;
     case LoadSpec::Type::kGravity: {
@@ -421,7 +451,7 @@ void ModelBuilder::DriveCoordinate(DrivenCoordinate driven) {
     throw InputError(driven.path + ".coordinate",
                      "must be 0..3 (x, y, slope_x, slope_y), got " + std::to_string(driven.coordinate));
   }
-  RequireFinite(driven.target, driven.path + ".target");
+  RequireBounded(driven.target, driven.path + ".target");
   spec_.driven = std::move(driven);
 }
 

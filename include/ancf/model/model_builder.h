@@ -17,7 +17,8 @@
 // Each Add checks its item at once, against the items added before it (a joint's nodes must
 // exist and coincide, gravity needs a mass, ...), and throws InputError naming the item and
 // field with the offending value, exactly as a scene file's reader reports it:
-// `beams[2].EI: must be >= 0, got -1`. An item whose `path` is empty is named by its list and
+// `beams[2].EI: must be >= 0, got -1`; the ranges (magnitudes, counts, names) are those of
+// docs/scene-format.md, "Ranges". An item whose `path` is empty is named by its list and
 // index ("beams[2]", "joints[0]": joints with and without points share one list, as in a
 // scene file). A rejected item is not added; the builder stays usable.
 
