@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -11,29 +12,56 @@
 namespace ancf::json {
 namespace {
 
-// nlohmann::json keeps the last of repeated keys without a word; a repeated field is nearly
-// always a mistake (its first value silently ignored), so parse events are followed to know
-// each key's path and repeats are rejected.
-class RepeatedKeyCheck {
+// One pass over the text's parse events (nlohmann's SAX interface), following each value's
+// JSON path, before the text is parsed into a Json: it refuses
+//  - repeated keys: nlohmann::json keeps the last one without a word, and a repeated field is
+//    nearly always a mistake (its first value silently ignored);
+//  - nesting deeper than kMaxDepth: scenes nest a few levels, and hostile input would cost
+//    O(depth^2) in the paths;
+//  - number literals a double cannot hold: 1e400 (nlohmann refuses it, without a path) and
+//    1e-400 or 1e-310, written nonzero but read as 0 or a subnormal that has lost digits.
+class SceneCheck {
  public:
-  void Event(Json::parse_event_t event, const Json& parsed) {
-    switch (event) {
-      case Json::parse_event_t::object_start: Open(true); break;
-      case Json::parse_event_t::array_start: Open(false); break;
-      case Json::parse_event_t::object_end:
-      case Json::parse_event_t::array_end: open_.pop_back(); break;
-      case Json::parse_event_t::key: {
-        Container& object = open_.back();
-        object.key = parsed.get<std::string>();
-        if (!object.keys.insert(object.key).second) {
-          throw InputError(FieldPath(object.path, object.key), "field given twice");
-        }
-        break;
-      }
-      case Json::parse_event_t::value:
-        NextPath();  // counts the array element
-        break;
+  using string_t = std::string;
+  static constexpr size_t kMaxDepth = 64;
+
+  explicit SceneCheck(const std::string& source) : source_(source) {}
+
+  bool null() { return Value(); }
+  bool boolean(bool) { return Value(); }
+  bool number_integer(Json::number_integer_t) { return Value(); }
+  bool number_unsigned(Json::number_unsigned_t) { return Value(); }
+  bool number_float(double value, const std::string& text) {
+    const std::string path = PathOrSource(NextPath());
+    const bool written_nonzero = text.find_first_of("123456789") < text.find_first_of("eE");
+    if (written_nonzero && !(std::abs(value) >= std::numeric_limits<double>::min())) {
+      throw InputError(path, "the number " + text + " underflows a double (nonzero, below " +
+                                 Show(std::numeric_limits<double>::min()) + " in magnitude)");
     }
+    return Depth();
+  }
+  bool string(std::string&) { return Value(); }
+  bool binary(Json::binary_t&) { return Value(); }
+  bool start_object(size_t) { return Open(true); }
+  bool start_array(size_t) { return Open(false); }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+  bool key(std::string& key) {
+    Depth();
+    Container& object = open_.back();
+    object.key = key;
+    if (!object.keys.insert(object.key).second)
+      throw InputError(FieldPath(object.path, object.key), "field given twice");
+    return true;
+  }
+  // nlohmann's own errors (syntax, number overflow 406) go to Parse's handler, an overflowing
+  // number with its path.
+  bool parse_error(size_t, const std::string& token, const nlohmann::detail::exception& error) {
+    if (error.id == 406) {
+      throw InputError(PathOrSource(NextPath()), "the number " + token + " overflows a double (beyond " +
+                                                     Show(std::numeric_limits<double>::max()) + " in magnitude)");
+    }
+    throw error;
   }
 
  private:
@@ -45,11 +73,27 @@ class RepeatedKeyCheck {
     size_t next_index = 0;       // arrays
   };
 
-  void Open(bool is_object) {
+  bool Depth() const {
+    if (open_.size() > kMaxDepth) {
+      throw InputError(source_, "nested deeper than " + std::to_string(kMaxDepth) + " levels: not a scene");
+    }
+    return true;
+  }
+  bool Value() {
+    NextPath();  // counts the array element
+    return Depth();
+  }
+  bool Open(bool is_object) {
+    Depth();
     Container container;
     container.path = NextPath();
     container.is_object = is_object;
     open_.push_back(std::move(container));
+    return true;
+  }
+  bool Close() {
+    open_.pop_back();
+    return true;
   }
 
   // Path of the value that starts now.
@@ -59,7 +103,9 @@ class RepeatedKeyCheck {
     if (parent.is_object) return FieldPath(parent.path, parent.key);
     return ElementPath(parent.path, parent.next_index++);
   }
+  std::string PathOrSource(const std::string& path) const { return path.empty() ? source_ : path; }
 
+  const std::string& source_;
   std::vector<Container> open_;
 };
 
@@ -133,18 +179,10 @@ void RequireAtLeast(int value, int minimum, const std::string& path) {
 }
 
 Json Parse(const std::string& text, const std::string& source) {
-  // Scenes nest a few levels; a limit keeps hostile input from costing O(depth^2) in the
-  // paths the repeated-key check builds.
-  constexpr int kMaxDepth = 64;
-  RepeatedKeyCheck check;
   try {
-    return Json::parse(text, [&check, &source](int depth, Json::parse_event_t event, Json& parsed) {
-      if (depth > kMaxDepth) {
-        throw InputError(source, "nested deeper than " + std::to_string(kMaxDepth) + " levels: not a scene");
-      }
-      check.Event(event, parsed);
-      return true;
-    });
+    SceneCheck check(source);
+    Json::sax_parse(text, &check);
+    return Json::parse(text);
   } catch (const Json::exception& error) {
     // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep line, column and reason.
     const std::string what = error.what();

@@ -57,8 +57,10 @@ const Json& AsArray(const Json& value, const std::string& path);
 int AsChoice(const Json& value, const std::string& path, const std::string& what, const Names& names);
 void RequireAtLeast(int value, int minimum, const std::string& path);
 
-// Parses `text`; a syntax error, a repeated key or nesting deeper than 64 levels throws
-// InputError(source, ...) with line, column and reason.
+// Parses `text`; a syntax error or nesting deeper than 64 levels throws InputError(source,
+// ...) with line, column and reason; a repeated key, or a number literal that overflows a
+// double or underflows it (written nonzero, read as 0 or a subnormal), InputError at the
+// value's JSON path.
 Json Parse(const std::string& text, const std::string& source);
 
 // A JSON object at `path` whose fields must all be `known`; typed accessors name the field
