@@ -24,25 +24,45 @@ struct LinearConstraint {
 
 namespace {
 
-// A raw coordinate during elimination, in terms of the still-free raw coordinates.
+// A raw coordinate during elimination, in terms of the still-free raw coordinates, and the
+// constraints (indices) that shaped that expression, to name them in a conflict.
 struct Linear {
   std::map<int, double> terms;
   double c0 = 0, c1 = 0;
+  std::set<int> sources;
 };
+
+// "supports[0]", "supports[0] and joints[1]", "a, b and c": each item once, in order.
+std::string ListPaths(const std::vector<LinearConstraint>& constraints, const std::set<int>& indices,
+                      const std::string& except) {
+  std::vector<std::string> paths;
+  for (int k : indices) {
+    const std::string& path = constraints[k].path;
+    if (path != except && std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
+  }
+  std::string out;
+  for (size_t k = 0; k < paths.size(); ++k) {
+    out += (k == 0 ? "" : k + 1 == paths.size() ? " and " : ", ") + paths[k];
+  }
+  return out;
+}
 
 // Gauss-Jordan elimination of the constraints, one at a time, each solved for its free
 // coordinate with the largest coefficient (partial pivoting; ties to the lowest index).
 // Constraints touch a few coordinates each, and `users` keeps the substitution local.
 class Eliminator {
  public:
-  explicit Eliminator(int n) : expr_(n), users_(n), free_(n, true) {
+  Eliminator(int n, const std::vector<LinearConstraint>& constraints)
+      : constraints_(constraints), expr_(n), users_(n), free_(n, true) {
     for (int v = 0; v < n; ++v) {
       expr_[v].terms[v] = 1;
       users_[v].insert(v);
     }
   }
 
-  void Apply(const LinearConstraint& c, double length_scale) {
+  // Eliminates constraints[index].
+  void Apply(int index, double length_scale) {
+    const LinearConstraint& c = constraints_[index];
     Linear sum;
     double largest = 0;
     for (const auto& [v, a] : c.terms) {
@@ -50,6 +70,7 @@ class Eliminator {
       for (const auto& [f, coef] : expr_[v].terms) sum.terms[f] += a * coef;
       sum.c0 += a * expr_[v].c0;
       sum.c1 += a * expr_[v].c1;
+      sum.sources.insert(expr_[v].sources.begin(), expr_[v].sources.end());
     }
     const double rhs0 = c.b0 - sum.c0, rhs1 = c.b1 - sum.c1;
     int pivot = -1;
@@ -73,9 +94,9 @@ class Eliminator {
       // user to ~9 digits at best; 1e-9 of that size tells the two apart.
       const double tolerance = 1e-9 * std::max(1.0, length_scale) * largest;
       if (std::abs(rhs0) <= tolerance && std::abs(rhs1) <= tolerance) return;  // redundant
-      throw InputError(c.path, c.what +
-                                   " conflicts with the supports, joints or driven "
-                                   "coordinate before it");
+      const std::string earlier = ListPaths(constraints_, sum.sources, c.path);
+      throw InputError(c.path, c.what + " conflicts with " +
+                                   (earlier.empty() ? "the supports, joints or driven coordinate before it" : earlier));
     }
     Linear solved;
     for (const auto& [f, coef] : sum.terms) {
@@ -83,6 +104,8 @@ class Eliminator {
     }
     solved.c0 = rhs0 / pivot_coef;
     solved.c1 = rhs1 / pivot_coef;
+    solved.sources = std::move(sum.sources);
+    solved.sources.insert(index);
     free_[pivot] = false;
     std::set<int> dependents = std::move(users_[pivot]);
     users_[pivot].clear();
@@ -102,6 +125,7 @@ class Eliminator {
       }
       target.c0 += k * solved.c0;
       target.c1 += k * solved.c1;
+      target.sources.insert(solved.sources.begin(), solved.sources.end());
     }
   }
 
@@ -109,6 +133,7 @@ class Eliminator {
   bool free(int v) const { return free_[v]; }
 
  private:
+  const std::vector<LinearConstraint>& constraints_;
   std::vector<Linear> expr_;
   std::vector<std::set<int>> users_;
   std::vector<bool> free_;
@@ -213,8 +238,8 @@ void Model::LayOut() {
 
 void Model::Eliminate(const std::vector<LinearConstraint>& constraints) {
   const int n = static_cast<int>(reference_.size());
-  Eliminator eliminator(n);
-  for (const LinearConstraint& c : constraints) eliminator.Apply(c, length_scale_);
+  Eliminator eliminator(n, constraints);
+  for (size_t k = 0; k < constraints.size(); ++k) eliminator.Apply(static_cast<int>(k), length_scale_);
   std::vector<int> dof_of(n, -1);
   for (int v = 0; v < n; ++v) {
     if (eliminator.free(v)) {
