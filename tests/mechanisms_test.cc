@@ -275,5 +275,37 @@ TEST(Constraints, InconsistentStartIsRefused) {
   }
 }
 
+// A singular start names the constraints whose rows are dependent, not the first one.
+std::string StartError(const std::string& constraints) {
+  const std::string text =
+      R"({"beams": [{"name": "a", "start": [0, 0], "direction": [1, 0], "length": 1, "elements": 4,)"
+      R"( "EA": 1e4, "EI": 1, "rhoA": 1}], "bodies": [{"name": "h", "position": [2, 0], "mass": 1, "inertia": 1}],)" +
+      constraints + R"(, "analysis": {"type": "dynamic", "end_time": 0.01}})";
+  try {
+    const Scene scene = ParseScene(text);
+    Integrate(scene.model, scene.analysis.dynamic);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(Mechanisms, RedundantConstraintsAreNamedTogether) {
+  const std::string pin = R"({"type": "revolute", "points": [{"beam": "a", "node": 0}, {"ground": [0, 0]}]})";
+  const std::string hinge = R"({"type": "revolute", "points": [{"body": "h"}, {"ground": [2, 0]}]})";
+  EXPECT_EQ(StartError(R"("joints": [)" + hinge + ", " + pin + ", " + pin + "]"),
+            "joints[2]: redundant (linearly dependent) constraints: joints[1] and joints[2]; remove one, or free a "
+            "coordinate they hold twice");
+  EXPECT_EQ(StartError(R"("joints": [)" + hinge +
+                       R"(], "drives": [{"body": "h", "coordinate": "x", "function":)"
+                       R"( {"type": "ramp", "rate": 0}}])"),
+            "drives[0]: redundant (linearly dependent) constraints: joints[0] and drives[0]; remove one, or free a "
+            "coordinate they hold twice");
+  EXPECT_EQ(
+      StartError(R"("supports": [{"type": "pin", "beam": "a", "node": 0}], "joints": [)" + hinge + ", " + pin + "]"),
+      "joints[1]: this constraint moves no free coordinate: what it joins is held already by supports or "
+      "eliminated joints (a redundant constraint)");
+}
+
 }  // namespace
 }  // namespace ancf

@@ -1,7 +1,12 @@
 #include "dynamics/dynamic_system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/QR>
 
 #include <ancf/input_error.h>
 
@@ -201,6 +206,79 @@ void ImplicitStepMatrix::Solve(const Eigen::VectorXd& top, const Eigen::VectorXd
   *mu = x.tail(bottom.size());
 }
 
+namespace {
+
+// "joints[1]", "joints[1] and drives[0]": each item once, in row order.
+std::string ListRowPaths(const ConstraintSet& constraints, const std::vector<int>& rows) {
+  std::vector<std::string> paths;
+  for (int k : rows) {
+    if (std::find(paths.begin(), paths.end(), constraints.RowPath(k)) == paths.end()) {
+      paths.push_back(constraints.RowPath(k));
+    }
+  }
+  std::string out;
+  for (size_t k = 0; k < paths.size(); ++k) out += (k == 0 ? "" : k + 1 == paths.size() ? " and " : ", ") + paths[k];
+  return out;
+}
+
+// G restricted to the dofs it touches, transposed: one dense column per constraint row
+// (multiplier rows are few, and each touches at most 8 dofs).
+Eigen::MatrixXd TouchedTranspose(const RowSparseMatrix& G) {
+  std::vector<int> touched;
+  for (int i = 0; i < G.outerSize(); ++i) {
+    for (RowSparseMatrix::InnerIterator it(G, i); it; ++it) touched.push_back(static_cast<int>(it.col()));
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  Eigen::MatrixXd Gt = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(touched.size()), G.rows());
+  for (int i = 0; i < G.outerSize(); ++i) {
+    for (RowSparseMatrix::InnerIterator it(G, i); it; ++it) {
+      Gt(std::lower_bound(touched.begin(), touched.end(), static_cast<int>(it.col())) - touched.begin(), i) =
+          it.value();
+    }
+  }
+  return Gt;
+}
+
+// With M positive definite, [M G^T; G 0] is singular exactly when G's rows are dependent
+// (constraints that lock the mechanism while independent leave it regular).
+// The rows are taken in order: the first that is a combination of the rows kept before it
+// (least squares by a QR of their transposes; residual below 1e-10 of its norm) is thrown,
+// named with the rows that combination uses. Returns when every row is independent.
+void ThrowDependentRows(const ConstraintSet& constraints, const RowSparseMatrix& G) {
+  const Eigen::MatrixXd Gt = TouchedTranspose(G);
+  std::vector<int> kept;
+  for (int k = 0; k < Gt.cols(); ++k) {
+    const double norm = Gt.col(k).norm();
+    if (norm == 0) {
+      throw InputError(constraints.RowPath(k),
+                       "this constraint moves no free coordinate: what it joins is held already by supports or "
+                       "eliminated joints (a redundant constraint)");
+    }
+    if (kept.empty()) {
+      kept.push_back(k);
+      continue;
+    }
+    Eigen::MatrixXd A(Gt.rows(), static_cast<Eigen::Index>(kept.size()));
+    for (size_t j = 0; j < kept.size(); ++j) A.col(static_cast<Eigen::Index>(j)) = Gt.col(kept[j]);
+    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(Gt.col(k));
+    if ((A * c - Gt.col(k)).norm() > 1e-10 * norm) {
+      kept.push_back(k);
+      continue;
+    }
+    std::vector<int> involved;
+    for (size_t j = 0; j < kept.size(); ++j) {
+      if (std::abs(c(static_cast<Eigen::Index>(j))) > 1e-10 * c.cwiseAbs().maxCoeff()) involved.push_back(kept[j]);
+    }
+    involved.push_back(k);
+    throw InputError(constraints.RowPath(k),
+                     "redundant (linearly dependent) constraints: " + ListRowPaths(constraints, involved) +
+                         "; remove one, or free a coordinate they hold twice");
+  }
+}
+
+}  // namespace
+
 ConsistentStart MakeConsistentStart(const DynamicSystem& system, ImplicitStepMatrix* solver, const Eigen::VectorXd& q0,
                                     const Eigen::VectorXd& v0, double t0) {
   const ConstraintSet& constraints = system.constraints();
@@ -221,6 +299,7 @@ ConsistentStart MakeConsistentStart(const DynamicSystem& system, ImplicitStepMat
     }
   }
   if (!solver->FactorizeMass(constrained ? &G : nullptr)) {
+    if (constrained) ThrowDependentRows(constraints, G);
     throw InputError(constrained ? constraints.FirstPath() : std::string("bodies"),
                      "the initial mass and constraint matrix is singular: redundant constraints, or a "
                      "constraint set that locks the mechanism");
