@@ -65,7 +65,7 @@ add_library(ancf::ancf ALIAS ancf_library)
 set_target_properties(ancf_library PROPERTIES EXPORT_NAME ancf)
 target_link_libraries(ancf_library INTERFACE ancf_io)
 
-add_executable(ancf cli/ancf_main.cc cli/interrupt.cc cli/progress.cc)
+add_executable(ancf cli/ancf_main.cc cli/analysis_runs.cc cli/interrupt.cc cli/progress.cc)
 target_include_directories(ancf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ancf PRIVATE ancf::ancf)
 # `ancf plot` hands over to the Python package: the build tree's, or the one installed beside
