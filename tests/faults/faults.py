@@ -371,14 +371,28 @@ RANGES = [
     (("beam", "elements", 10**9), "beams[0].elements"),
     (("beam", "length", -1), "beams[0].length"),
     (("beam", "name", "a\nb"), "beams[0].name"),
+    (("beam", "EA", 1e20), "beams[0].EI"),  # EA L^3/(EI l) beyond what double resolves
+]
+# The same for a dynamic run.
+DYNAMIC_RANGES = [
+    (("analysis", "output_interval", 1e-9), "analysis.output_interval"),
+    (("analysis", "time_step", 1e-12), "analysis.min_time_step"),
+    (("analysis", "tolerance", 1.0), "analysis.tolerance"),
+    (("analysis", "max_iterations", 10**6), "analysis.max_iterations"),
+    (("analysis", "rho_infinity", 2), "analysis.rho_infinity"),
+    (("beam", "rhoA", 1e31), "beams[0].rhoA"),
 ]
 
 
 def ranges(runner, args):
-    base = static_scene()
-    folder = os.path.join(args.work, "ranges.out")
-    runner.run(write_scene(args.work, "ranges_base", base), folder, "ranges baseline")
-    for (where, field, value), path in RANGES:
+    for kind, base, cases in (("static", static_scene(), RANGES), ("dynamic", dynamic_scene(), DYNAMIC_RANGES)):
+        check_ranges(runner, args, kind, base, cases)
+
+
+def check_ranges(runner, args, kind, base, cases):
+    folder = os.path.join(args.work, f"ranges_{kind}.out")
+    runner.run(write_scene(args.work, f"ranges_{kind}", base), folder, f"ranges {kind} baseline")
+    for (where, field, value), path in cases:
         scene = copy.deepcopy(base)
         target = scene["analysis"] if where == "analysis" else scene["beams"][0]
         target[field] = 0 if isinstance(value, str) and value[0].isdigit() else value
@@ -387,7 +401,7 @@ def ranges(runner, args):
             text = text.replace(f'"{field}": 0', f'"{field}": {value}')
         scene_path = os.path.join(args.work, "range.json")
         open(scene_path, "w").write(text)
-        outcome, err = runner.run(scene_path, folder, f"range {field}={value!r}")
+        outcome, err = runner.run(scene_path, folder, f"range {kind} {field}={value!r}")
         require(outcome == "refused" and f"error: {path}:" in err, folder,
                 f"{field} = {value!r}: expected an error naming {path}, got {err!r}")
 
