@@ -177,6 +177,8 @@ int RunScene(const std::string& command, const std::vector<std::string>& args) {
   if (type == Analysis::Type::kStatic || (type == Analysis::Type::kModes && !scene.model.loads().empty())) {
     scene.model.RequireStatic();
   }
+  // Interrupted while reading: the folder stays as it was.
+  if (const int signal = ancf::cli::InterruptSignal()) return 128 + signal;
   ancf::RunFolder folder(parsed.directory, CommandLine(command, args));
   const ancf::cli::Outcome outcome = ancf::cli::RunAnalysis(scene, parsed.scene_file, parsed.directory, parsed.quiet);
   folder.Finish(outcome.end, outcome.detail, outcome.exit_code);

@@ -174,7 +174,7 @@ def check_folder(folder, exit_code, pid, before, stderr):
     if not os.path.exists(summary_path) or json.load(open(summary_path))["run"]["pid"] != pid:
         # The run never took the folder: refused, or killed before it got there.
         require(snapshot(folder) == before, folder, "a run that never took the folder changed it")
-        require(exit_code in (2, -signal.SIGKILL, -signal.SIGINT, -signal.SIGTERM), folder,
+        require(exit_code in (2, -signal.SIGKILL, -signal.SIGINT, -signal.SIGTERM, 130, 143), folder,
                 f"a run that never took the folder exited {exit_code}")
         if exit_code == 2:
             require("error: " in stderr, folder, "a refused run said nothing")
