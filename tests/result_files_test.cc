@@ -8,7 +8,6 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,12 +53,15 @@ std::vector<double> VtkArray(const std::string& xml, const std::string& name) {
   return values;
 }
 
-// The (timestep, file) entries of a .pvd collection.
+// The (timestep, file) entries of a .pvd collection (plain scanning: GCC 12 flags std::regex's
+// internals as maybe-uninitialized in the sanitizer build).
 std::vector<std::pair<double, std::string>> PvdEntries(const std::string& xml) {
-  const std::regex entry("<DataSet timestep=\"([^\"]*)\" file=\"([^\"]*)\"/>");
+  const std::string timestep = "<DataSet timestep=\"", file = "\" file=\"";
   std::vector<std::pair<double, std::string>> entries;
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), entry); it != std::sregex_iterator(); ++it) {
-    entries.emplace_back(std::stod((*it)[1]), (*it)[2]);
+  for (size_t at = xml.find(timestep); at != std::string::npos; at = xml.find(timestep, at + 1)) {
+    const size_t value = at + timestep.size(), name = xml.find(file, value) + file.size();
+    entries.emplace_back(std::stod(xml.substr(value, name - file.size() - value)),
+                         xml.substr(name, xml.find('"', name) - name));
   }
   return entries;
 }
