@@ -49,11 +49,12 @@ def load_scene(name):
 
 
 def static_scene():
-    """S1 on 2048 elements in 40 load steps: long enough (~0.5 s) to be killed anywhere."""
+    """S1 on 256 elements in 400 load steps (~0.5 s, three quarters of it solving): a signal
+    lands in the solve most of the time."""
     scene = load_scene("s1_tip_load_gerstmayr_irschik.json")
-    scene["beams"][0]["elements"] = 2048
+    scene["beams"][0]["elements"] = 256
     del scene["analysis"]["load_factors"]
-    scene["analysis"]["load_steps"] = 40
+    scene["analysis"]["load_steps"] = 400
     return scene
 
 
