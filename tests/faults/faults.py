@@ -193,6 +193,11 @@ def check_folder(folder, exit_code, pid, before, stderr):
         require(lock_is_free(folder), folder, "the lock is held after the run ended")
         require("killed" in summary["message"], folder, "a killed run's summary does not say so")
         return "killed"
+    if exit_code == -signal.SIGKILL:  # killed after it had recorded its end: the folder is whole
+        exit_code = run["exit_code"]
+        killed_late = True
+    else:
+        killed_late = False
     require(run["exit_code"] == exit_code, folder, f"run.exit_code {run['exit_code']}, the process {exit_code}")
     require(run["files"] == listed_files(folder), folder,
             f"run.files {run['files']} differ from the folder {listed_files(folder)}")
@@ -204,7 +209,7 @@ def check_folder(folder, exit_code, pid, before, stderr):
         require("interrupted by SIG" in summary["message"], folder, "an interrupted summary does not say so")
     if run["state"] == "output_error":
         require(": " in run["detail"] and "cannot" in run["detail"], folder, "an output error without its reason")
-    return run["state"]
+    return run["state"] + (" (then killed)" if killed_late else "")
 
 
 class Runner:
