@@ -59,10 +59,11 @@ def static_scene():
 
 
 def dynamic_scene():
-    """D1 on 32 elements over 3 s with VTK frames (~0.5 s): rows and frames stream out as it goes."""
+    """D1 on 16 elements over 2 s with VTK frames (~0.2 s; ~3 s under ASan): rows and frames
+    stream out as it goes."""
     scene = load_scene("d1_flexible_pendulum.json")
-    scene["beams"][0]["elements"] = 32
-    scene["analysis"]["end_time"] = 3.0
+    scene["beams"][0]["elements"] = 16
+    scene["analysis"]["end_time"] = 2.0
     scene["output"]["vtk"] = True
     return scene
 
