@@ -18,6 +18,8 @@
 #include <ancf/input_error.h>
 #include <ancf/io/result_files.h>
 
+#include "common/format.h"
+
 namespace ancf {
 namespace {
 
@@ -133,7 +135,7 @@ nlohmann::ordered_json RunRecord(const std::string& state, const std::string& co
 // Refuses a folder that is not a run's, builds a fresh one beside it with the marker, the
 // "running" summary and the reserve, and swaps it in.
 void OpenFresh(const fs::path& folder, const nlohmann::ordered_json& record) {
-  const std::string shown = "\"" + folder.string() + "\"";
+  const std::string shown = Quote(folder.string());
   if (fs::is_symlink(folder)) Refuse(shown + " is a symbolic link; give the folder it points to");
   if (fs::exists(folder) && !fs::is_directory(folder)) Refuse(shown + " exists and is not a folder");
   RemoveLeftovers(folder.parent_path(), folder.filename().string());
@@ -142,8 +144,8 @@ void OpenFresh(const fs::path& folder, const nlohmann::ordered_json& record) {
   if (fs::exists(folder)) {
     const std::string foreign = ForeignEntry(folder);
     if (!foreign.empty()) {
-      Refuse(shown + " holds \"" + foreign +
-             "\", which is not an ancf run's file: a run replaces its folder whole, so give an empty or new "
+      Refuse(shown + " holds " + Quote(foreign) +
+             ", which is not an ancf run's file: a run replaces its folder whole, so give an empty or new "
              "folder, or an earlier run's");
     }
   }
@@ -188,20 +190,20 @@ RunFolder::RunFolder(const std::string& directory, const std::string& command)
   const fs::path folder = target.has_filename() ? target : target.parent_path();
   parent_ = folder.parent_path().string();
   name_ = folder.filename().string();
-  if (name_.empty() || name_ == "." || name_ == "..") Refuse("\"" + directory + "\" names no folder");
+  if (name_.empty() || name_ == "." || name_ == "..") Refuse(Quote(directory) + " names no folder");
   std::error_code error;
   fs::create_directories(parent_, error);
-  if (error) Refuse("cannot create directory \"" + directory + "\": " + error.message());
+  if (error) Refuse("cannot create directory " + Quote(directory) + ": " + error.message());
 
   const std::string lock = parent_ + "/." + name_ + ".lock";
   lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) Refuse("cannot create directory \"" + directory + "\": " + SystemError());
+  if (lock_fd_ < 0) Refuse("cannot create directory " + Quote(directory) + ": " + SystemError());
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     std::ifstream holder(lock);
     std::string who((std::istreambuf_iterator<char>(holder)), std::istreambuf_iterator<char>());
     ::close(lock_fd_);
     lock_fd_ = -1;
-    Refuse("\"" + directory + "\" is in use by another run (" + (who.empty() ? "starting" : who) +
+    Refuse(Quote(directory) + " is in use by another run (" + (who.empty() ? "starting" : who) +
            "); wait for it to end, or choose another folder");
   }
   const std::string holder =

@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -138,7 +137,7 @@ std::string VtpFrame(const Model& model, const Eigen::VectorXd& x, const Eigen::
 VtkSeries::VtkSeries(std::string directory, std::string prefix, std::string pvd)
     : directory_(std::move(directory)), prefix_(std::move(prefix)), pvd_(std::move(pvd)) {
   if (::mkdir((directory_ + "/vtk").c_str(), 0755) != 0 && errno != EEXIST) {
-    throw std::runtime_error("cannot create " + directory_ + "/vtk: " + std::strerror(errno));
+    throw std::runtime_error("cannot create " + directory_ + "/vtk: " + SystemError());
   }
 }
 
