@@ -47,6 +47,11 @@ ancf_layer(ancf_solvers solvers
   dynamics/energy_balance.cc
   solvers/static_solver.cc
   solvers/newton_solver.cc
+  solvers/tangent_factorization.cc
+  solvers/path_corrector.cc
+  solvers/critical_points.cc
+  solvers/arc_length.cc
+  solvers/path_stability.cc
   solvers/ceres_solver.cc
   solvers/modes.cc
   solvers/time_integration.cc

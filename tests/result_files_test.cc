@@ -143,9 +143,10 @@ TEST(Csv, NamesWithCommasAndQuotesReadBack) {
     EXPECT_EQ(shape[r][0], name);
   }
   const auto path = ReadCsv(ReadText(dir + "/load_path.csv"));
-  ASSERT_EQ(path[0].size(), 7u);
-  EXPECT_EQ(path[0][4], name + "_4_ux");
-  EXPECT_EQ(path[0][6], name + "_4_rotation");
+  ASSERT_EQ(path[0].size(), 8u);
+  EXPECT_EQ(path[0][4], "negative_pivots");
+  EXPECT_EQ(path[0][5], name + "_4_ux");
+  EXPECT_EQ(path[0][7], name + "_4_rotation");
 
   // The dynamic header, through the same helper.
   Scene dynamic = ParseScene(Cantilever(name, 2, 1e4, 1, "gerstmayr_irschik", "",

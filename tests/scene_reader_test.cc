@@ -423,7 +423,7 @@ const BadScene kBadScenes[] = {
      R"(analysis.type: unknown type "transient"; known: static, modes, dynamic)"},
     {"unknown_analysis_field", Analysis(R"({"type": "static", "steps": 4})"),
      "analysis.steps: unknown field; known: type, solver, control, load_steps, load_factors, "
-     "min_step, max_iterations, tolerance, controlled, ceres, modes"},
+     "min_step, max_iterations, tolerance, controlled, ceres, modes, arc_length"},
     {"unknown_solver", Analysis(R"({"type": "static", "solver": "lbfgs"})"),
      R"(analysis.solver: unknown solver "lbfgs"; known: newton, ceres)"},
     {"load_steps_zero", Analysis(R"({"type": "static", "load_steps": 0})"), "analysis.load_steps: must be >= 1, got 0"},

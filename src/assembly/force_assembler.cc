@@ -285,6 +285,24 @@ Eigen::VectorXd ForceAssembler::RawResidual(const Eigen::VectorXd& q, double lam
   return r;
 }
 
+Eigen::VectorXd LoadVector(const Model& model, const Eigen::VectorXd& q, double lambda) {
+  const Eigen::VectorXd x = model.Expand(q, lambda);
+  Eigen::VectorXd raw =
+      model.distributed_load().size() > 0 ? model.distributed_load() : Eigen::VectorXd::Zero(model.num_raw());
+  for (const NodalLoad& load : model.nodal_loads()) {
+    Eigen::Vector4d Q;
+    Eigen::Matrix4d unused;
+    NodalLoadForce(load.type, load.value, load.moment, x.segment<4>(load.node_raw), &Q, &unused);
+    raw.segment<4>(load.node_raw) += Q;
+  }
+  Eigen::VectorXd Q = Eigen::VectorXd::Zero(model.num_dofs());
+  for (int v = 0; v < model.num_raw(); ++v) {
+    if (raw(v) == 0) continue;
+    for (const auto& [dof, coef] : model.raw(v).terms) Q(dof) += coef * raw(v);
+  }
+  return Q;
+}
+
 double ForceAssembler::DrivenReaction(const Eigen::VectorXd& q, double lambda) const {
   ANCF_CHECK(model_.driven());
   const int driven = model_.RawIndex(model_.driven()->node, model_.driven()->coordinate);

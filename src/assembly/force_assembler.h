@@ -20,6 +20,10 @@
 
 namespace ancf {
 
+// The load pattern in the free coordinates, T^T Q(x(q, lambda)) = -dR/dlambda for a model with
+// no driven coordinate: what arc-length continuation scales (followers turn with x).
+Eigen::VectorXd LoadVector(const Model& model, const Eigen::VectorXd& q, double lambda);
+
 class ForceAssembler {
  public:
   explicit ForceAssembler(const Model& model);

@@ -65,13 +65,18 @@ ancf::StaticSummary SolveStatic(const ancf::Model& model, const ancf::StaticOpti
   Progress& progress = monitor->progress();
   int step = 0;
   double reached = 0;
+  // The bar shows lambda's way to its target; an arc-length path may go back, so it shows the
+  // farthest lambda reached (the step count and lambda are in the text).
+  const bool arc = options.control == ancf::StaticOptions::Control::kArcLength;
+  const double target = arc ? options.arc_length.target_load_factor : 1.0;
   const ancf::StaticSummary summary = ancf::SolveStatic(
       model, options,
       [&](const ancf::PathPoint& point) {
-        reached = point.load_factor;
-        progress.Show(Printf("static: step %d at load factor %.6g: %d iterations, residual %.3g", ++step,
-                             point.load_factor, point.iterations, point.residual_norm),
-                      reached, true);
+        reached = std::max(reached, std::min(1.0, point.load_factor / target));
+        progress.Show(
+            Printf("static: step %d at load factor %.6g: %d iterations, residual %.3g%s", ++step, point.load_factor,
+                   point.iterations, point.residual_norm, point.negative_pivots > 0 ? ", unstable" : ""),
+            reached, true);
         monitor->Check();
       },
       [&](const ancf::IterationReport& report) {

@@ -57,7 +57,8 @@ constexpr const char* kLoadFields[] = {"type", "beam", "node", "value", "time_fu
 constexpr const char* kLoadTypes[] = {"force", "moment", "follower", "distributed", "gravity"};
 constexpr const char* kAnalysisFields[] = {"type",         "solver",   "control",        "load_steps",
                                            "load_factors", "min_step", "max_iterations", "tolerance",
-                                           "controlled",   "ceres",    "modes"};
+                                           "controlled",   "ceres",    "modes",          "arc_length"};
+constexpr const char* kArcLengthFields[] = {"target_load_factor", "max_steps", "max_path_length", "max_step"};
 constexpr const char* kCeresFields[] = {"form", "linear_solver", "trust_region"};
 constexpr const char* kCeresForms[] = {"energy", "equilibrium"};
 constexpr const char* kCeresLinearSolvers[] = {"sparse_normal_cholesky", "dense_qr", "dense_normal_cholesky", "cgnr"};
@@ -68,7 +69,7 @@ constexpr const char* kDynamicFields[] = {
     "damping",        "modified_newton"};
 constexpr const char* kInitialFields[] = {"velocity", "angular_velocity", "center"};
 constexpr const char* kSolvers[] = {"newton", "ceres"};
-constexpr const char* kControls[] = {"load", "displacement"};
+constexpr const char* kControls[] = {"load", "displacement", "arc_length"};
 constexpr const char* kControlledFields[] = {"beam", "node", "coordinate", "target"};
 constexpr const char* kOutputFields[] = {"nodes", "bodies", "relative", "vtk", "shape", "load_path"};
 
@@ -420,9 +421,21 @@ StaticOptions ReadStatic(const Fields& f, ModelBuilder* builder) {
     options.ceres.trust_region =
         static_cast<CeresOptions::TrustRegion>(ceres.Choice("trust_region", kCeresTrustRegions, 0));
   }
+  const int control = f.Choice("control", kControls, 0);
+  if (control == 2) {
+    options.control = StaticOptions::Control::kArcLength;
+    if (f.Has("arc_length")) {
+      const Fields arc(f.Required("arc_length"), f.PathOf("arc_length"), kArcLengthFields);
+      options.arc_length.target_load_factor = arc.Number("target_load_factor", options.arc_length.target_load_factor);
+      options.arc_length.max_steps = arc.Integer("max_steps", 0, options.arc_length.max_steps);
+      options.arc_length.max_path_length = arc.Number("max_path_length", options.arc_length.max_path_length);
+      options.arc_length.max_step = arc.Number("max_step", options.arc_length.max_step);
+    }
+  } else {
+    f.Forbid("arc_length", "only \"arc_length\" control takes arc_length options");
+  }
   options.Validate(f.path());
-  const bool displacement = f.Choice("control", kControls, 0) == 1;
-  if (!displacement) {
+  if (control != 1) {
     f.Forbid("controlled", "only \"displacement\" control takes a controlled node");
     return options;
   }

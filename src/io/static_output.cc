@@ -103,6 +103,16 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
                              {"rotation", h.rotation.back()}});
   }
   if (driven) json["reaction"] = summary.path.back().reaction;
+  json["negative_pivots"] = summary.path.back().negative_pivots;
+  json["critical_points"] = nlohmann::json::array();
+  for (const CriticalPoint& c : summary.critical_points) {
+    json["critical_points"].push_back({{"kind", kCriticalPointNames[static_cast<int>(c.kind)]},
+                                       {"load_factor", c.load_factor},
+                                       {"after_step", c.after},
+                                       {"negative_pivots_before", c.negative_pivots_before},
+                                       {"negative_pivots_after", c.negative_pivots_after},
+                                       {"load_alignment", c.load_alignment}});
+  }
 
   std::ostringstream out;
   out << std::setprecision(17);
@@ -120,7 +130,9 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
   }
   if (output.load_path) {
     out.str("");
-    std::vector<std::string> header = {"step", "load_factor", "iterations", "residual_norm"};
+    const bool arc = summary.path.size() > 1 && summary.path.back().path_length > 0;
+    std::vector<std::string> header = {"step", "load_factor", "iterations", "residual_norm", "negative_pivots"};
+    if (arc) header.push_back("path_length");
     for (const NodeHistory& h : tracked) {
       for (const char* c : {"_ux", "_uy", "_rotation"}) header.push_back(NodeLabel(model, h.node) + c);
     }
@@ -131,7 +143,9 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
     out << CsvRow(header);
     for (size_t k = 0; k < summary.path.size(); ++k) {
       const PathPoint& point = summary.path[k];
-      out << k << "," << point.load_factor << "," << point.iterations << "," << point.residual_norm;
+      out << k << "," << point.load_factor << "," << point.iterations << "," << point.residual_norm << ","
+          << point.negative_pivots;
+      if (arc) out << "," << point.path_length;
       for (const NodeHistory& h : tracked) {
         out << "," << h.displacement[k].x() << "," << h.displacement[k].y() << "," << h.rotation[k];
       }

@@ -4,11 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/SparseLU>
-
 #include "assembly/force_assembler.h"
-#include "linalg/sparse_ldlt.h"
 #include "solvers/step_solver.h"
+#include "solvers/tangent_factorization.h"
 
 namespace ancf {
 namespace {
@@ -16,12 +14,22 @@ namespace {
 class NewtonStepSolver : public StepSolver {
  public:
   NewtonStepSolver(const Model& model, const StaticOptions& options)
-      : system_(model), options_(options), scale_(model.StepScale()) {}
+      : system_(model), options_(options), scale_(model.StepScale()), tangent_(model, system_.symmetric()) {}
 
   const char* name() const override { return "newton"; }
 
+  const TangentFactorization* tangent() const override { return factorized_ ? &tangent_ : nullptr; }
+
+  int NegativePivotsAt(double lambda, const Eigen::VectorXd& q) override {
+    Eigen::VectorXd R;
+    system_.Evaluate(q, lambda, &R, &K_);
+    factorized_ = false;  // no longer the last Solve's
+    return tangent_.Factorize(K_, /*check_pivots=*/false) ? tangent_.NegativePivots() : -1;
+  }
+
   Result Solve(double lambda, Eigen::VectorXd* q) override {
     Result result;
+    factorized_ = false;
     Eigen::VectorXd R, step;
     for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
       result.force_scale = system_.Evaluate(*q, lambda, &R, &K_);
@@ -34,7 +42,7 @@ class NewtonStepSolver : public StepSolver {
         return result;
       }
       if (!Factorize(&result)) return result;
-      step = system_.symmetric() ? ldlt_.Solve(-R) : Eigen::VectorXd(lu_.solve(-R));
+      step = tangent_.Solve(-R);
       if (!step.allFinite()) {
         return Fail(SolveStatus::kSingular, "the Newton step is not finite: singular tangent", &result);
       }
@@ -64,60 +72,20 @@ class NewtonStepSolver : public StepSolver {
 
   // Factorizes K_; on a zero pivot names the coordinate it belongs to.
   bool Factorize(Result* result) {
-    if (!analyzed_) {
-      if (system_.symmetric()) {
-        ldlt_.Analyze(K_);
-      } else {
-        lu_.analyzePattern(K_);
-      }
-      analyzed_ = true;
+    if (tangent_.Factorize(K_)) {
+      factorized_ = true;
+      return true;
     }
-    if (!system_.symmetric()) {
-      lu_.factorize(K_);
-      if (lu_.info() == Eigen::Success) return true;
-      Fail(SolveStatus::kSingular,
-           "the tangent is singular (" + lu_.lastErrorMessage() + "): the structure is a mechanism or lacks supports",
-           result);
-      return false;
-    }
-    const bool factorized = ldlt_.Factorize(K_);
-    // A pivot at round-off marks a singular tangent. Measured: an exact mechanism leaves
-    // pivots of 1e-21..5e-18 of the largest diagonal entry (or ~eps of its own); the
-    // smallest legitimate ones, at EA L^2/EI = 1e9 or 10 000 elements, are 4e-14.
-    int worst = -1;
-    if (factorized) {
-      const Eigen::VectorXd D = ldlt_.D();
-      const Eigen::VectorXd diagonal = K_.diagonal().cwiseAbs();
-      const double largest = diagonal.maxCoeff();
-      double worst_ratio = 1;
-      for (int i = 0; i < D.size(); ++i) {
-        const int dof = ldlt_.RowOfPivot(i);
-        const double own = std::abs(D(i)) / std::max(diagonal(dof), 1e-300);
-        const double global = std::abs(D(i)) / largest;
-        if ((own < kOwnPivotRatio || global < kGlobalPivotRatio) && own < worst_ratio) {
-          worst_ratio = own;
-          worst = dof;
-        }
-      }
-      if (worst < 0) return true;
-    }
-    std::string where;
-    if (worst >= 0) where = " at " + system_.model().DescribeRaw(system_.model().DofRaw(worst));
-    Fail(SolveStatus::kSingular, "the tangent is singular" + where + ": the structure is a mechanism or lacks supports",
-         result);
+    Fail(SolveStatus::kSingular, tangent_.message(), result);
     return false;
   }
-
-  static constexpr double kOwnPivotRatio = 1e-14;
-  static constexpr double kGlobalPivotRatio = 1e-15;
 
   ForceAssembler system_;
   const StaticOptions options_;
   Eigen::VectorXd scale_;
   SparseMatrix K_;
-  SparseLDLT ldlt_;
-  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
-  bool analyzed_ = false;
+  TangentFactorization tangent_;
+  bool factorized_ = false;  // in the current Solve
 };
 
 }  // namespace

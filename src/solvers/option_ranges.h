@@ -24,6 +24,11 @@ inline constexpr int kMaxIterations = 1000;
 inline constexpr double kStoredStateBudget = 1024.0 * 1024 * 1024;  // bytes
 inline constexpr long kMaxLoadSteps = 1000000;
 inline constexpr long kMaxSamples = 1000000;
+// Arc-length paths: a target load factor, a path length and a step within +-1e6 (loads are
+// scaled by them: beyond, the scene's loads are mis-sized); the steps a path takes when its
+// max_steps does not say (fewer when the memory budget is smaller).
+inline constexpr double kMaxLoadFactor = 1e6;
+inline constexpr int kMaxArcSteps = 10000;
 
 inline void RequireNewtonTolerance(double value, const std::string& path) {
   RequirePositiveIn(value, kMinNewtonTolerance, kMaxNewtonTolerance, path);

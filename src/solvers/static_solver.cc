@@ -11,8 +11,10 @@
 #include "common/format.h"
 #include "common/require.h"
 #include "model/beam_sampling.h"
+#include "solvers/arc_length.h"
 #include "solvers/ceres_solver.h"
 #include "solvers/option_ranges.h"
+#include "solvers/path_stability.h"
 #include "solvers/step_solver.h"
 
 namespace ancf {
@@ -42,6 +44,35 @@ const char* StatusName(SolveStatus status) {
   return "unknown";
 }
 
+namespace {
+
+void ValidateArcLength(const StaticOptions& options, const std::string& path) {
+  const ArcLengthOptions& arc_length = options.arc_length;
+  if (options.solver != StaticOptions::Solver::kNewton)
+    throw InputError(path + ".solver", "arc-length continuation runs on Newton only");
+  if (!options.load_factors.empty()) {
+    throw InputError(path + ".load_factors", "not with arc-length continuation: its steps follow the path");
+  }
+  const std::string arc = path + ".arc_length";
+  const double target = arc_length.target_load_factor;
+  if (!(target != 0 && std::abs(target) <= kMaxLoadFactor)) {
+    throw InputError(arc + ".target_load_factor",
+                     "must be nonzero, within +-" + Show(kMaxLoadFactor) + ", got " + Show(target));
+  }
+  RequireCount(arc_length.max_steps, 0, kMaxLoadSteps, arc + ".max_steps", "each converged step keeps a state");
+  if (!(arc_length.max_path_length >= 0 && arc_length.max_path_length <= kMaxLoadFactor)) {
+    throw InputError(arc + ".max_path_length", "must be 0 (no limit) or positive up to " + Show(kMaxLoadFactor) +
+                                                   ", got " + Show(arc_length.max_path_length));
+  }
+  if (!(arc_length.max_step == 0 ||
+        (arc_length.max_step >= options.min_step && arc_length.max_step <= kMaxLoadFactor))) {
+    throw InputError(arc + ".max_step", "must be 0 (the first step's length) or in [min_step, " + Show(kMaxLoadFactor) +
+                                            "], got " + Show(arc_length.max_step));
+  }
+}
+
+}  // namespace
+
 void StaticOptions::Validate(const std::string& path) const {
   const std::string factors_path = path + ".load_factors";
   RequireCount(static_cast<long>(load_factors.size()), 0, kMaxLoadSteps, factors_path,
@@ -63,6 +94,7 @@ void StaticOptions::Validate(const std::string& path) const {
   // Steps of lambda below 1e-12 are a few thousand roundings of it; 1 allows no cut-back.
   RequirePositiveIn(min_step, 1e-12, 1, path + ".min_step");
   RequireNewtonTolerance(tolerance, path + ".tolerance");
+  if (control == Control::kArcLength) ValidateArcLength(*this, path);
   if (ceres.trust_region == CeresOptions::TrustRegion::kDogleg &&
       ceres.linear_solver == CeresOptions::LinearSolver::kCgnr) {
     throw InputError(path + ".ceres.trust_region", "dogleg needs a factorizing linear solver, not \"cgnr\"");
@@ -71,11 +103,23 @@ void StaticOptions::Validate(const std::string& path) const {
 
 void StaticOptions::ValidateFor(const Model& model, const std::string& path) const {
   Validate(path);
+  const bool arc = control == Control::kArcLength;
+  if (arc && model.driven()) {
+    throw InputError(path + ".control",
+                     "arc-length continuation scales the loads; the model drives a coordinate "
+                     "(displacement control): use one or the other");
+  }
+  if (arc && model.loads().empty()) throw InputError(path + ".control", "arc-length continuation needs loads");
   const bool listed = !load_factors.empty();
-  const double states = (listed ? load_factors.size() : load_steps) + 1.0;  // and the reference
+  const double states = (arc      ? std::max(arc_length.max_steps, 1)
+                         : listed ? load_factors.size()
+                                  : load_steps) +
+                        1.0;  // and the reference
   const double bytes = states * (8.0 * model.num_dofs() + sizeof(PathPoint));
   if (bytes > kStoredStateBudget) {
-    throw InputError(path + (listed ? ".load_factors" : ".load_steps"),
+    throw InputError(path + (arc      ? ".arc_length.max_steps"
+                             : listed ? ".load_factors"
+                                      : ".load_steps"),
                      "the load path would keep " + Show(states) + " states of " + std::to_string(model.num_dofs()) +
                          " dofs, " + ShowBytes(bytes) + ", more than the " + ShowBytes(kStoredStateBudget) + " budget");
   }
@@ -87,16 +131,26 @@ std::string StaticSummary::BriefReport() const {
       << load_factor << ", " << steps << " steps (" << rejected_steps << " rejected), " << iterations
       << " iterations, residual " << residual_norm << " (force scale " << force_scale << "), "
       << wall_time_seconds * 1e3 << " ms";
+  for (const CriticalPoint& c : critical_points) {
+    out << "\n  " << kCriticalPointNames[static_cast<int>(c.kind)] << " point at load factor " << Show(c.load_factor)
+        << " (after step " << c.after << "; negative eigenvalues of the tangent " << c.negative_pivots_before << " -> "
+        << c.negative_pivots_after << ")";
+  }
+  if (path.back().negative_pivots > 0) {
+    out << "\n  the last state is unstable: " << path.back().negative_pivots << " negative eigenvalues of the tangent";
+  }
   if (!warning.empty()) out << "\n  warning: " << warning;
   return out.str();
 }
 
 StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver,
-                             const StaticObserver& observe) {
+                             const StaticObserver& observe, const IterationObserver& iterate) {
   const auto start = std::chrono::steady_clock::now();
   StaticSummary summary;
   summary.solver = solver->name();
   summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+  LoadPathStability stability(model, options, solver, iterate);
+  stability.ExamineStart(&summary.path.back());
 
   const std::vector<double> targets = Targets(options);
   size_t next = 0;
@@ -133,9 +187,9 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
       ++summary.steps;
       if (lambda == targets[next]) ++next;
       if (result.iterations <= kEasyStep) step *= 2;
-      if (!observe) continue;
       try {
-        observe(summary.path.back());
+        stability.ExamineStep(&summary);
+        if (observe) observe(summary.path.back());
       } catch (const StopRun& stop) {
         summary.message = stop.reason;
         stopped = true;
@@ -182,23 +236,82 @@ std::string FirstStrainExcess(const Model& model, const std::vector<PathPoint>& 
   return "";
 }
 
+// The model's and the path's warnings, after those the path left (jumps across limit points).
+void AddWarnings(const Model& model, StaticSummary* summary) {
+  std::vector<std::string> warnings{model.MembraneLockingWarning(), summary->warning,
+                                    FirstStrainExcess(model, summary->path)};
+  if (summary->path.size() > 1 && summary->critical_points.empty()) {
+    // A path that met no critical point but is unstable: it started so, or jumped.
+    for (const PathPoint& point : summary->path) {
+      if (point.negative_pivots <= 0) continue;
+      warnings.push_back("the equilibrium at load factor " + Show(point.load_factor) + " is unstable (" +
+                         std::to_string(point.negative_pivots) + " negative eigenvalues of the tangent)");
+      break;
+    }
+  }
+  summary->warning.clear();
+  for (const std::string& warning : warnings) {
+    if (!warning.empty()) summary->warning += (summary->warning.empty() ? "" : "; ") + warning;
+  }
+}
+
+// The number of states an arc-length path may keep: its max_steps, or as many as the budget
+// allows up to kMaxArcSteps.
+int ArcStepCap(const Model& model, const ArcLengthOptions& options) {
+  if (options.max_steps > 0) return options.max_steps;
+  const double state = 8.0 * model.num_dofs() + sizeof(PathPoint);
+  return static_cast<int>(std::min<double>(kMaxArcSteps, kStoredStateBudget / state - 1));
+}
+
+StaticSummary SolveArcLength(const Model& model, const StaticOptions& options, const StaticObserver& observe,
+                             const IterationObserver& iterate) {
+  const auto start = std::chrono::steady_clock::now();
+  PathCorrector corrector(model, options);
+  corrector.set_iteration_observer(iterate);
+  StaticSummary summary;
+  summary.solver = "newton";
+  summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+  const ArcLengthOptions& arc = options.arc_length;
+  if (!corrector.Calibrate({summary.path[0].q, 0.0})) {
+    summary.status = SolveStatus::kSingular;
+    summary.message = corrector.message().empty() ? "the loads move no free coordinate: no path to follow"
+                                                  : corrector.message() + " in the reference state";
+  } else {
+    ArcLengthLimits limits;
+    limits.target = arc.target_load_factor;
+    limits.max_steps = ArcStepCap(model, arc);
+    limits.steps_are_a_stop = arc.max_steps > 0;
+    limits.max_path_length = arc.max_path_length;
+    limits.first_step = std::abs(arc.target_load_factor) / options.load_steps;
+    limits.max_step = arc.max_step > 0 ? arc.max_step : limits.first_step;
+    limits.min_step = options.min_step;
+    TraceArcLength(&corrector, limits, observe, &summary);
+  }
+  summary.load_factor = summary.path.back().load_factor;
+  summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
 }  // namespace
 
 StaticSummary SolveStatic(const Model& model, const StaticOptions& options, const StaticObserver& observe,
                           const IterationObserver& iterate) {
   options.ValidateFor(model);
   model.RequireStatic();
+  if (options.control == StaticOptions::Control::kArcLength) {
+    StaticSummary summary = SolveArcLength(model, options, observe, iterate);
+    AddWarnings(model, &summary);
+    return summary;
+  }
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<StepSolver> solver = options.solver == StaticOptions::Solver::kCeres
                                            ? MakeCeresStepSolver(model, options)
                                            : MakeNewtonStepSolver(model, options);
   solver->set_iteration_observer(iterate);
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  StaticSummary summary = FollowLoadPath(model, options, solver.get(), observe);
+  StaticSummary summary = FollowLoadPath(model, options, solver.get(), observe, iterate);
   summary.wall_time_seconds += setup;  // the solver's pattern and workspace are part of the solve
-  summary.warning = model.MembraneLockingWarning();
-  const std::string strains = FirstStrainExcess(model, summary.path);
-  if (!strains.empty()) summary.warning += (summary.warning.empty() ? "" : "; ") + strains;
+  AddWarnings(model, &summary);
   if (model.driven()) {
     const ForceAssembler assembler(model);
     for (PathPoint& point : summary.path) point.reaction = assembler.DrivenReaction(point.q, point.load_factor);

@@ -13,6 +13,8 @@
 
 namespace ancf {
 
+class TangentFactorization;
+
 // Newton iterations at or below which a step counts as easy: the next step may double (the
 // load step of the static path, the time step of the dynamic one).
 constexpr int kEasyStep = 4;
@@ -31,6 +33,13 @@ class StepSolver {
   virtual const char* name() const = 0;
   // May throw StopRun from the iteration observer.
   virtual Result Solve(double lambda, Eigen::VectorXd* q) = 0;
+  // The tangent the last Solve factorized last, at an iterate within the last correction of
+  // its result; null when it factorized none (a state in equilibrium from the start) or keeps
+  // no factorization (Ceres).
+  virtual const TangentFactorization* tangent() const { return nullptr; }
+  // The tangent's number of negative eigenvalues at (q, lambda) (TangentFactorization), or -1
+  // if this solver keeps no factorization (Ceres) or K has an exact zero pivot there.
+  virtual int NegativePivotsAt(double /*lambda*/, const Eigen::VectorXd& /*q*/) { return -1; }
   void set_iteration_observer(const IterationObserver& observer) { observer_ = observer; }
 
  protected:
@@ -47,6 +56,6 @@ std::unique_ptr<StepSolver> MakeNewtonStepSolver(const Model& model, const Stati
 
 // The load path of SolveStatic with a given step solver (its setup not timed).
 StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, StepSolver* solver,
-                             const StaticObserver& observe = nullptr);
+                             const StaticObserver& observe = nullptr, const IterationObserver& iterate = nullptr);
 
 }  // namespace ancf

@@ -90,6 +90,6 @@ def test_names_with_commas_and_quotes_survive_the_csv_files(tmp_path):
     with open(out / "shape.csv", newline="") as f:
         rows = list(csv.reader(f))
     assert all(len(row) == 6 for row in rows) and {row[0] for row in rows[1:]} == {name}
-    assert plot._read_csv(out / "load_path.csv")[0][4:] == [name + "_4_ux", name + "_4_uy", name + "_4_rotation"]
+    assert plot._read_csv(out / "load_path.csv")[0][5:] == [name + "_4_ux", name + "_4_uy", name + "_4_rotation"]
     assert list(plot._shape_polylines(out / "shape.csv")) == [name]
     assert {p.name for p in plot.plot_output_dir(out)} == {"shape.png", "load_path.png"}

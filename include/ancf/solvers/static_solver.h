@@ -38,12 +38,32 @@ struct CeresOptions {
   TrustRegion trust_region = TrustRegion::kLevenbergMarquardt;
 };
 
+// Arc-length continuation (Riks' normal plane with Ramm's update, docs/static-solver.md "Arc
+// length"): the load factor becomes an unknown, and each step advances a given distance along
+// the equilibrium path in (q, lambda), so the path goes through limit points and snap-backs
+// that load control cannot pass. Distances are measured in load factor at the initial
+// stiffness: a short step from the reference along the tangent, of length s, raises lambda by s.
+// The first step is target_load_factor / load_steps long; a failed step is halved down to
+// min_step, and a step after an easy one doubles up to max_step.
+struct ArcLengthOptions {
+  double target_load_factor = 1;  // stop on reaching it, landing on it exactly; nonzero, |.| <= 1e6
+  int max_steps = 0;              // stop after this many steps; 0: no stop of its own (kMaxArcSteps)
+  double max_path_length = 0;     // stop once the path is this long; 0: no stop of its own
+  double max_step = 0;            // longest step; 0: the first step's length
+};
+
 // The load path and the equilibrium iteration. Defaults give converged digits: the step test
 // of 1e-10 (relative to the structure's size) leaves an error far below it, because Newton
 // converges quadratically (docs/static-solver.md).
 struct StaticOptions {
   enum class Solver { kNewton, kCeres };
   Solver solver = Solver::kNewton;
+  // kLoad: lambda follows load_steps or load_factors (also displacement control, when the model
+  // drives a coordinate). kArcLength: arc-length continuation, load_steps giving the first step
+  // (Newton only; not with a driven coordinate or load_factors).
+  enum class Control { kLoad, kArcLength };
+  Control control = Control::kLoad;
+  ArcLengthOptions arc_length;       // control kArcLength only
   std::vector<double> load_factors;  // increasing, in (0, 1], ending at 1; empty: uniform load_steps
   int load_steps = 1;                // more steps: more robust on strongly nonlinear paths, slower
   double min_step = 1e-4;            // smallest load-factor step before the solve gives up
@@ -67,7 +87,28 @@ struct PathPoint {
   double residual_norm = 0;  // max-norm of R at the accepted point
   Eigen::VectorXd q;
   double reaction = 0;  // a model with a driven coordinate: the force the drive applies there
+  // The tangent's inertia there: its number of negative eigenvalues, counted as the negative
+  // pivots of LDL^T (Sylvester). 0: stable; -1: not known (follower loads: K unsymmetric).
+  int negative_pivots = -1;
+  double path_length = 0;  // arc-length paths: the distance travelled (ArcLengthOptions)
 };
+
+// A point where the tangent turns singular between two converged points of the path, located
+// to round-off by regula falsi on the eigenvalue of K that crosses zero. A limit point: the
+// load factor has a maximum or minimum along the path there (the critical mode does work
+// against the load: phi . Q != 0). A bifurcation point: another equilibrium branch crosses the
+// path (phi . Q = 0, e.g. a straight column at its Euler load).
+struct CriticalPoint {
+  enum class Kind { kLimit, kBifurcation };
+  Kind kind = Kind::kLimit;
+  double load_factor = 0;
+  int after = 0;  // index in StaticSummary::path of the converged point before it
+  int negative_pivots_before = 0, negative_pivots_after = 0;
+  Eigen::VectorXd q;          // the state there
+  Eigen::VectorXd mode;       // the critical mode (K phi = 0), in the free coordinates, |phi|_inf = 1
+  double load_alignment = 0;  // |phi . Q| / (|phi| |Q|) in the scaled coordinates: 0 at a bifurcation
+};
+inline constexpr const char* kCriticalPointNames[] = {"limit", "bifurcation"};
 
 struct StaticSummary {
   SolveStatus status = SolveStatus::kNotConverged;
@@ -82,9 +123,12 @@ struct StaticSummary {
   double wall_time_seconds = 0;  // the solve, the solver's setup included
   // A rule that locks (Model::MembraneLockingWarning); the first converged point with a strain
   // outside the elements' range (|strain| > 0.1, model/beam_sampling.h), naming the beam,
-  // element and value; joined by "; ".
+  // element and value; a load step that jumped across a limit point to another branch (load
+  // control: arc-length continuation traces the snap); the first unstable state of the path;
+  // joined by "; ".
   std::string warning;
-  std::vector<PathPoint> path;  // starts with the reference state at lambda = 0
+  std::vector<PathPoint> path;                 // starts with the reference state at lambda = 0
+  std::vector<CriticalPoint> critical_points;  // in path order
 
   bool usable() const { return status == SolveStatus::kConverged; }
   const Eigen::VectorXd& q() const { return path.back().q; }
