@@ -5,6 +5,7 @@
 // measured at 64 elements over the load path, times two. EA L^2/EI = 1e7 keeps the axial
 // effect (~alpha / 1e7 of L) below every tolerance used against the inextensible reference.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -150,6 +151,47 @@ INSTANTIATE_TEST_SUITE_P(Formulations, Reference, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            return std::string(info.param.formulation);
                          });
+
+// The default stopping rule leaves the answer within 1e-12 of the fully converged one
+// (tolerance 1e-15) at every point of the path: positions relative to L, slopes to 1. The
+// cases are those where the residual test alone stopped short (measured before the rule
+// applied its correction, scripts/stopping_study.py: 8.5e-12, 1.2e-12, 1.4e-11, 1.2e-11;
+// now 4e-16 to 3e-15). Both solves follow the same load factors and iterate identically
+// until the default stops, so the default never takes more iterations in a step than the
+// tight solve: its last digits cost at most the one correction after the residual test.
+TEST(StoppingRule, DefaultMatchesTightSolve) {
+  struct Stop {
+    TestScene scene;
+    const char* what;
+  };
+  const Stop cases[] = {
+      {testing::S1("gerstmayr_irschik", 16, 10.0, 10, 1e3), "S1 gerstmayr_irschik EA L^2/EI = 1e3"},
+      {testing::S1("gerstmayr_irschik", 16, 10.0, 10, 1e5), "S1 gerstmayr_irschik EA L^2/EI = 1e5"},
+      {testing::S1("chord_frame", 16, 10.0, 10, 1e3), "S1 chord_frame EA L^2/EI = 1e3"},
+      {testing::S2("berzeri_shabana", 32, 1.0, 8, 1e3), "S2 berzeri_shabana EA L^2/EI = 1e3"},
+  };
+  for (const Stop& c : cases) {
+    const Model model = BuildModel(c.scene);
+    StaticOptions tight = c.scene.analysis;
+    tight.tolerance = 1e-15;
+    const StaticSummary by_default = SolveStatic(model, c.scene.analysis);
+    const StaticSummary converged = SolveStatic(model, tight);
+    ASSERT_TRUE(by_default.usable()) << c.what << ": " << by_default.message;
+    ASSERT_TRUE(converged.usable()) << c.what << ": " << converged.message;
+    ASSERT_EQ(by_default.path.size(), converged.path.size()) << c.what;
+    const Eigen::VectorXd scale = model.StepScale();
+    double worst = 0;
+    for (size_t k = 0; k < by_default.path.size(); ++k) {
+      ASSERT_EQ(by_default.path[k].load_factor, converged.path[k].load_factor) << c.what;
+      worst =
+          std::max(worst, (by_default.path[k].q - converged.path[k].q).cwiseQuotient(scale).lpNorm<Eigen::Infinity>());
+      EXPECT_LE(by_default.path[k].iterations, converged.path[k].iterations) << c.what << " point " << k;
+    }
+    EXPECT_LE(worst, 1e-12) << c.what;
+    std::printf("%s: default %.1e from the converged path, %d iterations (tolerance 1e-15: %d)\n", c.what, worst,
+                by_default.iterations, converged.iterations);
+  }
+}
 
 }  // namespace
 }  // namespace ancf

@@ -29,7 +29,13 @@ class NewtonStepSolver : public StepSolver {
       Report(lambda, iteration, result.residual_norm);
       if (!std::isfinite(result.residual_norm))
         return Fail(SolveStatus::kNonFinite, "the residual is not finite", &result);
-      if (result.residual_norm <= options_.tolerance * result.force_scale) {
+      // A residual within the tolerance of the forces is at or near their round-off floor,
+      // yet the state's error is K^-1 R, up to cond(K) times more (measured: 1.9e-10 of the
+      // size for berzeri_shabana S2 at EA L^2/EI = 1e3): the correction it implies is still
+      // applied, one last iteration that leaves about its square, and the state accepted
+      // whatever its size, so a floor above the step test still ends the iteration.
+      const bool last = result.residual_norm <= options_.tolerance * result.force_scale;
+      if (last && result.residual_norm == 0) {  // exact equilibrium, e.g. no load
         result.status = SolveStatus::kConverged;
         return result;
       }
@@ -40,7 +46,7 @@ class NewtonStepSolver : public StepSolver {
       }
       *q += step;
       result.iterations = iteration;
-      if (step.cwiseQuotient(scale_).lpNorm<Eigen::Infinity>() <= options_.tolerance) {
+      if (last || step.cwiseQuotient(scale_).lpNorm<Eigen::Infinity>() <= options_.tolerance) {
         result.force_scale = system_.Evaluate(*q, lambda, &R, nullptr);
         result.residual_norm = R.lpNorm<Eigen::Infinity>();
         if (!std::isfinite(result.residual_norm))
