@@ -4,8 +4,11 @@
 
 #include "solvers/integrators.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -210,6 +213,70 @@ TEST(Damping, StrainRateDampingDecaysTheFirstModeAtItsClosedFormRate) {
   EXPECT_LT(summary.energy_drift, 1e-3);
   const int dissipated = recorder.Column("dissipated");
   EXPECT_GT(recorder.rows().back()[dissipated], 0.0);
+}
+
+// The default stopping rule leaves each step within 1e-12 of the fully converged run
+// (tolerance 1e-14, where both runs still take the same 200 steps; 1e-15 is at round-off):
+// a tip force EI/L^2 applied at t = 0 to a cantilever at rest (16 elements, EA L^2/EI = 1e4,
+// rho A = 1, h = 1e-3). Measured over 1 s before the rule held the error a reused matrix
+// leaves: 7.5e-12 (generalized-alpha) and 1.0e-10 (midpoint); now 3e-14 and 3e-13. The
+// last digits come from passes with the matrix kept (forces only: 1183 iterations against
+// 945 for midpoint), so the default needs no more factorizations than the tight run; with
+// full Newton both runs iterate alike until the default stops, so it needs no more of either.
+TEST(StoppingRule, StepLoadMatchesTightRun) {
+  TestScene scene;
+  BeamSpec beam;
+  beam.name = "cantilever";
+  beam.length = 1;
+  beam.elements = 16;
+  beam.section.EA = 1e4;
+  beam.section.EI = 1;
+  beam.section.rhoA = 1;
+  beam.section.formulation = "gerstmayr_irschik";
+  scene.beams.push_back(beam);
+  SupportSpec clamp;
+  clamp.node = {0, 0, "supports[0]"};
+  scene.supports.push_back(clamp);
+  LoadSpec force;
+  force.type = LoadSpec::Type::kForce;
+  force.node = {0, 16, "loads[0]"};
+  force.value = Eigen::Vector2d(0, -1);
+  scene.loads.push_back(force);
+  const Model model = BuildModel(scene);
+  const Eigen::VectorXd scale = model.StepScale();
+  for (const auto integrator : {DynamicOptions::Integrator::kGeneralizedAlpha, DynamicOptions::Integrator::kMidpoint})
+    for (const bool modified : {true, false}) {
+      DynamicOptions options;
+      options.integrator = integrator;
+      options.modified_newton = modified;
+      options.time_step = 1e-3;
+      options.end_time = 0.2;
+      DynamicOptions tight = options;
+      tight.tolerance = 1e-14;
+      std::vector<Eigen::VectorXd> path, converged_path;
+      const DynamicSummary by_default =
+          Integrate(model, options, InitialMotion{}, [&](const DynamicState& s) { path.push_back(s.q); });
+      const DynamicSummary converged =
+          Integrate(model, tight, InitialMotion{}, [&](const DynamicState& s) { converged_path.push_back(s.q); });
+      const std::string name = std::string(IntegratorName(integrator)) + (modified ? "" : ", full Newton");
+      ASSERT_TRUE(by_default.usable()) << name << ": " << by_default.message;
+      ASSERT_TRUE(converged.usable()) << name << ": " << converged.message;
+      ASSERT_EQ(by_default.rejected_steps + converged.rejected_steps, 0) << name;
+      ASSERT_EQ(path.size(), converged_path.size()) << name;
+      double worst = 0;
+      for (size_t k = 0; k < path.size(); ++k) {
+        worst = std::max(worst, (path[k] - converged_path[k]).cwiseQuotient(scale).lpNorm<Eigen::Infinity>());
+      }
+      EXPECT_LE(worst, 1e-12) << name;
+      EXPECT_LE(by_default.factorizations, converged.factorizations) << name;
+      if (!modified) {
+        EXPECT_LE(by_default.iterations, converged.iterations) << name;
+      }
+      std::printf(
+          "%s: default %.1e from the converged run; %d iterations, %d factorizations (tolerance 1e-14: %d, %d)\n",
+          name.c_str(), worst, by_default.iterations, by_default.factorizations, converged.iterations,
+          converged.factorizations);
+    }
 }
 
 }  // namespace

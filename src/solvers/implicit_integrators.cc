@@ -37,6 +37,13 @@ struct Workspace {
 // state may have moved since it was formed).
 constexpr double kReuseContraction = 0.1;
 constexpr int kMaxMatrixAge = 32;
+// A correction from a reused matrix leaves an error of about theta / (1 - theta) times its
+// norm, and the steps' errors add up over a run: the iterate is accepted when that error is
+// within this fraction of the tolerance (1e-16 of the structure's size at the default 1e-10,
+// round-off, as full Newton's quadratic convergence leaves it). Measured at 1e-2: D1 (2000
+// steps) ended 2.2e-10 from the converged run, at 1e-6 9.4e-13 (docs/dynamics.md). Where
+// round-off keeps the corrections from contracting, a full iteration ends the step.
+constexpr double kErrorLeft = 1e-6;
 
 struct NewtonOutcome {
   bool converged = false;
@@ -53,8 +60,8 @@ struct NewtonOutcome {
 // and contraction theta = n_k / n_(k-1), the error left after applying a correction is about
 // theta / (1 - theta) n_k (Hairer & Wanner, IV.8). theta is measured in the step, or carried
 // from the last step that measured it. An iterate is accepted, as in full Newton, when its
-// correction is within the tolerance, and with a reused matrix only when theta <= 1/2, so
-// what is left is at most the correction. Otherwise the iterate gets a full Newton iteration.
+// correction is within the tolerance, and with a reused matrix only when the error left is
+// also within kErrorLeft of it. Otherwise the iterate gets a full Newton iteration.
 template <typename Move>
 NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver, const DynamicOptions& options,
                         const Eigen::VectorXd& scale, double s, double s_C, EvaluationPoint* point,
@@ -106,7 +113,12 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
       const bool measured = std::isfinite(last_norm);
       const double theta = measured ? norm / last_norm : w->contraction;
       if (measured) w->contraction = theta;
-      if (norm <= options.tolerance && theta <= 0.5) {
+      // Within the tolerance, the iterate is accepted once the error it leaves is within
+      // kErrorLeft of it; at the last iteration of the budget, as a fallback, once that error
+      // is at most the correction (theta <= 1/2).
+      const bool settled = theta * norm <= kErrorLeft * options.tolerance * (1 - theta);
+      const bool last = outcome.iterations >= options.max_iterations;
+      if (norm <= options.tolerance && (settled || (last && theta <= 0.5))) {
         apply();
         outcome.converged = true;
         return outcome;
