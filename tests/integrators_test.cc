@@ -91,13 +91,9 @@ TEST(Integrators, MidpointConservesAngularMomentumExactly) {
       // generalized-alpha and RK4; 9e-13 with modified Newton).
       EXPECT_LT(d.linear, 1e-11);
       if (integrator == DynamicOptions::Integrator::kMidpoint) {
-        if (modified_newton) {
-          // Each step leaves at most the tolerance (1e-10, relative) in q: over 2000 steps at
-          // most 2000 * 1e-10 of the momentum. Measured 1.6e-10 of 0.5.
-          EXPECT_LT(d.angular, 2000 * scene.dynamic.tolerance * d.angular_scale);
-        } else {
-          EXPECT_LT(d.angular, 2e-12 * d.angular_scale);  // measured 1.9e-13 of 0.5
-        }
+        // Round-off also with modified Newton, whose accepted iterates leave an error of
+        // 1e-16 of the size a step: measured 3.7e-13 (full Newton), 2.7e-13 (modified) of 0.5.
+        EXPECT_LT(d.angular, 2e-12 * d.angular_scale);
         EXPECT_LT(d.energy, 1e-3);  // symplectic: bounded, not conserved
       } else if (integrator == DynamicOptions::Integrator::kGeneralizedAlpha) {
         EXPECT_GT(d.angular, 1e-7 * d.angular_scale);  // measured 9e-6 of 0.5: the contrast
