@@ -28,6 +28,7 @@ namespace ancf::python {
 namespace {
 
 constexpr const char* kSolvers[] = {"newton", "ceres"};
+constexpr const char* kControls[] = {"load", "arc_length"};  // StaticOptions::Control order
 
 void BindOptions(py::module_& m) {
   py::class_<StaticOptions>(m, "StaticOptions", "Load path and equilibrium iteration (docs/static-solver.md).")
@@ -43,7 +44,20 @@ void BindOptions(py::module_& m) {
       .def_readwrite("min_step", &StaticOptions::min_step)
       .def_readwrite("max_iterations", &StaticOptions::max_iterations)
       .def_readwrite("tolerance", &StaticOptions::tolerance)
+      .def_property(
+          "control", [](const StaticOptions& o) { return kControls[static_cast<int>(o.control)]; },
+          [](StaticOptions& o, const std::string& name) {
+            o.control = static_cast<StaticOptions::Control>(Choice(name, kControls, "static_options.control"));
+          },
+          "\"load\" (load_steps or load_factors) or \"arc_length\" (docs/static-solver.md, \"Arc length\")")
+      .def_readwrite("arc_length", &StaticOptions::arc_length)
       .def("validate", [](const StaticOptions& o) { o.Validate(); });
+  py::class_<ArcLengthOptions>(m, "ArcLengthOptions", "Where an arc-length path stops (docs/scene-format.md).")
+      .def(py::init<>())
+      .def_readwrite("target_load_factor", &ArcLengthOptions::target_load_factor)
+      .def_readwrite("max_steps", &ArcLengthOptions::max_steps)
+      .def_readwrite("max_path_length", &ArcLengthOptions::max_path_length)
+      .def_readwrite("max_step", &ArcLengthOptions::max_step);
   py::class_<DampingOptions>(m, "DampingOptions")
       .def(py::init<>())
       .def_readwrite("strain_rate", &DampingOptions::strain_rate)
@@ -82,12 +96,15 @@ py::dict StaticResult(const Model& model, const StaticSummary& s) {
   const Eigen::Index points = static_cast<Eigen::Index>(s.path.size());
   Eigen::VectorXd factors(points), reactions(points);
   Eigen::MatrixXd q(points, model.num_dofs()), x(points, model.num_raw());
-  Eigen::VectorXi iterations(points);
+  Eigen::VectorXi iterations(points), negative_pivots(points);
+  Eigen::VectorXd path_length(points);
   for (Eigen::Index k = 0; k < points; ++k) {
     const PathPoint& p = s.path[k];
     factors(k) = p.load_factor;
     reactions(k) = p.reaction;
     iterations(k) = p.iterations;
+    negative_pivots(k) = p.negative_pivots;
+    path_length(k) = p.path_length;
     q.row(k) = p.q.transpose();
     x.row(k) = model.Expand(p.q, p.load_factor).transpose();
   }
@@ -108,6 +125,22 @@ py::dict StaticResult(const Model& model, const StaticSummary& s) {
   d["step_iterations"] = iterations;
   d["q"] = q;
   d["x"] = x;
+  d["negative_pivots"] = negative_pivots;
+  d["path_length"] = path_length;
+  py::list critical;
+  for (const CriticalPoint& c : s.critical_points) {
+    py::dict point;
+    point["kind"] = kCriticalPointNames[static_cast<int>(c.kind)];
+    point["load_factor"] = c.load_factor;
+    point["after_step"] = c.after;
+    point["negative_pivots_before"] = c.negative_pivots_before;
+    point["negative_pivots_after"] = c.negative_pivots_after;
+    point["load_alignment"] = c.load_alignment;
+    point["q"] = c.q;
+    point["mode"] = c.mode;
+    critical.append(point);
+  }
+  d["critical_points"] = critical;
   if (model.driven()) d["reactions"] = reactions;
   return d;
 }

@@ -201,3 +201,38 @@ def test_keyword_overrides_leave_the_options_object_alone(scenes):
     result = ancf.simulate(scene.model, scene.analysis.dynamic, end_time=0.01)
     assert result.time_reached == pytest.approx(0.01)
     assert scene.analysis.dynamic.end_time == before
+
+
+def test_arc_length_through_the_von_mises_snap():
+    # The repository's truss scene under a dead load of 4 (above its limit load 2.9605) with
+    # arc-length control: both limit points of the truss formula, located to round-off.
+    scene = json.loads((SOURCE / "scenes" / "von_mises_truss_snap_through.json").read_text())
+    scene["loads"] = [{"type": "force", "beam": "left", "node": "end", "value": [0, -4]}]
+    scene["analysis"] = {"type": "static", "control": "arc_length", "load_steps": 20}
+    result = ancf.run(json.dumps(scene))
+    assert result.status == "converged" and result.load_factor == 1.0
+    a, h, EA = 1.0, 0.2, 1000.0
+    L0 = math.hypot(a, h)
+
+    def load(v):  # the downward load holding the apex at depth v
+        L = math.hypot(a, h - v)
+        return -2 * EA * (L / L0 - 1) * (h - v) / L
+
+    def limit(lo, hi):  # the extremum of load(v) in (lo, hi), by golden-section search
+        g = (math.sqrt(5) - 1) / 2
+        sign = 1 if lo < h else -1
+        for _ in range(200):
+            m1, m2 = hi - g * (hi - lo), lo + g * (hi - lo)
+            if sign * load(m1) > sign * load(m2):
+                hi = m2
+            else:
+                lo = m1
+        return load(0.5 * (lo + hi)) / 4
+
+    kinds = [c["kind"] for c in result.critical_points]
+    assert kinds == ["limit", "limit"]
+    # Golden section finds the extremum's value to ~eps of it (the value is flat there).
+    assert abs(result.critical_points[0]["load_factor"] - limit(0, h)) < 1e-12
+    assert abs(result.critical_points[1]["load_factor"] - limit(h, 2 * h)) < 1e-12
+    assert set(result.negative_pivots.tolist()) == {0, 1}
+    assert np.all(np.diff(result.path_length) > 0)
