@@ -213,6 +213,24 @@ TEST(SceneReader, AppliesDefaults) {
   EXPECT_TRUE(scene.output.load_path);
 }
 
+// Arc-length control and its stops; unset fields keep their defaults.
+TEST(SceneReader, ReadsArcLengthControl) {
+  const char* kLoaded = R"(, "supports": [{"type": "clamp", "beam": "a", "node": "start"}],
+      "loads": [{"type": "force", "beam": "a", "node": "end", "value": [0, -1]}])";
+  const Scene scene = ParseScene(Text(kBeamA, kLoaded, R"({"type": "static", "control": "arc_length", "load_steps": 8,
+      "arc_length": {"target_load_factor": -2, "max_steps": 30, "max_path_length": 5}})"));
+  const StaticOptions& options = scene.analysis.statics;
+  EXPECT_EQ(options.control, StaticOptions::Control::kArcLength);
+  EXPECT_EQ(options.load_steps, 8);
+  EXPECT_EQ(options.arc_length.target_load_factor, -2);
+  EXPECT_EQ(options.arc_length.max_steps, 30);
+  EXPECT_EQ(options.arc_length.max_path_length, 5);
+  EXPECT_EQ(options.arc_length.max_step, 0);
+  const Scene plain = ParseScene(Text(kBeamA, kLoaded, R"({"type": "static", "control": "arc_length"})"));
+  EXPECT_EQ(plain.analysis.statics.arc_length.target_load_factor, 1);
+  EXPECT_EQ(plain.analysis.statics.arc_length.max_steps, 0);
+}
+
 // A beam given by its end point takes the length |end - start|; a matching length is accepted.
 TEST(SceneReader, EndPointGivesLengthAndDirection) {
   const std::string beam =
@@ -424,6 +442,19 @@ const BadScene kBadScenes[] = {
     {"unknown_analysis_field", Analysis(R"({"type": "static", "steps": 4})"),
      "analysis.steps: unknown field; known: type, solver, control, load_steps, load_factors, "
      "min_step, max_iterations, tolerance, controlled, ceres, modes, arc_length"},
+    {"arc_length_without_its_control", Analysis(R"({"type": "static", "arc_length": {"max_steps": 3}})"),
+     R"(analysis.arc_length: only "arc_length" control takes arc_length options)"},
+    {"arc_length_unknown_field",
+     Analysis(R"({"type": "static", "control": "arc_length", "arc_length": {"target": 2}})"),
+     "analysis.arc_length.target: unknown field; known: target_load_factor, max_steps, max_path_length, max_step"},
+    {"arc_length_negative_steps",
+     Analysis(R"({"type": "static", "control": "arc_length", "arc_length": {"max_steps": -1}})"),
+     "analysis.arc_length.max_steps: must be >= 0, got -1"},
+    {"arc_length_negative_path",
+     Analysis(R"({"type": "static", "control": "arc_length", "arc_length": {"max_path_length": -1}})"),
+     "analysis.arc_length.max_path_length: must be 0 (no limit) or positive up to 1000000, got -1"},
+    {"arc_length_with_ceres", Analysis(R"({"type": "static", "control": "arc_length", "solver": "ceres"})"),
+     "analysis.solver: arc-length continuation runs on Newton only"},
     {"unknown_solver", Analysis(R"({"type": "static", "solver": "lbfgs"})"),
      R"(analysis.solver: unknown solver "lbfgs"; known: newton, ceres)"},
     {"load_steps_zero", Analysis(R"({"type": "static", "load_steps": 0})"), "analysis.load_steps: must be >= 1, got 0"},

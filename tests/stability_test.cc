@@ -270,5 +270,75 @@ TEST(PathStability, ColumnBifurcationIsTheExtensibleEulerLoad) {
   EXPECT_LT(std::abs(previous), 1e-6);
 }
 
+// The stops: a step count and a path length stop the path where asked (converged, the message
+// names the stop); a negative target runs the load the other way (the truss pulled up stays
+// stable: no critical point); a path that runs out of its default step budget is a failure.
+TEST(ArcLength, StopsWhereAsked) {
+  const Model model = BuildModel(VonMisesTruss(4));
+  StaticOptions steps = ArcLength(20);
+  steps.arc_length.max_steps = 5;
+  const StaticSummary by_steps = SolveStatic(model, steps);
+  EXPECT_TRUE(by_steps.usable()) << by_steps.BriefReport();
+  EXPECT_EQ(by_steps.steps, 5);
+  EXPECT_NE(by_steps.message.find("max_steps"), std::string::npos) << by_steps.message;
+
+  StaticOptions length = ArcLength(20);
+  length.arc_length.max_path_length = 0.3;
+  const StaticSummary by_length = SolveStatic(model, length);
+  EXPECT_TRUE(by_length.usable()) << by_length.BriefReport();
+  EXPECT_GE(by_length.path.back().path_length, 0.3);
+  EXPECT_LT(by_length.path[by_length.path.size() - 2].path_length, 0.3);
+  EXPECT_NE(by_length.message.find("max_path_length"), std::string::npos) << by_length.message;
+  // Path lengths are in load factor at the initial stiffness: the first step is 1/20 long.
+  EXPECT_NEAR(by_length.path[1].path_length, 0.05, 1e-3);
+
+  const StaticSummary pulled = SolveStatic(model, ArcLength(4, -1));
+  ASSERT_TRUE(pulled.usable()) << pulled.BriefReport();
+  EXPECT_EQ(pulled.load_factor, -1.0);
+  EXPECT_TRUE(pulled.critical_points.empty());
+  EXPECT_NEAR(4 * pulled.load_factor, TrussLoad(ApexDepth(model, pulled.path.back())), 1e-9);
+}
+
+// Options that arc-length continuation cannot take are refused naming the field.
+TEST(ArcLength, RefusesWhatItCannotDo) {
+  const Model model = BuildModel(VonMisesTruss(4));
+  const auto error = [&](const StaticOptions& options, const Model& m) {
+    try {
+      SolveStatic(m, options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  StaticOptions ceres = ArcLength(10);
+  ceres.solver = StaticOptions::Solver::kCeres;
+  EXPECT_EQ(error(ceres, model), "static_options.solver: arc-length continuation runs on Newton only");
+  StaticOptions listed = ArcLength(10);
+  listed.load_factors = {0.5, 1};
+  EXPECT_EQ(error(listed, model),
+            "static_options.load_factors: not with arc-length continuation: its steps follow the path");
+  StaticOptions zero = ArcLength(10, 0);
+  EXPECT_EQ(error(zero, model),
+            "static_options.arc_length.target_load_factor: must be nonzero, within +-1000000, got 0");
+  EXPECT_EQ(error(ArcLength(10), BuildModel(VonMisesTruss(0))),
+            "static_options.control: arc-length continuation needs loads");
+  TestScene driven = VonMisesTruss(0);
+  driven.driven = testing::Driven({0, 4, "analysis.controlled"}, kY, -0.2);
+  EXPECT_EQ(error(ArcLength(10), BuildModel(driven)),
+            "static_options.control: arc-length continuation scales the loads; the model drives a coordinate "
+            "(displacement control): use one or the other");
+}
+
+// The Ceres path reports the tangent's inertia too (it factorizes the tangent at each point):
+// below the limit load the truss is stable all the way.
+TEST(PathStability, CeresPathHasTheTangentsInertia) {
+  TestScene scene = VonMisesTruss(2);
+  scene.analysis.load_steps = 4;
+  scene.analysis.solver = StaticOptions::Solver::kCeres;
+  const StaticSummary summary = SolveStatic(BuildModel(scene), scene.analysis);
+  ASSERT_TRUE(summary.usable()) << summary.BriefReport();
+  for (const PathPoint& point : summary.path) EXPECT_EQ(point.negative_pivots, 0);
+}
+
 }  // namespace
 }  // namespace ancf

@@ -232,7 +232,7 @@ TEST(StaticStructures, DisplacementControlPassesTheSnapThroughLimitPoint) {
 // or stops, depends on round-off (it jumped with an AMD-ordered factorization, and stops with
 // the natural order). Either outcome is checked for what it claims: an equilibrium reached
 // satisfies the truss equation on the far branch; a stop happens at the limit load
-// P_max = 2.9605 (load factor P_max / 4) and says so.
+// P_max = 2.9605 (load factor P_max / 4) and says so; a snap is reported as one, with its limit point.
 TEST(StaticStructures, LoadControlAboveTheLimitLoadSnapsOrStopsThere) {
   TestScene scene = VonMisesTruss();
   LoadSpec load;
@@ -243,16 +243,22 @@ TEST(StaticStructures, LoadControlAboveTheLimitLoadSnapsOrStopsThere) {
   const Model model = BuildModel(scene);
   const StaticSummary summary = SolveStatic(model, scene.analysis);
   std::printf("%s\n", summary.BriefReport().c_str());
+  // v at the limit from dP/dv = 0 of TrussLoad, solved here by bisection.
+  double lo = 0, hi = 0.2;
+  const auto slope = [](double v) { return (TrussLoad(v + 1e-7) - TrussLoad(v - 1e-7)) / 2e-7; };
+  for (int k = 0; k < 60; ++k) (slope(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+  const double limit_factor = TrussLoad(0.5 * (lo + hi)) / 4.0;
   if (summary.usable()) {
     const double v = 0.2 - model.Expand(summary.q(), 1.0)(model.RawIndex(0, 4, kY));
     EXPECT_GT(v, 0.4);  // beyond the mirrored state (v = 0.4): on the far branch
     EXPECT_NEAR(TrussLoad(v), 4.0, 1e-9);
+    // ... and the summary says it got there by a snap, at the limit point (the finite
+    // difference in `slope` leaves ~1e-14 in the limit load).
+    EXPECT_NE(summary.warning.find("jumped across a limit point"), std::string::npos) << summary.warning;
+    ASSERT_EQ(summary.critical_points.size(), 1u);
+    EXPECT_EQ(summary.critical_points[0].kind, CriticalPoint::Kind::kLimit);
+    EXPECT_NEAR(summary.critical_points[0].load_factor, limit_factor, 1e-12);
   } else {
-    // v at the limit from dP/dv = 0 of TrussLoad, solved here by bisection.
-    double lo = 0, hi = 0.2;
-    const auto slope = [](double v) { return (TrussLoad(v + 1e-7) - TrussLoad(v - 1e-7)) / 2e-7; };
-    for (int k = 0; k < 60; ++k) (slope(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
-    const double limit_factor = TrussLoad(0.5 * (lo + hi)) / 4.0;
     // The steps halve down to min_step = 1e-4 before stopping, so the last converged factor is
     // within a few min_step of the limit (measured 0.740039 against 0.740125).
     EXPECT_NEAR(summary.load_factor, limit_factor, 5 * scene.analysis.min_step);

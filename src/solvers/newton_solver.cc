@@ -23,8 +23,8 @@ class NewtonStepSolver : public StepSolver {
   int NegativePivotsAt(double lambda, const Eigen::VectorXd& q) override {
     Eigen::VectorXd R;
     system_.Evaluate(q, lambda, &R, &K_);
-    factorized_ = false;  // no longer the last Solve's
-    return tangent_.Factorize(K_, /*check_pivots=*/false) ? tangent_.NegativePivots() : -1;
+    factorized_ = tangent_.Factorize(K_, /*check_pivots=*/false);
+    return factorized_ ? tangent_.NegativePivots() : -1;
   }
 
   Result Solve(double lambda, Eigen::VectorXd* q) override {

@@ -51,7 +51,20 @@ int LoadPathStability::NegativePivotsAt(const PathPoint& point) {
 }
 
 void LoadPathStability::ExamineStart(PathPoint* start) {
-  if (symmetric_) start->negative_pivots = NegativePivotsAt(*start);
+  if (!symmetric_) return;
+  start->negative_pivots = NegativePivotsAt(*start);
+  RememberTangent(*start);
+}
+
+void LoadPathStability::RememberTangent(const PathPoint& point) {
+  tangent_.resize(0);
+  if (model_.driven()) return;
+  const Eigen::VectorXd Q = LoadVector(model_, point.q, point.load_factor);
+  if (const TangentFactorization* factorization = solver_->tangent()) {
+    tangent_ = factorization->Solve(Q);
+  } else if (corrector().FactorizeAt({point.q, point.load_factor})) {
+    tangent_ = corrector().Tangent();
+  }
 }
 
 double LoadPathStability::Deviation(const PathPoint& a, const PathPoint& b) const {
@@ -82,17 +95,7 @@ void LoadPathStability::ExamineStep(StaticSummary* summary) {
     suspect = Deviation(a, b) > kSuspectDeviation;
   }
   if (suspect) CheckContinuity(summary, b_index - 1);
-  if (model_.driven()) return;
-  const PathPoint& end = summary->path[b_index];
-  const Eigen::VectorXd Q = LoadVector(model_, end.q, end.load_factor);
-  factorization = solver_->tangent();
-  if (factorization != nullptr) {
-    tangent_ = factorization->Solve(Q);
-  } else if (corrector().FactorizeAt({end.q, end.load_factor})) {
-    tangent_ = corrector().Tangent();
-  } else {
-    tangent_.resize(0);
-  }
+  RememberTangent(summary->path[b_index]);
 }
 
 void LoadPathStability::CheckContinuity(StaticSummary* summary, int a_index) {

@@ -29,6 +29,8 @@ class LoadPathStability {
  private:
   PathCorrector& corrector();  // built on first use: most paths never need it
   int NegativePivotsAt(const PathPoint& point);
+  // tangent_ at `point`, from the solver's last factorization (or the corrector's).
+  void RememberTangent(const PathPoint& point);
   // The step a -> b (path indices) traced by arc length: did it cross a limit point?
   void CheckContinuity(StaticSummary* summary, int a);
   // How far the step a -> b left the tangent's prediction, relative to the prediction.

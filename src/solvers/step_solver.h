@@ -33,9 +33,10 @@ class StepSolver {
   virtual const char* name() const = 0;
   // May throw StopRun from the iteration observer.
   virtual Result Solve(double lambda, Eigen::VectorXd* q) = 0;
-  // The tangent the last Solve factorized last, at an iterate within the last correction of
-  // its result; null when it factorized none (a state in equilibrium from the start) or keeps
-  // no factorization (Ceres).
+  // The tangent factorized last: by the last Solve, at an iterate within the last correction
+  // of its result, or by NegativePivotsAt at its state. Null when the last call factorized
+  // none (a state in equilibrium from the start, a zero pivot) or the solver keeps no
+  // factorization (Ceres).
   virtual const TangentFactorization* tangent() const { return nullptr; }
   // The tangent's number of negative eigenvalues at (q, lambda) (TangentFactorization), or -1
   // if this solver keeps no factorization (Ceres) or K has an exact zero pivot there.
