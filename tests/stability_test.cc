@@ -251,7 +251,7 @@ TEST(PathStability, ColumnBifurcationIsTheExtensibleEulerLoad) {
     scene.beams.push_back(Bar("column", {0, 0}, {L, 0}, elements, EA, EI));
     scene.supports.push_back(Support(SupportSpec::Type::kClamp, 0, 0));
     scene.loads.push_back(Force(0, elements, {-1.5 * N, 0}));
-    scene.analysis.load_steps = 3;
+    scene.analysis.load_steps = 4;  // N_c between steps: a step onto it would meet a singular tangent
     const Model model = BuildModel(scene);
     const StaticSummary summary = SolveStatic(model, scene.analysis);
     ASSERT_TRUE(summary.usable()) << summary.BriefReport();

@@ -25,11 +25,13 @@ std::string NodeLabel(const Model& model, const NodeRef& ref) {
   return model.beams()[ref.beam].name + "_" + std::to_string(ref.node);
 }
 
-// One frame per converged point of the path, its timestep the load factor.
+// One frame per converged point of the path, its timestep the load factor, or on an arc-length
+// path (whose load factor turns back) the path length: ParaView's timesteps must increase.
 void WriteLoadPathSeries(const Model& model, const StaticSummary& summary, const std::string& directory) {
   VtkSeries series(directory, "load_path", "load_path.pvd");
+  const bool arc = summary.path.back().path_length > 0;
   for (const PathPoint& point : summary.path) {
-    series.Add(point.load_factor, model, model.Expand(point.q, point.load_factor));
+    series.Add(arc ? point.path_length : point.load_factor, model, model.Expand(point.q, point.load_factor));
   }
   series.WriteCollection();
 }

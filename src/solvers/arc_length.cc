@@ -71,13 +71,7 @@ void TraceArcLength(PathCorrector* corrector, const ArcLengthLimits& limits, con
     constraint.kind = PathCorrector::Constraint::Kind::kUpdatedPlane;
     constraint.point = za;
     PathVector z = predicted;
-    StepSolver::Result result;
-    try {
-      result = corrector->Correct(constraint, &z);
-    } catch (const StopRun& stop) {
-      summary->message = stop.reason;
-      return;
-    }
+    const StepSolver::Result result = corrector->Correct(constraint, &z);
     summary->iterations += result.iterations;
     // A corrector that ran back along the path found a point already passed: not progress.
     const bool forward = corrector->Inner(Difference(z, za), Difference(predicted, za)) > 0;
@@ -114,19 +108,14 @@ void TraceArcLength(PathCorrector* corrector, const ArcLengthLimits& limits, con
     path.push_back(b);
     ++summary->steps;
     ++steps;
-    try {
-      const PathPoint& before = path[path.size() - 2];
-      if (corrector->symmetric() && before.negative_pivots >= 0 && b.negative_pivots >= 0 &&
-          before.negative_pivots != b.negative_pivots) {
-        const std::optional<CriticalPoint> critical =
-            LocateCriticalPoint(corrector, before, b, /*on_plane=*/true, static_cast<int>(path.size()) - 2);
-        if (critical) summary->critical_points.push_back(*critical);
-      }
-      if (observe) observe(path.back());
-    } catch (const StopRun& stop) {
-      summary->message = stop.reason;
-      return;
+    const PathPoint& before = path[path.size() - 2];
+    if (corrector->symmetric() && before.negative_pivots >= 0 && b.negative_pivots >= 0 &&
+        before.negative_pivots != b.negative_pivots) {
+      const std::optional<CriticalPoint> critical =
+          LocateCriticalPoint(corrector, before, b, /*on_plane=*/true, static_cast<int>(path.size()) - 2);
+      if (critical) summary->critical_points.push_back(*critical);
     }
+    if (observe) observe(path.back());
     if (crossed) {
       summary->status = SolveStatus::kConverged;
       return;

@@ -23,6 +23,7 @@ struct ArcLengthLimits {
 // Follows the path from summary->path.back() (whose negative_pivots it sets), appending each
 // converged point and critical point and counting iterations, rejected steps, residual and
 // force scale into *summary; sets its status and message. @pre corrector->Calibrate passed.
+// StopRun from the observers ends it and passes on, the points so far kept.
 void TraceArcLength(PathCorrector* corrector, const ArcLengthLimits& limits, const StaticObserver& observe,
                     StaticSummary* summary);
 

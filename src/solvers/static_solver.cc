@@ -285,7 +285,12 @@ StaticSummary SolveArcLength(const Model& model, const StaticOptions& options, c
     limits.first_step = std::abs(arc.target_load_factor) / options.load_steps;
     limits.max_step = arc.max_step > 0 ? arc.max_step : limits.first_step;
     limits.min_step = options.min_step;
-    TraceArcLength(&corrector, limits, observe, &summary);
+    try {
+      TraceArcLength(&corrector, limits, observe, &summary);
+    } catch (const StopRun& stop) {
+      summary.status = SolveStatus::kNotConverged;
+      summary.message = stop.reason;
+    }
   }
   summary.load_factor = summary.path.back().load_factor;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
