@@ -210,19 +210,7 @@ TEST(GeneralizedAlpha, SecondOrderInTime) {
 // deflection: the difference is the coarse run's O(h^2) error, measured 5.6e-4 relative at
 // rho_inf = 1 and 1.7e-3 at rho_inf = 0, whose dissipation reaches furthest down the spectrum.
 TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
-  TestScene scene;
-  BeamSpec beam;
-  beam.name = "slender";
-  beam.length = 1;
-  beam.elements = 16;
-  beam.section.EA = 1e9;
-  beam.section.EI = 1;
-  beam.section.rhoA = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  scene.beams.push_back(beam);
-  SupportSpec clamp;
-  clamp.node = {0, 0, "supports[0]"};
-  scene.supports.push_back(clamp);
+  TestScene scene = testing::Cantilever(16, 1e9, 1, 1);
   LoadSpec gravity;
   gravity.type = LoadSpec::Type::kGravity;
   gravity.value = Eigen::Vector2d(0, -1.0);  // static tip deflection q L^4/(8 EI) = 0.125

@@ -220,19 +220,7 @@ TEST(Damping, StrainRateDampingDecaysTheFirstModeAtItsClosedFormRate) {
 // 945 for midpoint), so the default needs no more factorizations than the tight run; with
 // full Newton both runs iterate alike until the default stops, so it needs no more of either.
 TEST(StoppingRule, StepLoadMatchesTightRun) {
-  TestScene scene;
-  BeamSpec beam;
-  beam.name = "cantilever";
-  beam.length = 1;
-  beam.elements = 16;
-  beam.section.EA = 1e4;
-  beam.section.EI = 1;
-  beam.section.rhoA = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  scene.beams.push_back(beam);
-  SupportSpec clamp;
-  clamp.node = {0, 0, "supports[0]"};
-  scene.supports.push_back(clamp);
+  TestScene scene = testing::Cantilever(16, 1e4, 1, 1);
   LoadSpec force;
   force.type = LoadSpec::Type::kForce;
   force.node = {0, 16, "loads[0]"};

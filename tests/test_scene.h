@@ -4,6 +4,8 @@
 // analysis options and outputs beside them. BuildModel hands the items to ModelBuilder, so
 // a test's model passes the same checks as a scene file's.
 
+#include <string>
+
 #include <ancf/io/scene.h>
 #include <ancf/model/model_builder.h>
 
@@ -24,6 +26,25 @@ inline DrivenCoordinate Driven(const NodeRef& node, int coordinate, double targe
   driven.target = target;
   driven.path = "analysis.controlled";
   return driven;
+}
+
+// A straight cantilever of unit length along x, clamped at its start (beams[0], "cantilever").
+inline TestScene Cantilever(int elements, double EA, double EI, double rhoA,
+                            const std::string& formulation = "gerstmayr_irschik") {
+  TestScene scene;
+  BeamSpec beam;
+  beam.name = "cantilever";
+  beam.length = 1;
+  beam.elements = elements;
+  beam.section.EA = EA;
+  beam.section.EI = EI;
+  beam.section.rhoA = rhoA;
+  beam.section.formulation = formulation;
+  scene.beams.push_back(beam);
+  SupportSpec clamp;
+  clamp.node = {0, 0, "supports[0]"};
+  scene.supports.push_back(clamp);
+  return scene;
 }
 
 inline Model BuildModel(const ModelSpec& spec) {
