@@ -38,6 +38,9 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Header-only Lanczos eigensolvers (the sparse modes and buckling paths): a private,
+# build-only dependency of the solvers, so the installed package needs nothing of it.
+find_package(Spectra 1.0 CONFIG REQUIRED)
 # Optional: multi-threaded element assembly (StaticSystem::Evaluate); without it, one thread.
 find_package(OpenMP COMPONENTS CXX)
 

@@ -7,6 +7,7 @@ packages=(
   g++ make cmake                  # toolchain
   libeigen3-dev                   # dense and sparse linear algebra
   libceres-dev                    # static equilibrium solver
+  libspectra-dev                  # sparse eigensolvers (modes, buckling; header-only)
   nlohmann-json3-dev              # scene files
   libgtest-dev                    # tests
   libbenchmark-dev                # benchmarks

@@ -49,10 +49,12 @@ ancf_layer(ancf_solvers solvers
   solvers/newton_solver.cc
   solvers/ceres_solver.cc
   solvers/modes.cc
+  solvers/lanczos.cc
+  solvers/buckling.cc
   solvers/time_integration.cc
   solvers/implicit_integrators.cc
   solvers/explicit_runge_kutta.cc)
-target_link_libraries(ancf_solvers PUBLIC ancf_model PRIVATE Ceres::ceres)
+target_link_libraries(ancf_solvers PUBLIC ancf_model PRIVATE Ceres::ceres $<BUILD_INTERFACE:Spectra::Spectra>)
 target_link_libraries(ancf_solvers PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
 
 ancf_layer(ancf_io io io/json_fields.cc io/scene_reader.cc io/result_files.cc io/run_folder.cc io/static_output.cc

@@ -4,7 +4,7 @@ include(GoogleTest)
 # One executable per suite; each test case is a CTest test.
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
               element_validation scene_reader static_solver static_extreme
-              static_structures modes generalized_alpha mechanisms integrators
+              static_structures modes buckling generalized_alpha mechanisms integrators
               assembly_threads kernel_counters sparse_ldlt library_api curved_beam run_folder result_files)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)

@@ -12,6 +12,7 @@
 #include <ancf/solvers/modes.h>
 #include <ancf/solvers/static_solver.h>
 
+#include "assembly/mass_matrix.h"
 #include "static_test_scenes.h"
 
 namespace ancf {
@@ -72,7 +73,7 @@ TEST_P(Frequencies, MatchEulerBernoulli) {
     const Modes modes = ComputeModes(model, model.ReferenceDofs(), 0.0);
     for (int k = 0; k < c.rigid_modes; ++k) {
       EXPECT_LT(std::abs(modes.omega(k)), 1e-2) << "rigid mode " << k;
-      EXPECT_EQ(modes.kinds[k], ModeKind::kZeroEnergy) << "rigid mode " << k;
+      EXPECT_EQ(modes.kinds[k], ModeKind::kRigidBody) << "rigid mode " << k;
     }
     for (int n = 0; n < 4; ++n) {
       EXPECT_EQ(modes.kinds[c.rigid_modes + n], ModeKind::kVibration) << "mode " << n + 1;
@@ -144,6 +145,96 @@ TEST(Modes, CompressionPastTheEulerLoadIsAnUnstableMode) {
   EXPECT_NEAR(modes.omega(0), -std::sqrt(0.5) * pi2, 1e-4 * pi2);
   EXPECT_EQ(modes.kinds[1], ModeKind::kVibration);
   EXPECT_NEAR(modes.omega(1), std::sqrt(10.0) * pi2, 1e-4 * std::sqrt(10.0) * pi2);
+}
+
+// The sparse path (shift-invert Lanczos) against the dense one on 100 elements (404 dofs
+// free-free, past the crossover): the same lowest values to 1e-9 of the largest reported
+// (Lanczos converges to 1e-12; the dense solver's round-off on |omega^2| ~ 1e5 is ~1e-7
+// absolute), the same shapes up to sign, the same kinds. Free-free: the three rigid modes
+// must be found too (K singular: the shift lies below them); the compressed column: its
+// unstable mode (omega^2 < 0: the shift moves below it).
+TEST(Modes, SparseMatchesDense) {
+  TestScene free = Beam("gerstmayr_irschik", 100, Supports::kFreeFree);
+  TestScene column = Beam("gerstmayr_irschik", 100, Supports::kPinnedPinned);
+  column.supports[1].type = SupportSpec::Type::kFixed;
+  column.supports[1].coordinates = {kY};
+  LoadSpec push;
+  push.node = {0, 100, "loads[0]"};
+  push.value = Eigen::Vector2d(-1.5 * M_PI * M_PI, 0);
+  column.loads.push_back(push);
+  for (TestScene* scene : {&free, &column}) {
+    const Model model = BuildModel(*scene);
+    StaticSummary state;  // the free beam: its reference
+    state.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+    if (!scene->loads.empty()) state = SolveStatic(model, scene->analysis);
+    ASSERT_FALSE(state.path.empty());
+    EigenOptions options;
+    options.count = 8;
+    options.method = EigenMethod::kDense;
+    const Modes dense = ComputeModes(model, state.q(), state.load_factor, options);
+    options.method = EigenMethod::kAuto;
+    const Modes sparse = ComputeModes(model, state.q(), state.load_factor, options);
+    EXPECT_EQ(sparse.method, "sparse");
+    ASSERT_EQ(sparse.omega_squared.size(), 8);
+    EXPECT_EQ(sparse.unstable, dense.unstable);
+    const double scale = dense.omega_squared.cwiseAbs().maxCoeff();
+    for (int k = 0; k < 8; ++k) {
+      EXPECT_EQ(sparse.kinds[k], dense.kinds[k]) << k;
+      if (dense.kinds[k] == ModeKind::kRigidBody) continue;  // any basis of the rigid motions
+      EXPECT_NEAR(sparse.omega_squared(k), dense.omega_squared(k), 1e-9 * scale) << k;
+      EXPECT_NEAR(std::abs(sparse.shapes.col(k).dot(AssembleMassMatrix(model) * dense.shapes.col(k))), 1, 1e-6) << k;
+    }
+  }
+}
+
+// Rigid motions and mechanisms: two collinear beams joined by a hinge. Free, the model has
+// the three rigid motions and one mechanism (the hinge folding); pinned at both far ends, no
+// rigid motion is left and the hinge's transverse motion is a mechanism (zero energy to first
+// order: the bars turn without stretching).
+TEST(Modes, RigidBodyAndMechanism) {
+  for (const bool pinned : {false, true}) {
+    TestScene scene = Beam("gerstmayr_irschik", 4, Supports::kFreeFree);
+    BeamSpec second = scene.beams[0];
+    second.name = "second";
+    second.path = "beams[1]";
+    second.start = Eigen::Vector2d(1, 0);
+    scene.beams.push_back(second);
+    JointSpec hinge;
+    hinge.type = JointSpec::Type::kRevolute;
+    hinge.a = {0, 4, "joints[0].nodes[0]"};
+    hinge.b = {1, 0, "joints[0].nodes[1]"};
+    hinge.path = "joints[0]";
+    scene.joints.push_back(hinge);
+    if (pinned) {
+      scene.supports.push_back(Support(SupportSpec::Type::kPin, 0, "supports[0]"));
+      scene.supports.push_back(Support(SupportSpec::Type::kPin, 4, "supports[1]"));
+      scene.supports[1].node.beam = 1;
+    }
+    const Model model = BuildModel(scene);
+    const Modes modes = ComputeModes(model, model.ReferenceDofs(), 0.0);
+    const int rigid = pinned ? 0 : 3;
+    for (int k = 0; k < rigid; ++k) EXPECT_EQ(modes.kinds[k], ModeKind::kRigidBody) << k;
+    EXPECT_EQ(modes.kinds[rigid], ModeKind::kMechanism);
+    EXPECT_EQ(modes.kinds[rigid + 1], ModeKind::kVibration);
+  }
+}
+
+// Lanczos cannot give every mode: asking the sparse method for more than half falls back to
+// dense and says so; asking for more than there are gives all with a warning.
+TEST(Modes, TooManyModesWarn) {
+  const Model model = BuildModel(Beam("gerstmayr_irschik", 4, Supports::kClampedFree));
+  EigenOptions options;
+  options.method = EigenMethod::kSparse;
+  options.count = 10;
+  const Modes half = ComputeModes(model, model.ReferenceDofs(), 0.0, options);
+  EXPECT_EQ(half.method, "dense");
+  EXPECT_NE(half.warning.find("dense used"), std::string::npos) << half.warning;
+  EXPECT_EQ(half.omega.size(), 10);
+  options.count = 100;
+  const Modes all = ComputeModes(model, model.ReferenceDofs(), 0.0, options);
+  EXPECT_EQ(all.omega.size(), model.num_dofs());
+  EXPECT_NE(all.warning.find("100 modes asked for; the model has 17 dofs, all given"), std::string::npos)
+      << all.warning;
 }
 
 TEST(Modes, NeedMass) {

@@ -107,8 +107,10 @@ void PrintModes(const ancf::Modes& modes, int count) {
               << " cycles/time";
     if (modes.kinds[k] == ancf::ModeKind::kUnstable) {
       std::cout << "  UNSTABLE (omega^2 = " << modes.omega_squared(k) << "): the state is not stable";
-    } else if (modes.kinds[k] == ancf::ModeKind::kZeroEnergy) {
-      std::cout << "  zero energy: a rigid motion or a mechanism";
+    } else if (modes.kinds[k] == ancf::ModeKind::kRigidBody) {
+      std::cout << "  zero energy: a rigid-body motion";
+    } else if (modes.kinds[k] == ancf::ModeKind::kMechanism) {
+      std::cout << "  zero energy: a mechanism";
     }
     std::cout << "\n";
   }
