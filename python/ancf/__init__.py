@@ -85,7 +85,7 @@ class DynamicResult:
 
 class ModesResult:
     """Modes: omega [rad/time] ascending (negative: an unstable mode, its growth rate),
-    omega_squared as computed, kinds ("vibration", "zero_energy", "unstable"), frequency
+    omega_squared as computed, kinds ("vibration", "rigid_body, mechanism", "unstable"), frequency
     [1/time], shapes (raw, per column); `warning` when fewer modes exist than were asked for."""
 
     def __init__(self, model, fields, count):

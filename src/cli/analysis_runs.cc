@@ -138,23 +138,30 @@ Outcome RunModes(const ancf::Scene& scene, const std::string& scene_file, const 
   } catch (const ancf::StopRun&) {
     return monitor->Ended(false);
   }
-  monitor->progress().Show(Printf("modes: eigen-solve of %d dofs (dense; its time grows as dofs^3)", model.num_dofs()),
-                           -1, true);
-  const ancf::Modes modes = ancf::ComputeModes(model, summary.q(), summary.load_factor);
+  ancf::EigenOptions options;
+  options.count = scene.analysis.modes;
+  options.observer = [&](const ancf::EigenProgress& p) {
+    monitor->progress().Show(Printf("modes: %s of %d dofs, %d factorizations, %ld Lanczos steps", p.phase.c_str(),
+                                    model.num_dofs(), p.factorizations, p.operations),
+                             -1, p.phase != "lanczos");
+    monitor->Check();
+  };
+  ancf::Modes modes;
+  try {
+    modes = ancf::ComputeModes(model, summary.q(), summary.load_factor, options);
+  } catch (const ancf::StopRun&) {
+    monitor->progress().Done();
+    return monitor->Ended(false);
+  }
   monitor->progress().Show("modes: writing", 1, true);
   monitor->progress().Done();
-  const int available = static_cast<int>(modes.omega.size());
-  const int count = std::min<int>(scene.analysis.modes, available);
-  const std::string warning = scene.analysis.modes > available
-                                  ? "analysis.modes asks for " + std::to_string(scene.analysis.modes) +
-                                        " modes; the model has " + std::to_string(available) + " dofs, all given"
-                                  : "";
-  ancf::WriteModes(model, summary, modes, count, warning, directory);
+  const int count = static_cast<int>(modes.omega.size());
+  ancf::WriteModes(model, summary, modes, count, modes.warning, directory);
   if (scene.output.vtk) ancf::WriteModeSeries(model, summary, modes, count, directory);
-  std::cout << scene_file << ": " << model.num_dofs() << " dofs, modes about load factor " << summary.load_factor
-            << "\n";
+  std::cout << scene_file << ": " << model.num_dofs() << " dofs (" << modes.method << " eigen-solve), modes "
+            << ancf::ModesStateDescription(model, summary) << "; " << modes.unstable << " unstable modes\n";
   PrintModes(modes, count);
-  if (!warning.empty()) std::cout << "  warning: " << warning << "\n";
+  if (!modes.warning.empty()) std::cout << "  warning: " << modes.warning << "\n";
   std::cout << "  results in " << directory << "/\n";
   return {0, ancf::RunFolder::End::kFinished, ""};
 }

@@ -145,6 +145,21 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
   WriteFileAtomically(directory + "/summary.json", json.dump(2) + "\n");
 }
 
+std::string ModesStateDescription(const Model& model, const StaticSummary& summary) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  if (model.loads().empty() && !model.driven()) {
+    out << "about the reference state (unloaded)";
+  } else if (summary.usable()) {
+    out << "about the equilibrium at load factor " << summary.load_factor << " reached by the static path (status "
+        << StatusName(summary.status) << ")";
+  } else {
+    out << "about the last converged state of the static path, at load factor " << summary.load_factor
+        << " (the path's status: " << StatusName(summary.status) << ")";
+  }
+  return out.str();
+}
+
 void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                 const std::string& warning, const std::string& directory) {
   const std::vector<BeamSpec>& beams = model.beams();
@@ -154,6 +169,9 @@ void WriteModes(const Model& model, const StaticSummary& summary, const Modes& m
   nlohmann::ordered_json json;
   json["status"] = StatusName(summary.status);
   json["about_load_factor"] = summary.load_factor;
+  json["about"] = ModesStateDescription(model, summary);
+  json["method"] = modes.method;
+  json["unstable_modes"] = modes.unstable;
   if (!warning.empty()) json["warning"] = warning;
   json["omega"] = nlohmann::json::array();
   json["kinds"] = nlohmann::json::array();

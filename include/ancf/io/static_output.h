@@ -44,12 +44,19 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
                         const StaticResults& results, const std::string& directory);
 
 // modes.csv (mode, omega [rad/time], frequency [1/time], omega^2, kind: vibration,
-// zero_energy or unstable, whose omega is negative) and mode_shapes.csv (per mode and node,
+// rigid_body, mechanism or unstable, whose omega is negative) and mode_shapes.csv (per mode and node,
 // the M-normalized shape in raw coordinates), and modes.json (status of the path to the
-// state, its load factor, the frequencies, kinds, and `warning` if not empty). The `count`
+// state, its load factor, `about` (ModesStateDescription), the method, the number of unstable
+// modes of the state, the frequencies, kinds, and `warning` if not empty). The `count`
 // lowest modes.
 void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                 const std::string& warning, const std::string& directory);
+
+// Which state modes are about: "about the reference state (unloaded)", "about the
+// equilibrium at load factor L reached by the static path (status converged)", or, when the
+// path stopped early, "about the last converged state of the static path, at load factor L
+// (the path's status: S)".
+std::string ModesStateDescription(const Model& model, const StaticSummary& summary);
 
 // Frames per period of a mode's animation.
 inline constexpr int kModeFrames = 16;
