@@ -23,9 +23,9 @@ namespace ancf {
 enum class EigenMethod { kAuto, kDense, kSparse };
 // "auto", "dense", "sparse": the names scene files and Python use, in EigenMethod order.
 inline constexpr const char* kEigenMethodNames[] = {"auto", "dense", "sparse"};
-// kAuto's crossover: dense up to this many dofs (benchmarks/README.md: here the dense solve
-// takes ~0.1 s and the sparse one is already faster).
-inline constexpr int kDenseEigenDofs = 300;
+// kAuto's crossover: dense up to this many dofs (benchmarks/README.md, "Eigen-solves": the
+// sparse path is faster from ~100 dofs on; below, dense gives every mode in ~2 ms).
+inline constexpr int kDenseEigenDofs = 100;
 
 // A phase of a long eigen-solve, for progress displays.
 struct EigenProgress {
