@@ -75,6 +75,8 @@ foreach(scene IN LISTS ANCF_SCENES)
   set(command static)
   if(text MATCHES "\"type\": *\"modes\"")
     set(command modes)
+  elseif(text MATCHES "\"type\": *\"buckling\"")
+    set(command buckling)
   elseif(text MATCHES "\"type\": *\"dynamic\"")
     set(command dynamic)
   endif()
@@ -83,6 +85,9 @@ foreach(scene IN LISTS ANCF_SCENES)
 endforeach()
 # S3: the first clamped-free frequency is (beta_1 L)^2 = 3.5160153 (16 elements: 1.3e-7 off).
 set_tests_properties(scene_s3_clamped_free_modes PROPERTIES PASS_REGULAR_EXPRESSION "mode 1: omega 3\\.51601")
+# B1: about the preload 5 the linearization lands between the linear buckling load
+# P_E / (1 - 2 P_E/EA) = 9.871553 and the bifurcation N (1 - N/EA) = P_E, N = 9.870578.
+set_tests_properties(scene_b1_pinned_column_buckling PROPERTIES PASS_REGULAR_EXPRESSION "mode 1: buckling load factor 9\\.8708")
 
 # The command line fails loudly and keeps what it computed: bad input exits 2 naming the
 # field; a solve that stops at a limit point exits 1 with complete result files; an output

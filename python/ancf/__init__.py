@@ -85,20 +85,39 @@ class DynamicResult:
 
 class ModesResult:
     """Modes: omega [rad/time] ascending (negative: an unstable mode, its growth rate),
-    omega_squared as computed, kinds ("vibration", "rigid_body, mechanism", "unstable"), frequency
-    [1/time], shapes (raw, per column); `warning` when fewer modes exist than were asked for."""
+    omega_squared as computed, kinds ("vibration", "rigid_body", "mechanism", "unstable"),
+    frequency [1/time], shapes (raw, per column), `unstable` (the state's unstable modes, all),
+    `method`; `warning` when fewer modes exist than were asked for."""
 
     def __init__(self, model, fields, count):
         self.model = model
-        available = len(fields["omega"])
-        self.warning = (f"{count} modes asked for; the model has {available} dofs, all given"
-                        if count > available else "")
+        self.warning = fields["warning"]
+        self.unstable = fields["unstable"]
+        self.method = fields["method"]
         self.omega = fields["omega"][:count]
         self.omega_squared = fields["omega_squared"][:count]
         self.kinds = fields["kinds"][:count]
         self.frequency = self.omega / (2 * _np.pi)
         self.shapes = fields["shapes"][:, :count]
         self.raw_shapes = fields["raw_shapes"][:, :count]
+        self.status = "converged"
+        self.message = ""
+
+    def shape(self, mode):
+        """Mode `mode`'s (x, y, slope_x, slope_y) amplitudes at every beam node: (nodes, 4)."""
+        return _beam_nodes(self.model, self.raw_shapes[:, mode])
+
+
+class BucklingResult:
+    """Linear buckling: load_factors (base + factor), factors mu > 0 ascending, the base load
+    factor, shapes (free coordinates, K_A-normalized) and raw_shapes, `reversed` (factors of the
+    reversed load below the highest reported), method, warning (docs/eigen-analyses.md)."""
+
+    def __init__(self, model, fields):
+        self.model = model
+        for key in ("base_load_factor", "factors", "load_factors", "shapes", "raw_shapes", "reversed", "step",
+                    "method", "warning"):
+            setattr(self, key, fields[key])
         self.status = "converged"
         self.message = ""
 
@@ -134,7 +153,17 @@ def modes(model, count=10, state=None):
         q, factor = model.reference_dofs(), 0.0
     else:
         q, factor = state.q[-1], state.load_factors[-1]
-    return ModesResult(model, _ancf.compute_modes(model, q, factor), count)
+    return ModesResult(model, _ancf.compute_modes(model, q, factor, count), count)
+
+
+def buckling(model, count=4, state=None, method="auto"):
+    """The `count` lowest linear buckling factors about the reference, or about a
+    StaticResult's last point."""
+    if state is None:
+        q, factor = model.reference_dofs(), 0.0
+    else:
+        q, factor = state.q[-1], state.load_factors[-1]
+    return BucklingResult(model, _ancf.compute_buckling(model, q, factor, count, method))
 
 
 def simulate(model, options=None, initial=None, nodes=(), output=None, **overrides):
@@ -145,13 +174,19 @@ def simulate(model, options=None, initial=None, nodes=(), output=None, **overrid
 
 
 def run(scene):
-    """A Scene's own analysis with its options: a StaticResult, ModesResult or DynamicResult."""
+    """A Scene's own analysis with its options: a StaticResult, ModesResult, BucklingResult or
+    DynamicResult."""
     scene = load(scene) if not isinstance(scene, Scene) else scene
     model, analysis = scene.model, scene.analysis
     if analysis.type == "dynamic":
         return simulate(model, analysis.dynamic, analysis.initial, output=scene.output)
     if analysis.type == "static":
         return solve_static(model, analysis.statics)
+    if analysis.type == "buckling":
+        if analysis.preload != 0:
+            raise InputError("analysis.preload: ancf.run follows no preload yet (the command line does): "
+                             "solve_static a model loaded to it and pass state= to ancf.buckling")
+        return buckling(model, analysis.modes, None, analysis.eigen_method)
     state = solve_static(model, analysis.statics) if model.has_loads else None
     if state is not None and not state.usable:
         return state

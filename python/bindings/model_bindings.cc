@@ -365,6 +365,9 @@ void BindScene(py::module_& m) {
       .def_property_readonly("type", [](const Analysis& a) { return kAnalysisNames[static_cast<int>(a.type)]; })
       .def_readwrite("statics", &Analysis::statics)
       .def_readwrite("modes", &Analysis::modes)
+      .def_readwrite("preload", &Analysis::preload)
+      .def_property_readonly("eigen_method",
+                             [](const Analysis& a) { return kEigenMethodNames[static_cast<int>(a.eigen_method)]; })
       .def_readwrite("dynamic", &Analysis::dynamic)
       .def_readwrite("initial", &Analysis::initial);
   py::class_<Scene>(m, "Scene", "A scene file's model, analysis and output request.")

@@ -16,6 +16,7 @@
 
 #include <ancf/io/dynamic_output.h>
 #include <ancf/io/scene.h>
+#include <ancf/solvers/buckling.h>
 #include <ancf/solvers/modes.h>
 #include <ancf/solvers/static_solver.h>
 #include <ancf/solvers/time_integration.h>
@@ -146,16 +147,22 @@ py::dict SolveStaticPy(const Model& model, const StaticOptions& options) {
   return d;
 }
 
-py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_factor) {
+// Shapes in raw coordinates, one column per mode: what plots and users read.
+Eigen::MatrixXd RawShapes(const Model& model, const Eigen::MatrixXd& shapes) {
+  Eigen::MatrixXd raw(model.num_raw(), shapes.cols());
+  for (Eigen::Index k = 0; k < shapes.cols(); ++k) raw.col(k) = model.ExpandVelocity(shapes.col(k));  // T phi
+  return raw;
+}
+
+py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_factor, int count,
+                 const std::string& method) {
+  EigenOptions options;
+  options.count = count;
+  options.method = static_cast<EigenMethod>(Choice(method, kEigenMethodNames, "method"));
   Modes modes;
   {
     py::gil_scoped_release release;
-    modes = ComputeModes(model, q, load_factor);
-  }
-  // Shapes in raw coordinates, one column per mode: what plots and users read.
-  Eigen::MatrixXd raw(model.num_raw(), modes.shapes.cols());
-  for (Eigen::Index k = 0; k < modes.shapes.cols(); ++k) {
-    raw.col(k) = model.ExpandVelocity(modes.shapes.col(k));  // the linear part T phi
+    modes = ComputeModes(model, q, load_factor, options);
   }
   py::dict d;
   d["omega"] = modes.omega;
@@ -164,7 +171,33 @@ py::dict ModesPy(const Model& model, const Eigen::VectorXd& q, double load_facto
   for (ModeKind kind : modes.kinds) kinds.append(kModeKindNames[static_cast<int>(kind)]);
   d["kinds"] = kinds;
   d["shapes"] = modes.shapes;
-  d["raw_shapes"] = raw;
+  d["raw_shapes"] = RawShapes(model, modes.shapes);
+  d["unstable"] = modes.unstable;
+  d["method"] = modes.method;
+  d["warning"] = modes.warning;
+  return d;
+}
+
+py::dict BucklingPy(const Model& model, const Eigen::VectorXd& q, double load_factor, int count,
+                    const std::string& method) {
+  BucklingOptions options;
+  options.count = count;
+  options.method = static_cast<EigenMethod>(Choice(method, kEigenMethodNames, "method"));
+  Buckling b;
+  {
+    py::gil_scoped_release release;
+    b = ComputeBuckling(model, q, load_factor, options);
+  }
+  py::dict d;
+  d["base_load_factor"] = b.base_load_factor;
+  d["factors"] = b.factors;
+  d["load_factors"] = b.load_factors;
+  d["shapes"] = b.shapes;
+  d["raw_shapes"] = RawShapes(model, b.shapes);
+  d["reversed"] = b.reversed;
+  d["step"] = b.step;
+  d["method"] = b.method;
+  d["warning"] = b.warning;
   return d;
 }
 
@@ -220,8 +253,13 @@ void BindSolvers(py::module_& m) {
   BindOptions(m);
   m.def("solve_static", &SolveStaticPy, py::arg("model"), py::arg("options") = StaticOptions(),
         "The static load path (releases the GIL).");
-  m.def("compute_modes", &ModesPy, py::arg("model"), py::arg("q"), py::arg("load_factor") = 0.0,
-        "Vibration modes about the state (q, load factor).");
+  m.def("compute_modes", &ModesPy, py::arg("model"), py::arg("q"), py::arg("load_factor") = 0.0, py::arg("count") = 0,
+        py::arg("method") = "auto",
+        "Vibration modes about the state (q, load factor): the `count` lowest (0: all); method auto, dense or "
+        "sparse (docs/eigen-analyses.md).");
+  m.def("compute_buckling", &BucklingPy, py::arg("model"), py::arg("q"), py::arg("load_factor") = 0.0,
+        py::arg("count") = 4, py::arg("method") = "auto",
+        "Linear buckling factors about the state (q, load factor) (docs/eigen-analyses.md).");
   m.def("simulate", &SimulatePy, py::arg("model"), py::arg("options") = DynamicOptions(),
         py::arg("initial") = InitialMotion(), py::arg("nodes") = std::vector<NodeRef>(), py::arg("output") = py::none(),
         "Time integration (releases the GIL; Ctrl-C stops it and keeps what was computed). `output` (a scene's "

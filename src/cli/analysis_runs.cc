@@ -100,6 +100,17 @@ Outcome RunStatic(const ancf::Scene& scene, const std::string& scene_file, const
   return monitor->Ended(summary.usable());
 }
 
+// Each phase of an eigen-solve as a milestone, its Lanczos steps now and then; the stop a
+// signal asks for.
+ancf::EigenObserver EigenObserver(const char* what, int dofs, Monitor* monitor) {
+  return [=](const ancf::EigenProgress& p) {
+    monitor->progress().Show(Printf("%s: %s of %d dofs, %d factorizations, %ld Lanczos steps", what, p.phase.c_str(),
+                                    dofs, p.factorizations, p.operations),
+                             -1, p.phase != "lanczos");
+    monitor->Check();
+  };
+}
+
 void PrintModes(const ancf::Modes& modes, int count) {
   std::cout.precision(10);
   for (int k = 0; k < count; ++k) {
@@ -140,12 +151,8 @@ Outcome RunModes(const ancf::Scene& scene, const std::string& scene_file, const 
   }
   ancf::EigenOptions options;
   options.count = scene.analysis.modes;
-  options.observer = [&](const ancf::EigenProgress& p) {
-    monitor->progress().Show(Printf("modes: %s of %d dofs, %d factorizations, %ld Lanczos steps", p.phase.c_str(),
-                                    model.num_dofs(), p.factorizations, p.operations),
-                             -1, p.phase != "lanczos");
-    monitor->Check();
-  };
+  options.method = scene.analysis.eigen_method;
+  options.observer = EigenObserver("modes", model.num_dofs(), monitor);
   ancf::Modes modes;
   try {
     modes = ancf::ComputeModes(model, summary.q(), summary.load_factor, options);
@@ -162,6 +169,77 @@ Outcome RunModes(const ancf::Scene& scene, const std::string& scene_file, const 
             << ancf::ModesStateDescription(model, summary) << "; " << modes.unstable << " unstable modes\n";
   PrintModes(modes, count);
   if (!modes.warning.empty()) std::cout << "  warning: " << modes.warning << "\n";
+  std::cout << "  results in " << directory << "/\n";
+  return {0, ancf::RunFolder::End::kFinished, ""};
+}
+
+// The model with every load, and a driven coordinate's travel, scaled by `factor`: its path
+// from 0 to 1 is the original's from 0 to `factor`.
+ancf::Model ScaledLoads(const ancf::Model& model, double factor) {
+  ancf::ModelSpec spec = model.spec();
+  for (ancf::LoadSpec& load : spec.loads) {
+    load.value *= factor;
+    load.moment *= factor;
+  }
+  if (spec.driven) {
+    const double reference = model.reference()(model.RawIndex(spec.driven->node, spec.driven->coordinate));
+    spec.driven->target = reference + factor * (spec.driven->target - reference);
+  }
+  return ancf::Model::Build(spec);
+}
+
+// The base state of a buckling analysis: the reference, or the load path to the preload (the
+// scaled model's path, its load factors mapped back).
+ancf::StaticSummary BaseState(const ancf::Scene& scene, const std::string& directory, Monitor* monitor) {
+  const ancf::Model& model = scene.model;
+  const double preload = scene.analysis.preload;
+  ancf::StaticSummary summary;
+  if (preload == 0) {
+    summary.status = ancf::SolveStatus::kConverged;
+    summary.solver = "none (unloaded reference)";
+    summary.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+    return summary;
+  }
+  const ancf::Model scaled = ScaledLoads(model, preload);
+  summary = SolveStatic(scaled, scene.analysis.statics, monitor);
+  for (ancf::PathPoint& point : summary.path) point.load_factor *= preload;
+  summary.load_factor *= preload;
+  ancf::WriteStaticResults(model, scene.output, summary, ancf::ComputeResults(model, scene.output.nodes, summary),
+                           directory);
+  std::cout << summary.BriefReport() << "\n";
+  return summary;
+}
+
+// Steps: reach the base state (the path to the preload), compute the buckling factors about
+// it, write, report.
+Outcome RunBuckling(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory,
+                    Monitor* monitor) {
+  const ancf::Model& model = scene.model;
+  const ancf::StaticSummary summary = BaseState(scene, directory, monitor);
+  if (!summary.usable()) return monitor->Ended(false);
+  ancf::BucklingOptions options;
+  options.count = scene.analysis.modes;
+  options.method = scene.analysis.eigen_method;
+  options.observer = EigenObserver("buckling", model.num_dofs(), monitor);
+  ancf::Buckling buckling;
+  try {
+    monitor->Check();
+    buckling = ancf::ComputeBuckling(model, summary.q(), summary.load_factor, options);
+  } catch (const ancf::StopRun&) {
+    monitor->progress().Done();
+    return monitor->Ended(false);
+  }
+  monitor->progress().Show("buckling: writing", 1, true);
+  monitor->progress().Done();
+  ancf::WriteBuckling(model, summary, buckling, scene.output.vtk, directory);
+  std::cout << scene_file << ": " << model.num_dofs() << " dofs (" << buckling.method
+            << " eigen-solve), linear buckling " << ancf::ModesStateDescription(model, summary) << "\n";
+  std::cout.precision(10);
+  for (Eigen::Index k = 0; k < buckling.factors.size(); ++k) {
+    std::cout << "  mode " << k + 1 << ": buckling load factor " << buckling.load_factors(k) << " (mu "
+              << buckling.factors(k) << ")\n";
+  }
+  if (!buckling.warning.empty()) std::cout << "  warning: " << buckling.warning << "\n";
   std::cout << "  results in " << directory << "/\n";
   return {0, ancf::RunFolder::End::kFinished, ""};
 }
@@ -215,6 +293,7 @@ Outcome RunAnalysis(const ancf::Scene& scene, const std::string& scene_file, con
     switch (scene.analysis.type) {
       case Analysis::Type::kStatic: return RunStatic(scene, scene_file, directory, &monitor);
       case Analysis::Type::kModes: return RunModes(scene, scene_file, directory, &monitor);
+      case Analysis::Type::kBuckling: return RunBuckling(scene, scene_file, directory, &monitor);
       case Analysis::Type::kDynamic: return RunDynamic(scene, scene_file, directory, &monitor);
     }
   } catch (const ancf::InputError& error) {  // found only once the run started (e.g. its start)

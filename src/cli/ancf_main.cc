@@ -2,8 +2,8 @@
 // any other program: read the scene, build the model, hand each part of the scene to the
 // solver or writer that takes it.
 //
-//   ancf run SCENE.json [-o DIR]      the scene's analysis (static, modes or dynamic)
-//   ancf static|modes|dynamic SCENE.json [-o DIR]
+//   ancf run SCENE.json [-o DIR]      the scene's analysis (static, modes, buckling or dynamic)
+//   ancf static|modes|buckling|dynamic SCENE.json [-o DIR]
 //                                     the same, insisting on that analysis type
 //   ancf demo                         mass matrix and element energy / force / stiffness of
 //                                     a deformed element for every formulation
@@ -45,11 +45,13 @@ constexpr const char* kUsage =
     "commands:\n"
     "  run SCENE.json [-o DIR]      the scene's analysis, by its \"analysis\".\"type\":\n"
     "                               static (summary.json, shape.csv, load_path.csv), modes\n"
-    "                               (modes.csv, mode_shapes.csv, modes.json) or dynamic\n"
+    "                               (modes.csv, mode_shapes.csv, modes.json), buckling\n"
+    "                               (buckling.csv, buckling_shapes.csv, buckling.json) or dynamic\n"
     "                               (time_series.csv, summary.json, vtk/); results in DIR\n"
     "                               (default: SCENE.out next to the scene)\n"
     "  static SCENE.json [-o DIR]   the same, for a scene whose analysis is \"static\"\n"
     "  modes SCENE.json [-o DIR]    ... \"modes\"\n"
+    "  buckling SCENE.json [-o DIR] ... \"buckling\"\n"
     "  dynamic SCENE.json [-o DIR]  ... \"dynamic\"\n"
     "  plot DIR                     PNGs of a run's output folder, written into it (the\n"
     "                               Python package: ancf.plot)\n"
@@ -154,7 +156,7 @@ std::string CommandLine(const std::string& command, const std::vector<std::strin
   return line;
 }
 
-// "run" takes any analysis; "static", "modes" and "dynamic" insist on theirs.
+// "run" takes any analysis; "static", "modes", "buckling" and "dynamic" insist on theirs.
 int RunScene(const std::string& command, const std::vector<std::string>& args) {
   const auto names = std::begin(ancf::kAnalysisNames);
   const auto found = std::find(names, std::end(ancf::kAnalysisNames), command);
@@ -174,7 +176,8 @@ int RunScene(const std::string& command, const std::vector<std::string>& args) {
                                                 "\" (ancf run takes any)");
   }
   // What statics refuses is refused before the folder is touched.
-  if (type == Analysis::Type::kStatic || (type == Analysis::Type::kModes && !scene.model.loads().empty())) {
+  if (type == Analysis::Type::kStatic || type == Analysis::Type::kBuckling ||
+      (type == Analysis::Type::kModes && !scene.model.loads().empty())) {
     scene.model.RequireStatic();
   }
   // Interrupted while reading: the folder stays as it was.
@@ -231,7 +234,8 @@ int main(int argc, char** argv) {
     if (command == "demo") return Demo();
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (command == "plot") return Plot(rest);
-    if (command == "run" || command == "static" || command == "modes" || command == "dynamic") {
+    if (command == "run" || command == "static" || command == "modes" || command == "buckling" ||
+        command == "dynamic") {
       return RunScene(command, rest);
     }
     std::fprintf(stderr, "error: unknown command \"%s\"\n\n%s", command.c_str(), kUsage);

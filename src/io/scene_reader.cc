@@ -55,9 +55,9 @@ constexpr const char* kSupportTypes[] = {"clamp", "pin", "fixed"};
 constexpr const char* kCoordinates[] = {"x", "y", "slope_x", "slope_y"};
 constexpr const char* kLoadFields[] = {"type", "beam", "node", "value", "time_function"};
 constexpr const char* kLoadTypes[] = {"force", "moment", "follower", "distributed", "gravity"};
-constexpr const char* kAnalysisFields[] = {"type",         "solver",   "control",        "load_steps",
-                                           "load_factors", "min_step", "max_iterations", "tolerance",
-                                           "controlled",   "ceres",    "modes"};
+constexpr const char* kAnalysisFields[] = {"type",     "solver",         "control",     "load_steps", "load_factors",
+                                           "min_step", "max_iterations", "tolerance",   "controlled", "ceres",
+                                           "modes",    "preload",        "eigen_method"};
 constexpr const char* kCeresFields[] = {"form", "linear_solver", "trust_region"};
 constexpr const char* kCeresForms[] = {"energy", "equilibrium"};
 constexpr const char* kCeresLinearSolvers[] = {"sparse_normal_cholesky", "dense_qr", "dense_normal_cholesky", "cgnr"};
@@ -446,10 +446,20 @@ Analysis ReadAnalysis(const Json& json, ModelBuilder* builder) {
     analysis.dynamic = ReadDynamic(f);
     return analysis;
   }
-  if (analysis.type == Analysis::Type::kModes) {
-    analysis.modes = f.Integer("modes", 1, analysis.modes);
+  const bool buckling = analysis.type == Analysis::Type::kBuckling;
+  if (analysis.type == Analysis::Type::kModes || buckling) {
+    analysis.modes = f.Integer("modes", 1, buckling ? 4 : analysis.modes);
+    analysis.eigen_method = static_cast<EigenMethod>(f.Choice("eigen_method", kEigenMethodNames, 0));
   } else {
-    f.Forbid("modes", "only a \"modes\" analysis takes a mode count");
+    f.Forbid("modes", "only a \"modes\" or \"buckling\" analysis takes a mode count");
+    f.Forbid("eigen_method", "only a \"modes\" or \"buckling\" analysis takes an eigen method");
+  }
+  if (buckling) {
+    analysis.preload = f.Number("preload", 0);
+    RequireNonNegative(analysis.preload, f.PathOf("preload"));
+    RequireMagnitudeOrZero(analysis.preload, f.PathOf("preload"));
+  } else {
+    f.Forbid("preload", "only a \"buckling\" analysis takes a preload");
   }
   analysis.statics = ReadStatic(f, builder);
   return analysis;

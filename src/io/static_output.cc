@@ -47,6 +47,45 @@ double ModeScale(const Model& model, const Eigen::VectorXd& shape) {
   return largest > 0 ? kModeAmplitude * model.length_scale() / largest : 0.0;
 }
 
+// Per column k of `shapes` (the `count` first), a VTK series NAME_KK.pvd of kModeFrames frames
+// about the summary's state (WriteModeSeries).
+void WriteShapeSeries(const Model& model, const StaticSummary& summary, const Eigen::MatrixXd& shapes, int count,
+                      const char* name, const std::string& directory) {
+  const Eigen::VectorXd state = model.Expand(summary.q(), summary.load_factor);
+  count = std::min<int>(count, static_cast<int>(shapes.cols()));
+  for (int k = 0; k < count; ++k) {
+    char series_name[48];
+    std::snprintf(series_name, sizeof series_name, "%s_%02d", name, k + 1);
+    const Eigen::VectorXd shape = model.ExpandVelocity(shapes.col(k));
+    const double a = ModeScale(model, shape);
+    VtkSeries series(directory, series_name, std::string(series_name) + ".pvd");
+    for (int j = 0; j < kModeFrames; ++j) {
+      const double phase = static_cast<double>(j) / kModeFrames;
+      series.Add(phase, model, state + a * std::sin(2 * M_PI * phase) * shape);
+    }
+    series.WriteCollection();
+  }
+}
+
+// Per shape and node, the shape in raw coordinates (T phi).
+std::string ShapesCsv(const Model& model, const Eigen::MatrixXd& shapes, int count) {
+  const std::vector<BeamSpec>& beams = model.beams();
+  std::ostringstream out;
+  out << std::setprecision(17) << "mode,beam,node,x,y,slope_x,slope_y\n";
+  for (int k = 0; k < count; ++k) {
+    const Eigen::VectorXd x = model.ExpandVelocity(shapes.col(k));
+    for (size_t b = 0; b < beams.size(); ++b) {
+      for (int node = 0; node <= beams[b].elements; ++node) {
+        const int v = model.RawIndex(static_cast<int>(b), node, 0);
+        out << k + 1 << "," << CsvField(beams[b].name) << "," << node;
+        for (int c = 0; c < 4; ++c) out << "," << x(v + c);
+        out << "\n";
+      }
+    }
+  }
+  return out.str();
+}
+
 }  // namespace
 
 StaticResults ComputeResults(const Model& model, const std::vector<NodeRef>& nodes, const StaticSummary& summary) {
@@ -162,7 +201,6 @@ std::string ModesStateDescription(const Model& model, const StaticSummary& summa
 
 void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                 const std::string& warning, const std::string& directory) {
-  const std::vector<BeamSpec>& beams = model.beams();
   count = std::min<int>(count, static_cast<int>(modes.omega.size()));
   std::ostringstream out;
   out << std::setprecision(17) << "mode,omega,frequency,omega_squared,kind\n";
@@ -183,39 +221,39 @@ void WriteModes(const Model& model, const StaticSummary& summary, const Modes& m
     json["kinds"].push_back(kind);
   }
   WriteFileAtomically(directory + "/modes.csv", out.str());
-  out.str("");
-  out << "mode,beam,node,x,y,slope_x,slope_y\n";
-  for (int k = 0; k < count; ++k) {
-    const Eigen::VectorXd x = model.ExpandVelocity(modes.shapes.col(k));  // T phi: the shape in raw coordinates
-    for (size_t b = 0; b < beams.size(); ++b) {
-      for (int node = 0; node <= beams[b].elements; ++node) {
-        const int v = model.RawIndex(static_cast<int>(b), node, 0);
-        out << k + 1 << "," << CsvField(beams[b].name) << "," << node;
-        for (int c = 0; c < 4; ++c) out << "," << x(v + c);
-        out << "\n";
-      }
-    }
-  }
-  WriteFileAtomically(directory + "/mode_shapes.csv", out.str());
+  WriteFileAtomically(directory + "/mode_shapes.csv", ShapesCsv(model, modes.shapes, count));
   WriteFileAtomically(directory + "/modes.json", json.dump(2) + "\n");
 }
 
 void WriteModeSeries(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                      const std::string& directory) {
-  const Eigen::VectorXd state = model.Expand(summary.q(), summary.load_factor);
-  count = std::min<int>(count, static_cast<int>(modes.omega.size()));
+  WriteShapeSeries(model, summary, modes.shapes, count, "mode", directory);
+}
+
+void WriteBuckling(const Model& model, const StaticSummary& summary, const Buckling& buckling, bool vtk,
+                   const std::string& directory) {
+  const int count = static_cast<int>(buckling.factors.size());
+  std::ostringstream out;
+  out << std::setprecision(17) << "mode,load_factor,factor,kind\n";
+  nlohmann::ordered_json json;
+  json["status"] = StatusName(summary.status);
+  json["base_state"] = ModesStateDescription(model, summary);
+  json["base_load_factor"] = buckling.base_load_factor;
+  json["method"] = buckling.method;
+  json["difference_step"] = buckling.step;
+  json["reversed_factors_below_highest"] = buckling.reversed;
+  if (!buckling.warning.empty()) json["warning"] = buckling.warning;
+  json["load_factors"] = nlohmann::json::array();
+  json["factors"] = nlohmann::json::array();
   for (int k = 0; k < count; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "mode_%02d", k + 1);
-    const Eigen::VectorXd shape = model.ExpandVelocity(modes.shapes.col(k));
-    const double a = ModeScale(model, shape);
-    VtkSeries series(directory, name, std::string(name) + ".pvd");
-    for (int j = 0; j < kModeFrames; ++j) {
-      const double phase = static_cast<double>(j) / kModeFrames;
-      series.Add(phase, model, state + a * std::sin(2 * M_PI * phase) * shape);
-    }
-    series.WriteCollection();
+    out << k + 1 << "," << buckling.load_factors(k) << "," << buckling.factors(k) << ",buckling\n";
+    json["load_factors"].push_back(buckling.load_factors(k));
+    json["factors"].push_back(buckling.factors(k));
   }
+  WriteFileAtomically(directory + "/buckling.csv", out.str());
+  WriteFileAtomically(directory + "/buckling_shapes.csv", ShapesCsv(model, buckling.shapes, count));
+  if (vtk) WriteShapeSeries(model, summary, buckling.shapes, count, "buckling", directory);
+  WriteFileAtomically(directory + "/buckling.json", json.dump(2) + "\n");
 }
 
 }  // namespace ancf

@@ -131,6 +131,26 @@ def test_modes_of_the_clamped_free_beam(scenes):
     assert result.shape(0).shape[1] == 4
 
 
+def test_buckling_of_the_pinned_column(scenes):
+    # B1 without its preload: about the reference the linear buckling load of the extensible
+    # column is P_E / (1 - 2 P_E/EA), P_E = pi^2 EI/L^2 (docs/eigen-analyses.md); 40 elements
+    # leave ~5e-8 (h^4 from 7e-6 at 24 elements, the clamped-clamped worst case).
+    scene = json.loads((scenes / "b1_pinned_column_buckling.json").read_text())
+    del scene["analysis"]["preload"]
+    result = ancf.run(scene)
+    beam = scene["beams"][0]
+    euler = math.pi**2 * beam["EI"] / beam["length"] ** 2
+    exact = euler / (1 - 2 * euler / beam["EA"])
+    assert isinstance(result, ancf.BucklingResult)
+    assert result.load_factors[0] == pytest.approx(exact, rel=1e-6)
+    assert len(result.factors) == 3 and result.base_load_factor == 0
+    assert result.method == "sparse" and result.reversed == 0 and result.warning == ""
+    assert result.shape(0).shape == (41, 4)
+    scene["analysis"]["preload"] = 5
+    with pytest.raises(ancf.InputError, match="analysis.preload"):
+        ancf.run(scene)
+
+
 def test_simulate_series_by_column_and_energy_balance(scenes):
     result = ancf.run(str(scenes / "d1_flexible_pendulum.json"))
     assert result.status == "converged"

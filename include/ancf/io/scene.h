@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <ancf/model/model.h>
+#include <ancf/solvers/modes.h>
 #include <ancf/solvers/static_solver.h>
 #include <ancf/solvers/time_integration.h>
 
@@ -16,18 +17,22 @@ namespace ancf {
 
 // The analysis a scene asks for, with the options of that analysis (the others keep their
 // defaults). static: the load path. modes: the load path when the model has loads, then the
-// `modes` lowest vibration modes about the state reached. dynamic: time integration.
+// `modes` lowest vibration modes about the state reached. buckling: the load path to the
+// preload (none when 0), then the `modes` lowest linear buckling factors about that state
+// (docs/eigen-analyses.md). dynamic: time integration.
 struct Analysis {
-  enum class Type { kStatic, kModes, kDynamic };
+  enum class Type { kStatic, kModes, kDynamic, kBuckling };
   Type type = Type::kStatic;
-  StaticOptions statics;   // static, modes
-  int modes = 10;          // modes: how many frequencies to report
-  DynamicOptions dynamic;  // dynamic
-  InitialMotion initial;   // dynamic
+  StaticOptions statics;  // static, modes, buckling (the path to the preload)
+  int modes = 10;         // modes: how many frequencies to report; buckling: factors (default 4)
+  double preload = 0;     // buckling: the load factor of the base state
+  EigenMethod eigen_method = EigenMethod::kAuto;  // modes, buckling
+  DynamicOptions dynamic;                         // dynamic
+  InitialMotion initial;                          // dynamic
 };
 
-// "static", "modes", "dynamic": the names scene files use, in Analysis::Type order.
-inline constexpr const char* kAnalysisNames[] = {"static", "modes", "dynamic"};
+// "static", "modes", "dynamic", "buckling": the names scene files use, in Analysis::Type order.
+inline constexpr const char* kAnalysisNames[] = {"static", "modes", "dynamic", "buckling"};
 
 // A beam node seen from a body's frame (dynamic output: e.g. a tip deflection in a rotating
 // hub's frame): the node's position relative to the body's centre of mass, rotated into the

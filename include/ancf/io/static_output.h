@@ -18,6 +18,7 @@
 #include <ancf/io/result_files.h>
 #include <ancf/io/scene.h>
 #include <ancf/model/model.h>
+#include <ancf/solvers/buckling.h>
 #include <ancf/solvers/modes.h>
 #include <ancf/solvers/static_solver.h>
 
@@ -67,5 +68,14 @@ inline constexpr int kModeFrames = 16;
 // tenth of the structure's size (Model::length_scale).
 void WriteModeSeries(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                      const std::string& directory);
+
+// Linear buckling about the state the summary ends at (docs/eigen-analyses.md):
+// buckling.csv (mode, load_factor = lambda_p + mu, factor mu, kind "buckling"),
+// buckling_shapes.csv (per mode and node, the K_A-normalized shape in raw coordinates),
+// buckling.json (the base state as ModesStateDescription says it, its load factor, method,
+// the factors, load factors, the reversed-load count, the difference step, `warning`), and
+// with `vtk` the series buckling_KK.pvd as WriteModeSeries writes mode_KK.pvd.
+void WriteBuckling(const Model& model, const StaticSummary& summary, const Buckling& buckling, bool vtk,
+                   const std::string& directory);
 
 }  // namespace ancf
