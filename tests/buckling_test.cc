@@ -166,5 +166,62 @@ TEST(Buckling, RefusesWhatItCannotAnalyze) {
   }
 }
 
+// A closed ring of radius R (one arc of 2 pi, its ends joined rigidly) under dead radial nodal
+// loads q R dtheta per node: for the inextensible ring the lowest buckling load is
+// q_cr = 4 EI/R^3 (loads that keep their direction; Timoshenko & Gere, Theory of Elastic
+// Stability, 7.5), in the ovalizing mode n = 2. Supports hold the tangential displacement at
+// theta = 0, pi/2, pi, 3 pi/2, where the n = 2 mode (w = cos 2 theta, v = -sin(2 theta)/2) has
+// none: they remove the rigid motions and leave that mode free.
+TestScene Ring(int elements, double ea) {
+  TestScene scene;
+  BeamSpec ring;
+  ring.name = "ring";
+  ring.path = "beams[0]";
+  ring.shape = BeamSpec::Shape::kArc;
+  ring.start = Eigen::Vector2d(1, 0);
+  ring.direction = Eigen::Vector2d(0, 1);
+  ring.radius = 1;
+  ring.angle = 2 * M_PI;
+  ring.elements = elements;
+  ring.section.EA = ea;
+  ring.section.EI = 1;
+  ring.section.formulation = "gerstmayr_irschik";
+  ring.section.quadrature = "lobatto_3_3";  // no membrane locking on curved beams
+  scene.beams.push_back(ring);
+  JointSpec closure;
+  closure.type = JointSpec::Type::kRigid;
+  closure.a = {0, elements, "joints[0].nodes[0]"};
+  closure.b = {0, 0, "joints[0].nodes[1]"};
+  closure.path = "joints[0]";
+  scene.joints.push_back(closure);
+  for (int k = 0; k < 4; ++k) {
+    const std::string path = "supports[" + std::to_string(k) + "]";
+    scene.supports.push_back(Fixed(SupportSpec::Type::kFixed, k * elements / 4, {k % 2 == 0 ? kY : kX}, path));
+  }
+  for (int node = 0; node < elements; ++node) {
+    const double theta = 2 * M_PI * node / elements;
+    LoadSpec load;
+    load.node = {0, node, "loads[" + std::to_string(node) + "]"};
+    load.value = -2 * M_PI / elements * Eigen::Vector2d(std::cos(theta), std::sin(theta));  // q = 1
+    load.path = load.node.path;
+    scene.loads.push_back(load);
+  }
+  return scene;
+}
+
+// The discrete ring converges to 4 EI/R^3 with an extensibility offset that scales as
+// EI/(EA R^2): measured q_cr R^3/EI - 4 relative at 16, 32, 64 elements: 4.1e-4, 7.8e-4,
+// 8.0e-4 for EA R^2/EI = 1e4 (the offset ~8 EI/(EA R^2) reached), -3.8e-4, -1.5e-5, 6.6e-6
+// for 1e6 (offset 8e-6, discretization ~1.5e-6 at 64). Bounds at 64 elements: 1e-3 and 2e-5.
+TEST(Buckling, RingUnderDeadRadialLoads) {
+  for (const double ea : {1e4, 1e6}) {
+    const Model model = BuildModel(Ring(64, ea));
+    const Buckling b = ComputeBuckling(model, model.ReferenceDofs(), 0.0);
+    const double error = std::abs(b.load_factors(0) / 4 - 1);
+    std::printf("ring EA R^2/EI %g, 64 elements: q_cr R^3/EI = %.10f, relative to 4: %.2e\n", ea, b.load_factors(0),
+                error);
+    EXPECT_LT(error, ea == 1e4 ? 1e-3 : 2e-5);
+  }
+}
 }  // namespace
 }  // namespace ancf

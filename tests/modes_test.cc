@@ -165,7 +165,9 @@ TEST(Modes, SparseMatchesDense) {
   for (TestScene* scene : {&free, &column}) {
     const Model model = BuildModel(*scene);
     StaticSummary state;  // the free beam: its reference
-    state.path.push_back({0.0, 0, 0.0, model.ReferenceDofs()});
+    PathPoint reference;
+    reference.q = model.ReferenceDofs();
+    state.path.push_back(reference);
     if (!scene->loads.empty()) state = SolveStatic(model, scene->analysis);
     ASSERT_FALSE(state.path.empty());
     EigenOptions options;
@@ -235,6 +237,24 @@ TEST(Modes, TooManyModesWarn) {
   EXPECT_EQ(all.omega.size(), model.num_dofs());
   EXPECT_NE(all.warning.find("100 modes asked for; the model has 17 dofs, all given"), std::string::npos)
       << all.warning;
+}
+
+// The observer sees the phases and may stop the solve (the CLI's Ctrl-C): StopRun leaves
+// ComputeModes as it was thrown.
+TEST(Modes, ObserverSeesPhasesAndStops) {
+  const Model model = BuildModel(Beam("gerstmayr_irschik", 100, Supports::kClampedFree));
+  EigenOptions options;
+  options.count = 4;
+  int factorizations = 0;
+  long steps = 0;
+  options.observer = [&](const EigenProgress& p) {
+    factorizations = p.factorizations;
+    steps = p.operations;
+    if (p.phase == "lanczos" && p.operations == 5) throw StopRun{"stop"};
+  };
+  EXPECT_THROW(ComputeModes(model, model.ReferenceDofs(), 0.0, options), StopRun);
+  EXPECT_EQ(steps, 5);
+  EXPECT_GE(factorizations, 1);
 }
 
 TEST(Modes, NeedMass) {

@@ -125,7 +125,9 @@ Eigenpairs LowestAbove(ShiftedFactor* factor, const SparseMatrix& A, const Spars
     const int below = CountBelow(factor, c);
     const int found = static_cast<int>((pairs.values.array() < c).count());
     if (below == found) {
-      return {pairs.values.head(count), pairs.vectors.leftCols(count)};
+      pairs.values.conservativeResize(count);
+      pairs.vectors.conservativeResize(Eigen::NoChange, count);
+      return pairs;
     }
     if (below < found || below >= n / 2) break;
     nev = below + 1;  // Lanczos skipped some: ask for all the inertia counts
