@@ -98,6 +98,12 @@ set_tests_properties(cli_static_bad_input PROPERTIES
   PASS_REGULAR_EXPRESSION "error: beams\\[0\\]\\.EI: must be >= 0, got -1.*exit=2")
 add_test(NAME cli_static_failure_keeps_results
          COMMAND sh -c "rm -rf ${CMAKE_CURRENT_BINARY_DIR}/limit; $<TARGET_FILE:ancf> static ${CMAKE_CURRENT_SOURCE_DIR}/data/limit_point_scene.json -o ${CMAKE_CURRENT_BINARY_DIR}/limit; test $? -eq 1 && grep -q '\"usable\": false' ${CMAKE_CURRENT_BINARY_DIR}/limit/summary.json && grep -q 'limit point' ${CMAKE_CURRENT_BINARY_DIR}/limit/summary.json && test $(wc -l < ${CMAKE_CURRENT_BINARY_DIR}/limit/load_path.csv) -gt 2 && test -s ${CMAKE_CURRENT_BINARY_DIR}/limit/shape.csv")
+# Modes about a path that stopped at its limit point are about the last converged state, and
+# say so (exit 1: the path did not reach its end).
+add_test(NAME cli_modes_about_the_last_converged_state
+         COMMAND sh -c "d=${CMAKE_CURRENT_BINARY_DIR}/limit_modes; rm -rf $d; sed 's/\"type\": \"static\"/\"type\": \"modes\", \"modes\": 3/; s/\"formulation\"/\"rhoA\": 1, \"formulation\"/' ${CMAKE_CURRENT_SOURCE_DIR}/data/limit_point_scene.json > $d.json; $<TARGET_FILE:ancf> modes $d.json -o $d; echo exit=$?; cat $d/modes.json")
+set_tests_properties(cli_modes_about_the_last_converged_state PROPERTIES
+  PASS_REGULAR_EXPRESSION "modes about the last converged state of the static path, at load factor 0\\.[0-9]+ \\(the path's status: not_converged\\).*exit=1.*\"about\": \"about the last converged state")
 add_test(NAME cli_static_refuses_dynamic_scene
          COMMAND sh -c "$<TARGET_FILE:ancf> static ${PROJECT_SOURCE_DIR}/scenes/d1_flexible_pendulum.json -o ${CMAKE_CURRENT_BINARY_DIR}/wrong; echo exit=$?")
 set_tests_properties(cli_static_refuses_dynamic_scene PROPERTIES

@@ -127,8 +127,8 @@ void PrintModes(const ancf::Modes& modes, int count) {
   }
 }
 
-// Steps: reach the state (the load path if the model has loads), compute the modes, write,
-// report.
+// Steps: reach the state (the load path if the model has loads), compute the modes about it
+// (about the last converged state when the path stopped early: exit 1), write, report.
 Outcome RunModes(const ancf::Scene& scene, const std::string& scene_file, const std::string& directory,
                  Monitor* monitor) {
   const ancf::Model& model = scene.model;
@@ -142,7 +142,9 @@ Outcome RunModes(const ancf::Scene& scene, const std::string& scene_file, const 
     ancf::WriteStaticResults(model, scene.output, summary, ancf::ComputeResults(model, scene.output.nodes, summary),
                              directory);
     std::cout << summary.BriefReport() << "\n";
-    if (!summary.usable()) return monitor->Ended(false);
+    // A path that stopped early still ends at an equilibrium: the modes are about it (and the
+    // report says so); a stop asked for by a signal ends the run here.
+    if (monitor->stopped()) return monitor->Ended(false);
   }
   try {
     monitor->Check();
@@ -170,7 +172,7 @@ Outcome RunModes(const ancf::Scene& scene, const std::string& scene_file, const 
   PrintModes(modes, count);
   if (!modes.warning.empty()) std::cout << "  warning: " << modes.warning << "\n";
   std::cout << "  results in " << directory << "/\n";
-  return {0, ancf::RunFolder::End::kFinished, ""};
+  return monitor->Ended(summary.usable());
 }
 
 // The model with every load, and a driven coordinate's travel, scaled by `factor`: its path
@@ -216,7 +218,7 @@ Outcome RunBuckling(const ancf::Scene& scene, const std::string& scene_file, con
                     Monitor* monitor) {
   const ancf::Model& model = scene.model;
   const ancf::StaticSummary summary = BaseState(scene, directory, monitor);
-  if (!summary.usable()) return monitor->Ended(false);
+  if (monitor->stopped()) return monitor->Ended(false);  // else about the last converged state
   ancf::BucklingOptions options;
   options.count = scene.analysis.modes;
   options.method = scene.analysis.eigen_method;
@@ -241,7 +243,7 @@ Outcome RunBuckling(const ancf::Scene& scene, const std::string& scene_file, con
   }
   if (!buckling.warning.empty()) std::cout << "  warning: " << buckling.warning << "\n";
   std::cout << "  results in " << directory << "/\n";
-  return {0, ancf::RunFolder::End::kFinished, ""};
+  return monitor->Ended(summary.usable());
 }
 
 // Steps: integrate (recording each sample, reporting progress), write, report.

@@ -456,7 +456,6 @@ Analysis ReadAnalysis(const Json& json, ModelBuilder* builder) {
   }
   if (buckling) {
     analysis.preload = f.Number("preload", 0);
-    RequireNonNegative(analysis.preload, f.PathOf("preload"));
     RequireMagnitudeOrZero(analysis.preload, f.PathOf("preload"));
   } else {
     f.Forbid("preload", "only a \"buckling\" analysis takes a preload");
