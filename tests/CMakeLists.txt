@@ -104,6 +104,10 @@ add_test(NAME cli_modes_about_the_last_converged_state
          COMMAND sh -c "d=${CMAKE_CURRENT_BINARY_DIR}/limit_modes; rm -rf $d; sed 's/\"type\": \"static\"/\"type\": \"modes\", \"modes\": 3/; s/\"formulation\"/\"rhoA\": 1, \"formulation\"/' ${CMAKE_CURRENT_SOURCE_DIR}/data/limit_point_scene.json > $d.json; $<TARGET_FILE:ancf> modes $d.json -o $d; echo exit=$?; cat $d/modes.json")
 set_tests_properties(cli_modes_about_the_last_converged_state PROPERTIES
   PASS_REGULAR_EXPRESSION "modes about the last converged state of the static path, at load factor 0\\.[0-9]+ \\(the path's status: not_converged\\).*exit=1.*\"about\": \"about the last converged state")
+# ancf buckling with output.vtk: a series per buckling mode beside the CSV and JSON files.
+add_test(NAME cli_buckling_writes_its_files
+         COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/buckling_vtk; rm -rf $d; sed 's/\"preload\": 5}/\"preload\": 5}, \"output\": {\"vtk\": true}/' ${PROJECT_SOURCE_DIR}/scenes/b1_pinned_column_buckling.json > $d.json; $<TARGET_FILE:ancf> buckling $d.json -o $d; test -s $d/buckling_03.pvd; test $(wc -l < $d/buckling.csv) -eq 4; test $(wc -l < $d/buckling_shapes.csv) -eq 124; grep -q '\"base_load_factor\": 5.0' $d/buckling.json; echo written")
+set_tests_properties(cli_buckling_writes_its_files PROPERTIES PASS_REGULAR_EXPRESSION "written")
 add_test(NAME cli_static_refuses_dynamic_scene
          COMMAND sh -c "$<TARGET_FILE:ancf> static ${PROJECT_SOURCE_DIR}/scenes/d1_flexible_pendulum.json -o ${CMAKE_CURRENT_BINARY_DIR}/wrong; echo exit=$?")
 set_tests_properties(cli_static_refuses_dynamic_scene PROPERTIES
