@@ -4,7 +4,7 @@ include(GoogleTest)
 # One executable per suite; each test case is a CTest test.
 foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compare element_loads
               element_validation scene_reader static_solver static_extreme
-              static_structures modes generalized_alpha mechanisms integrators
+              static_structures modes buckling generalized_alpha mechanisms integrators
               assembly_threads kernel_counters sparse_ldlt library_api curved_beam run_folder result_files
               stability)
   add_executable(${suite}_test ${suite}_test.cc)
@@ -76,6 +76,8 @@ foreach(scene IN LISTS ANCF_SCENES)
   set(command static)
   if(text MATCHES "\"type\": *\"modes\"")
     set(command modes)
+  elseif(text MATCHES "\"type\": *\"buckling\"")
+    set(command buckling)
   elseif(text MATCHES "\"type\": *\"dynamic\"")
     set(command dynamic)
   endif()
@@ -84,6 +86,9 @@ foreach(scene IN LISTS ANCF_SCENES)
 endforeach()
 # S3: the first clamped-free frequency is (beta_1 L)^2 = 3.5160153 (16 elements: 1.3e-7 off).
 set_tests_properties(scene_s3_clamped_free_modes PROPERTIES PASS_REGULAR_EXPRESSION "mode 1: omega 3\\.51601")
+# B1: about the preload 5 the linearization lands between the linear buckling load
+# P_E / (1 - 2 P_E/EA) = 9.871553 and the bifurcation N (1 - N/EA) = P_E, N = 9.870578.
+set_tests_properties(scene_b1_pinned_column_buckling PROPERTIES PASS_REGULAR_EXPRESSION "mode 1: buckling load factor 9\\.8708")
 
 # The command line fails loudly and keeps what it computed: bad input exits 2 naming the
 # field; a solve that stops at a limit point exits 1 with complete result files; an output
@@ -94,6 +99,16 @@ set_tests_properties(cli_static_bad_input PROPERTIES
   PASS_REGULAR_EXPRESSION "error: beams\\[0\\]\\.EI: must be >= 0, got -1.*exit=2")
 add_test(NAME cli_static_failure_keeps_results
          COMMAND sh -c "rm -rf ${CMAKE_CURRENT_BINARY_DIR}/limit; $<TARGET_FILE:ancf> static ${CMAKE_CURRENT_SOURCE_DIR}/data/limit_point_scene.json -o ${CMAKE_CURRENT_BINARY_DIR}/limit; test $? -eq 1 && grep -q '\"usable\": false' ${CMAKE_CURRENT_BINARY_DIR}/limit/summary.json && grep -q 'limit point' ${CMAKE_CURRENT_BINARY_DIR}/limit/summary.json && test $(wc -l < ${CMAKE_CURRENT_BINARY_DIR}/limit/load_path.csv) -gt 2 && test -s ${CMAKE_CURRENT_BINARY_DIR}/limit/shape.csv")
+# Modes about a path that stopped at its limit point are about the last converged state, and
+# say so (exit 1: the path did not reach its end).
+add_test(NAME cli_modes_about_the_last_converged_state
+         COMMAND sh -c "d=${CMAKE_CURRENT_BINARY_DIR}/limit_modes; rm -rf $d; sed 's/\"type\": \"static\"/\"type\": \"modes\", \"modes\": 3/; s/\"formulation\"/\"rhoA\": 1, \"formulation\"/' ${CMAKE_CURRENT_SOURCE_DIR}/data/limit_point_scene.json > $d.json; $<TARGET_FILE:ancf> modes $d.json -o $d; echo exit=$?; cat $d/modes.json")
+set_tests_properties(cli_modes_about_the_last_converged_state PROPERTIES
+  PASS_REGULAR_EXPRESSION "modes about the last converged state of the static path, at load factor 0\\.[0-9]+ \\(the path's status: not_converged\\).*exit=1.*\"about\": \"about the last converged state")
+# ancf buckling with output.vtk: a series per buckling mode beside the CSV and JSON files.
+add_test(NAME cli_buckling_writes_its_files
+         COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/buckling_vtk; rm -rf $d; sed 's/\"preload\": 5}/\"preload\": 5}, \"output\": {\"vtk\": true}/' ${PROJECT_SOURCE_DIR}/scenes/b1_pinned_column_buckling.json > $d.json; $<TARGET_FILE:ancf> buckling $d.json -o $d; test -s $d/buckling_03.pvd; test $(wc -l < $d/buckling.csv) -eq 4; test $(wc -l < $d/buckling_shapes.csv) -eq 124; grep -q '\"base_load_factor\": 5.0' $d/buckling.json; echo written")
+set_tests_properties(cli_buckling_writes_its_files PROPERTIES PASS_REGULAR_EXPRESSION "written")
 add_test(NAME cli_static_refuses_dynamic_scene
          COMMAND sh -c "$<TARGET_FILE:ancf> static ${PROJECT_SOURCE_DIR}/scenes/d1_flexible_pendulum.json -o ${CMAKE_CURRENT_BINARY_DIR}/wrong; echo exit=$?")
 set_tests_properties(cli_static_refuses_dynamic_scene PROPERTIES

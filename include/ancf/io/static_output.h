@@ -18,6 +18,7 @@
 #include <ancf/io/result_files.h>
 #include <ancf/io/scene.h>
 #include <ancf/model/model.h>
+#include <ancf/solvers/buckling.h>
 #include <ancf/solvers/modes.h>
 #include <ancf/solvers/static_solver.h>
 
@@ -44,12 +45,19 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
                         const StaticResults& results, const std::string& directory);
 
 // modes.csv (mode, omega [rad/time], frequency [1/time], omega^2, kind: vibration,
-// zero_energy or unstable, whose omega is negative) and mode_shapes.csv (per mode and node,
+// rigid_body, mechanism or unstable, whose omega is negative) and mode_shapes.csv (per mode and node,
 // the M-normalized shape in raw coordinates), and modes.json (status of the path to the
-// state, its load factor, the frequencies, kinds, and `warning` if not empty). The `count`
+// state, its load factor, `about` (ModesStateDescription), the method, the number of unstable
+// modes of the state, the frequencies, kinds, and `warning` if not empty). The `count`
 // lowest modes.
 void WriteModes(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                 const std::string& warning, const std::string& directory);
+
+// Which state modes are about: "about the reference state (unloaded)", "about the
+// equilibrium at load factor L reached by the static path (status converged)", or, when the
+// path stopped early, "about the last converged state of the static path, at load factor L
+// (the path's status: S)".
+std::string ModesStateDescription(const Model& model, const StaticSummary& summary);
 
 // Frames per period of a mode's animation.
 inline constexpr int kModeFrames = 16;
@@ -60,5 +68,14 @@ inline constexpr int kModeFrames = 16;
 // tenth of the structure's size (Model::length_scale).
 void WriteModeSeries(const Model& model, const StaticSummary& summary, const Modes& modes, int count,
                      const std::string& directory);
+
+// Linear buckling about the state the summary ends at (docs/eigen-analyses.md):
+// buckling.csv (mode, load_factor = lambda_p + mu, factor mu, kind "buckling"),
+// buckling_shapes.csv (per mode and node, the K_A-normalized shape in raw coordinates),
+// buckling.json (the base state as ModesStateDescription says it, its load factor, method,
+// the factors, load factors, the reversed-load count, the difference step, `warning`), and
+// with `vtk` the series buckling_KK.pvd as WriteModeSeries writes mode_KK.pvd.
+void WriteBuckling(const Model& model, const StaticSummary& summary, const Buckling& buckling, bool vtk,
+                   const std::string& directory);
 
 }  // namespace ancf
