@@ -60,6 +60,7 @@ void LoadPathStability::RememberTangent(const PathPoint& point) {
   tangent_.resize(0);
   if (model_.driven()) return;
   const Eigen::VectorXd Q = LoadVector(model_, point.q, point.load_factor);
+  if (Q.lpNorm<Eigen::Infinity>() == 0) return;  // no load: lambda moves nothing
   if (const TangentFactorization* factorization = solver_->tangent()) {
     tangent_ = factorization->Solve(Q);
   } else if (corrector().FactorizeAt({point.q, point.load_factor})) {
@@ -70,7 +71,10 @@ void LoadPathStability::RememberTangent(const PathPoint& point) {
 double LoadPathStability::Deviation(const PathPoint& a, const PathPoint& b) const {
   const Eigen::VectorXd predicted = (b.load_factor - a.load_factor) * tangent_;
   const double size = predicted.cwiseQuotient(scale_).lpNorm<Eigen::Infinity>();
-  return (b.q - a.q - predicted).cwiseQuotient(scale_).lpNorm<Eigen::Infinity>() / std::max(size, 1e-300);
+  const double off = (b.q - a.q - predicted).cwiseQuotient(scale_).lpNorm<Eigen::Infinity>();
+  // A step that moved the state by no more than Newton's tolerance went nowhere to jump to.
+  if (off <= options_.tolerance) return 0;
+  return off / std::max(size, 1e-300);
 }
 
 void LoadPathStability::ExamineStep(StaticSummary* summary) {
@@ -103,7 +107,8 @@ void LoadPathStability::CheckContinuity(StaticSummary* summary, int a_index) {
   const PathPoint a = summary->path[a_index], b = summary->path[a_index + 1];
   const std::string step = "the load step from load factor " + Show(a.load_factor) + " to " + Show(b.load_factor);
   if (!calibrated_ && !(calibrated_ = c.Calibrate({model_.ReferenceDofs(), 0.0}))) {
-    AddWarning(summary, "could not check that " + step + " stayed on one branch: " + c.message());
+    const std::string why = c.message().empty() ? "the loads move no free coordinate" : c.message();
+    AddWarning(summary, "could not check that " + step + " stayed on one branch: " + why);
     return;
   }
   StaticSummary trace;
