@@ -180,5 +180,6 @@ foreach(case kill_static kill_dynamic concurrent full_disk unwritable ranges)
   add_test(NAME faults_${case}
            COMMAND ${ANCF_FAULTS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults.py ${case}
                    --ancf $<TARGET_FILE:ancf> --work ${CMAKE_CURRENT_BINARY_DIR}/faults)
-  set_tests_properties(faults_${case} PROPERTIES LABELS faults SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # Alone: they share a work folder, fill file systems and time signals against a running solve.
+  set_tests_properties(faults_${case} PROPERTIES LABELS faults SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 endforeach()
