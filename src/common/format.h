@@ -30,6 +30,13 @@ inline std::string ShowBytes(double bytes) {
   return text;
 }
 
+// Appends `warning` to the "; "-joined `warnings`; an empty one adds nothing.
+inline void AppendWarning(std::string* warnings, const std::string& warning) {
+  if (warning.empty()) return;
+  if (!warnings->empty()) *warnings += "; ";
+  *warnings += warning;
+}
+
 // `text` in double quotes, escaped as JSON escapes it (\", \\, \n, \u001b, ...), so a name
 // in a message reads as the scene file wrote it and cannot drive the terminal.
 inline std::string Quote(const std::string& text) {

@@ -100,6 +100,10 @@ Eigen::VectorXd SparseLDLT::D() const {
   return natural_ ? diagonal_ : amd_ldlt_.vectorD();
 }
 
+int SparseLDLT::NegativePivots() const {
+  return static_cast<int>((D().array() < 0).count());
+}
+
 int SparseLDLT::RowOfPivot(int i) const {
   return natural_ ? i : amd_ldlt_.permutationPinv().indices()(i);
 }

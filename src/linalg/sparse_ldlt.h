@@ -27,6 +27,8 @@ class SparseLDLT {
   // D of L D L^T, in factorization order, and the row of A each entry belongs to.
   Eigen::VectorXd D() const;
   int RowOfPivot(int i) const;
+  // The number of negative pivots: by Sylvester's law of inertia, of negative eigenvalues of A.
+  int NegativePivots() const;
   bool natural_order() const { return natural_; }
 
   // True when the natural order's envelope holds at most twice the entries of A's lower

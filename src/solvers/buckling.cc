@@ -10,6 +10,7 @@
 #include <ancf/input_error.h>
 
 #include "assembly/force_assembler.h"
+#include "common/format.h"
 #include "solvers/lanczos.h"
 
 namespace ancf {
@@ -136,7 +137,7 @@ Buckling ComputeBuckling(const Model& model, const Eigen::VectorXd& q, double la
   SparseLDLT KA_ldlt;
   KA_ldlt.Analyze(KA);
   const bool regular = KA_ldlt.Factorize(KA);
-  const int negative = regular ? static_cast<int>((KA_ldlt.D().array() < 0).count()) : 0;
+  const int negative = regular ? KA_ldlt.NegativePivots() : 0;
   if (!regular || negative > 0) {
     throw InputError("analysis", "the tangent at the base state (load factor " + std::to_string(lambda) + ") is " +
                                      (regular ? "indefinite, " + std::to_string(negative) +
@@ -152,8 +153,7 @@ Buckling ComputeBuckling(const Model& model, const Eigen::VectorXd& q, double la
   const SparseMatrix KB = PathDerivative(system, KA_ldlt, q, lambda, &b.step);
   const int dofs = model.num_dofs();
   const int count = std::min(options.count, dofs);
-  const bool dense = options.method == EigenMethod::kDense || 2 * count > dofs ||
-                     (options.method == EigenMethod::kAuto && dofs <= kDenseEigenDofs);
+  const bool dense = DenseEigenSolve(options.method, count, dofs);
   b.method = dense ? "dense" : "sparse";
   if (dense) {
     progress.phase = "dense";
@@ -168,9 +168,8 @@ Buckling ComputeBuckling(const Model& model, const Eigen::VectorXd& q, double la
                 " found (the load does not buckle the model in the others)";
   }
   if (b.reversed > 0) {
-    if (!b.warning.empty()) b.warning += "; ";
-    b.warning += "the reversed load buckles too: " + std::to_string(b.reversed) + " factors in (-" +
-                 std::to_string(b.factors(b.factors.size() - 1)) + ", 0)";
+    AppendWarning(&b.warning, "the reversed load buckles too: " + std::to_string(b.reversed) + " factors in (-" +
+                                  std::to_string(b.factors(b.factors.size() - 1)) + ", 0)");
   }
   return b;
 }

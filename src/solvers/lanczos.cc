@@ -30,8 +30,7 @@ bool ShiftedFactor::Factorize(double s) {
 }
 
 int ShiftedFactor::Negative() const {
-  const Eigen::VectorXd d = ldlt_->D();
-  return static_cast<int>((d.array() < 0).count());
+  return ldlt_->NegativePivots();
 }
 
 void ShiftedFactor::Solve(const double* x, double* y) const {

@@ -16,6 +16,13 @@
 
 namespace ancf {
 
+// Dense for small models and for requests Lanczos cannot meet: all modes (count 0) or more than
+// half of them.
+inline bool DenseEigenSolve(EigenMethod method, int count, int dofs) {
+  return method == EigenMethod::kDense || count == 0 || 2 * count > dofs ||
+         (method == EigenMethod::kAuto && dofs <= kDenseEigenDofs);
+}
+
 // LDL^T of A - s B, for one s at a time, reporting each factorization.
 class ShiftedFactor {
  public:

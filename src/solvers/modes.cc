@@ -13,6 +13,7 @@
 
 #include "assembly/force_assembler.h"
 #include "assembly/mass_matrix.h"
+#include "common/format.h"
 #include "solvers/lanczos.h"
 
 namespace ancf {
@@ -131,16 +132,14 @@ Modes SparseModes(const SparseMatrix& K, const SparseMatrix& M, int count, const
   return modes;
 }
 
-// Dense for small models and for requests Lanczos cannot meet (all modes, or more than half).
+// DenseEigenSolve, saying so when the sparse method was asked for.
 bool UseDense(const EigenOptions& options, int dofs, std::string* warning) {
-  const bool most = options.count == 0 || 2 * options.count > dofs;
-  if (options.method == EigenMethod::kSparse && most) {
-    if (!warning->empty()) *warning += "; ";
-    *warning += "the sparse method gives at most half the modes (" + std::to_string(dofs / 2) + " of " +
-                std::to_string(dofs) + "): dense used";
+  const bool dense = DenseEigenSolve(options.method, options.count, dofs);
+  if (options.method == EigenMethod::kSparse && dense) {
+    AppendWarning(warning, "the sparse method gives at most half the modes (" + std::to_string(dofs / 2) + " of " +
+                               std::to_string(dofs) + "): dense used");
   }
-  return options.method == EigenMethod::kDense || most ||
-         (options.method == EigenMethod::kAuto && dofs <= kDenseEigenDofs);
+  return dense;
 }
 
 }  // namespace

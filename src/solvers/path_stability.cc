@@ -19,10 +19,6 @@ constexpr double kSuspectDeviation = 1;
 constexpr int kCheckSteps = 64;
 constexpr double kSameState = 1e-6;
 
-void AddWarning(StaticSummary* summary, const std::string& warning) {
-  summary->warning += (summary->warning.empty() ? "" : "; ") + warning;
-}
-
 }  // namespace
 
 LoadPathStability::LoadPathStability(const Model& model, const StaticOptions& options, StepSolver* solver,
@@ -108,7 +104,7 @@ void LoadPathStability::CheckContinuity(StaticSummary* summary, int a_index) {
   const std::string step = "the load step from load factor " + Show(a.load_factor) + " to " + Show(b.load_factor);
   if (!calibrated_ && !(calibrated_ = c.Calibrate({model_.ReferenceDofs(), 0.0}))) {
     const std::string why = c.message().empty() ? "the loads move no free coordinate" : c.message();
-    AddWarning(summary, "could not check that " + step + " stayed on one branch: " + why);
+    AppendWarning(&summary->warning, "could not check that " + step + " stayed on one branch: " + why);
     return;
   }
   StaticSummary trace;
@@ -125,17 +121,18 @@ void LoadPathStability::CheckContinuity(StaticSummary* summary, int a_index) {
     if (critical.kind != CriticalPoint::Kind::kLimit) continue;
     critical.after = a_index;
     summary->critical_points.push_back(critical);
-    AddWarning(summary, step + " jumped across a limit point at load factor " + Show(critical.load_factor) +
-                            ": the state reached is on another branch of the path (a snap; arc-length "
-                            "continuation, \"control\": \"arc_length\", traces it)");
+    AppendWarning(&summary->warning, step + " jumped across a limit point at load factor " +
+                                         Show(critical.load_factor) +
+                                         ": the state reached is on another branch of the path (a snap; arc-length "
+                                         "continuation, \"control\": \"arc_length\", traces it)");
     return;
   }
   if (trace.status != SolveStatus::kConverged) {
-    AddWarning(summary, "could not check that " + step + " stayed on one branch: " + trace.message);
+    AppendWarning(&summary->warning, "could not check that " + step + " stayed on one branch: " + trace.message);
   } else if ((trace.q() - b.q).cwiseQuotient(scale_).lpNorm<Eigen::Infinity>() > kSameState) {
-    AddWarning(summary, step +
-                            " jumped to another equilibrium branch (tracing the path from the first state "
-                            "reaches a different state at the second load factor)");
+    AppendWarning(&summary->warning, step +
+                                         " jumped to another equilibrium branch (tracing the path from the first state "
+                                         "reaches a different state at the second load factor)");
   }
 }
 

@@ -250,9 +250,7 @@ void AddWarnings(const Model& model, StaticSummary* summary) {
     }
   }
   summary->warning.clear();
-  for (const std::string& warning : warnings) {
-    if (!warning.empty()) summary->warning += (summary->warning.empty() ? "" : "; ") + warning;
-  }
+  for (const std::string& warning : warnings) AppendWarning(&summary->warning, warning);
 }
 
 // The number of states an arc-length path may keep: its max_steps, or as many as the budget

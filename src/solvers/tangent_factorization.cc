@@ -54,9 +54,7 @@ Eigen::VectorXd TangentFactorization::Solve(const Eigen::VectorXd& b) const {
 }
 
 int TangentFactorization::NegativePivots() const {
-  if (!symmetric_) return -1;
-  const Eigen::VectorXd D = ldlt_.D();
-  return static_cast<int>((D.array() < 0).count());
+  return symmetric_ ? ldlt_.NegativePivots() : -1;
 }
 
 }  // namespace ancf

@@ -151,7 +151,7 @@ DynamicSummary IntegrateSystem(const DynamicSystem& system, const DynamicOptions
   DynamicSummary summary =
       implicit ? IntegrateImplicit(system, options, q0, v0, step) : IntegrateExplicit(system, options, q0, v0, step);
   balance.Summarize(&summary);
-  if (!strain_warning.empty()) summary.warning += (summary.warning.empty() ? "" : "; ") + strain_warning;
+  AppendWarning(&summary.warning, strain_warning);
   return summary;
 }
 
@@ -164,8 +164,7 @@ DynamicSummary Integrate(const Model& model, const DynamicOptions& options, cons
   DynamicSummary summary =
       IntegrateSystem(system, options, model.ReferenceDofs(), InitialVelocities(model, initial), observe);
   summary.wall_time_seconds += setup;
-  const std::string locking = model.MembraneLockingWarning();
-  if (!locking.empty()) summary.warning += (summary.warning.empty() ? "" : "; ") + locking;
+  AppendWarning(&summary.warning, model.MembraneLockingWarning());
   return summary;
 }
 
