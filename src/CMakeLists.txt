@@ -62,7 +62,7 @@ ancf_layer(ancf_solvers solvers
 target_link_libraries(ancf_solvers PUBLIC ancf_model PRIVATE Ceres::ceres $<BUILD_INTERFACE:Spectra::Spectra>)
 target_link_libraries(ancf_solvers PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
 
-ancf_layer(ancf_io io io/json_fields.cc io/scene_reader.cc io/result_files.cc io/run_folder.cc io/static_output.cc
+ancf_layer(ancf_io io io/json_fields.cc io/scene_reader.cc io/result_files.cc io/summary_file.cc io/run_folder.cc io/static_output.cc
            io/dynamic_output.cc io/vtk_files.cc io/csv.cc)
 target_link_libraries(ancf_io PUBLIC ancf_solvers PRIVATE nlohmann_json::nlohmann_json)
 

@@ -17,6 +17,8 @@
 
 #include <ancf/ancf.h>
 
+#include "io/summary_file.h"
+
 namespace ancf {
 namespace {
 
@@ -73,6 +75,30 @@ TEST_F(RunFolderTest, FinishKeepsTheWritersSummaryAndAddsTheRecord) {
   EXPECT_EQ(done["steps"], 3);
   EXPECT_EQ(done["run"]["state"], "finished");
   EXPECT_EQ(done["run"]["files"], nlohmann::json::object());
+}
+
+// The writers' summary keeps the "running" record until Finish: a process killed in between
+// leaves a folder that still says it did not finish.
+TEST_F(RunFolderTest, WritersSummaryStillSaysRunningUntilFinish) {
+  const fs::path out = root_ / "out";
+  RunFolder folder(out.string(), "ancf run test");
+  WriteSummaryFile(out.string(), {{"status", "converged"}, {"steps", 3}});
+  const nlohmann::json written = Summary(out);
+  EXPECT_EQ(written["status"], "converged");
+  EXPECT_EQ(written["run"]["state"], "running");
+  EXPECT_EQ(written["run"]["pid"], ::getpid());
+  EXPECT_NE(written["run"]["detail"].get<std::string>().find("killed"), std::string::npos);
+  folder.Finish(RunFolder::End::kFinished, "", 0);
+  const nlohmann::json done = Summary(out);
+  EXPECT_EQ(done["steps"], 3);
+  EXPECT_EQ(done["run"]["state"], "finished");
+  EXPECT_FALSE(done["run"].contains("detail"));
+}
+
+// Outside a run folder the writers' summary is theirs alone.
+TEST_F(RunFolderTest, SummaryOutsideARunFolderHasNoRecord) {
+  WriteSummaryFile(root_.string(), {{"status", "converged"}});
+  EXPECT_EQ(Summary(root_), nlohmann::json({{"status", "converged"}}));
 }
 
 TEST_F(RunFolderTest, SecondOwnerIsRefusedNamingTheFirst) {

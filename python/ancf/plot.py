@@ -142,7 +142,11 @@ def error_against_time(curves, ax=None):
 
 def _read_csv(path):
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+        text = f.read()
+    # A killed run's time series may end in a row SIGKILL cut short (docs/results-folder.md).
+    if text and not text.endswith("\n"):
+        text = text[:text.rfind("\n") + 1]
+    rows = list(csv.reader(text.splitlines(keepends=True)))
     return rows[0], rows[1:]
 
 

@@ -13,6 +13,7 @@
 
 #include "common/planar.h"
 #include "io/csv.h"
+#include "io/summary_file.h"
 #include "io/vtk_files.h"
 
 namespace ancf {
@@ -170,7 +171,7 @@ void DynamicRecorder::Write(const DynamicSummary& summary, const DynamicOptions&
   } else if (!angular.empty()) {
     json["momentum_drift"] = "angular omitted: the model has " + angular;
   }
-  WriteFileAtomically(directory_ + "/summary.json", json.dump(2) + "\n");
+  WriteSummaryFile(directory_, json);
 }
 
 }  // namespace ancf

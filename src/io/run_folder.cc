@@ -152,13 +152,16 @@ void OpenFresh(const fs::path& folder, const nlohmann::ordered_json& record) {
   const std::string suffix = std::to_string(::getpid());
   const fs::path parent = folder.parent_path(), name = folder.filename();
   const fs::path fresh = parent / ("." + name.string() + ".new-" + suffix);
+  const std::string unfinished = "the run has not finished: while process " + std::to_string(::getpid()) + " on " +
+                                 record["host"].get<std::string>() +
+                                 " runs, it is still going; if it no longer runs, it was killed before it "
+                                 "could finish, and the other files here hold what it wrote until then";
   nlohmann::ordered_json summary;
   summary["status"] = "running";
-  summary["message"] = "the run has not finished: while process " + std::to_string(::getpid()) + " on " +
-                       record["host"].get<std::string>() +
-                       " runs, it is still going; if it no longer runs, it was killed before it could "
-                       "finish, and the other files here hold what it wrote until then";
+  summary["message"] = unfinished;
   summary["run"] = record;
+  // The writers' summary keeps this record (io/summary_file.h), so it says the same there.
+  summary["run"]["detail"] = unfinished;
   try {
     fs::create_directory(fresh);
     WriteFileAtomically((fresh / kMarker).string(), record.dump() + "\n");

@@ -16,6 +16,7 @@
 #include <ancf/input_error.h>
 
 #include "io/csv.h"
+#include "io/summary_file.h"
 #include "io/vtk_files.h"
 
 namespace ancf {
@@ -197,7 +198,7 @@ void WriteStaticResults(const Model& model, const OutputSpec& output, const Stat
   }
   if (output.vtk) WriteLoadPathSeries(model, summary, directory);
   // Last: a summary on disk means the files it describes are there.
-  WriteFileAtomically(directory + "/summary.json", json.dump(2) + "\n");
+  WriteSummaryFile(directory, json);
 }
 
 std::string ModesStateDescription(const Model& model, const StaticSummary& summary) {

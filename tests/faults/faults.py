@@ -104,13 +104,15 @@ def lock_is_free(folder):
     return True
 
 
-def check_csv(folder, name, strictly_increasing_first=False):
-    """Whole rows only, one column count, no NUL bytes; returns the data rows."""
+def check_csv(folder, name, strictly_increasing_first=False, killed=False):
+    """Whole rows only, one column count, no NUL bytes; returns the data rows. A killed run's
+    last row may be cut (SIGKILL can stop a write at a page boundary: docs/results-folder.md);
+    what precedes it must be whole."""
     path = os.path.join(folder, name)
     with open(path, "rb") as f:
         data = f.read()
     require(b"\0" not in data, folder, f"{name} holds NUL bytes")
-    require(data.endswith(b"\n"), folder, f"{name} does not end at a row boundary")
+    require(killed or data.endswith(b"\n"), folder, f"{name} does not end at a row boundary")
     lines = data.decode().split("\n")[:-1]
     require(len(lines) >= 1, folder, f"{name} has no header")
     width = len(lines[0].split(","))
@@ -143,10 +145,11 @@ def listed_files(folder):
 def check_contents(folder, summary):
     """Each result file whole and in agreement with the others."""
     names = set(os.listdir(folder))
+    killed = summary["run"]["state"] == "running"
     if "time_series.csv" in names:
-        rows = check_csv(folder, "time_series.csv", strictly_increasing_first=True)
+        rows = check_csv(folder, "time_series.csv", strictly_increasing_first=True, killed=killed)
         require(not rows or float(rows[0][0]) == 0.0, folder, "time_series.csv does not start at t = 0")
-        if "vtk" in names and "series.pvd" in names and summary.get("status") != "running":
+        if "vtk" in names and "series.pvd" in names and not killed:
             frames = len(os.listdir(os.path.join(folder, "vtk")))
             with open(os.path.join(folder, "series.pvd")) as f:
                 listed = f.read().count("<DataSet")
@@ -166,7 +169,7 @@ def check_contents(folder, summary):
             require(len(rows) == summary["elements"] + 1, folder,
                     f"shape.csv has {len(rows)} nodes for {summary['elements']} elements")
     for name in names:
-        require(".tmp" not in name or summary.get("status") == "running", folder,
+        require(".tmp" not in name or killed, folder,
                 f"a finished run left the temporary {name}")
 
 
@@ -189,11 +192,13 @@ def check_folder(folder, exit_code, pid, before, stderr):
     with open(os.path.join(folder, ".ancf-run")) as f:
         require(json.load(f)["pid"] == pid, folder, "the marker is another run's")
     check_contents(folder, summary)
-    if summary["status"] == "running":
+    if run["state"] == "running":  # killed before it could record its end
         require(exit_code < 0, folder, f"a summary still 'running' after exit {exit_code}")
         require(lock_is_free(folder), folder, "the lock is held after the run ended")
-        require("killed" in summary["message"], folder, "a killed run's summary does not say so")
-        return "killed"
+        require("killed" in run["detail"], folder, "a killed run's summary does not say so")
+        series = os.path.join(folder, "time_series.csv")
+        cut = os.path.exists(series) and not open(series, "rb").read().endswith(b"\n")
+        return "killed, row cut" if cut else "killed"
     if exit_code == -signal.SIGKILL:  # killed after it had recorded its end: the folder is whole
         exit_code = run["exit_code"]
         killed_late = True

@@ -2,7 +2,8 @@
 
 // Writing result files so that a reader never sees half of one: whole files go to a temporary
 // name unique to the process and the call, then are renamed into place; row files (time
-// series) always end at a row boundary. Failures throw std::runtime_error with the file's
+// series) end at a row boundary, unless SIGKILL cut the write in progress (the kernel may stop
+// it at a page boundary; docs/results-folder.md). Failures throw std::runtime_error with the file's
 // name and the operating system's reason ("No space left on device").
 
 #include <string>
