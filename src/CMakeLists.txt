@@ -58,7 +58,7 @@ ancf_layer(ancf_solvers solvers
   solvers/buckling.cc
   solvers/time_integration.cc
   solvers/implicit_integrators.cc
-  solvers/explicit_runge_kutta.cc)
+  solvers/explicit_runge_kutta.cc solvers/error_control.cc)
 target_link_libraries(ancf_solvers PUBLIC ancf_model PRIVATE Ceres::ceres $<BUILD_INTERFACE:Spectra::Spectra>)
 target_link_libraries(ancf_solvers PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)  # threaded assembly
 

@@ -351,6 +351,7 @@ TEST(CurvedBeams, SpinningFreeRingConservesItsMomentum) {
   AddRing(&builder, {"gerstmayr_irschik", "lobatto_3_3"}, 16, 1e4, 1.0);
   const Model model = builder.Build();
   DynamicOptions options;
+  options.step_control = DynamicOptions::StepControl::kFixed;  // the time step it sets
   options.integrator = DynamicOptions::Integrator::kMidpoint;
   options.modified_newton = false;
   options.end_time = 2;

@@ -20,6 +20,7 @@
 namespace ancf {
 
 using testing::BuildModel;
+using testing::FixedStepOptions;
 using testing::TestScene;
 namespace {
 
@@ -62,7 +63,7 @@ TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
   const ForceAssembler system(model);
   const SparseMatrix M = AssembleMassMatrix(model);
   for (double rho : {1.0, 0.6}) {
-    DynamicOptions options;
+    DynamicOptions options = FixedStepOptions();
     options.end_time = 1.0;
     options.time_step = 5e-4;
     options.rho_infinity = rho;
@@ -96,7 +97,7 @@ TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
   DynamicSummary summaries[2];
   std::vector<Eigen::Vector2d> tips[2];
   for (int modified = 0; modified < 2; ++modified) {
-    DynamicOptions options;
+    DynamicOptions options = FixedStepOptions();
     options.end_time = 1.0;
     options.time_step = 5e-4;
     options.rho_infinity = 0.6;
@@ -146,7 +147,7 @@ TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
     if (model.DofRaw(d) % 4 == 0) ones_x(d) = 1;
     if (model.DofRaw(d) % 4 == 1) ones_y(d) = 1;
   }
-  DynamicOptions options;
+  DynamicOptions options = FixedStepOptions();
   options.end_time = 2.0;  // about two turns
   options.time_step = 1e-3;
   options.rho_infinity = 0.9;
@@ -186,7 +187,7 @@ TEST(GeneralizedAlpha, SecondOrderInTime) {
   for (double rho : {1.0, 0.5}) {
     Eigen::Vector2d tips[6];
     for (int k = 0; k < 6; ++k) {
-      DynamicOptions options;
+      DynamicOptions options = FixedStepOptions();
       options.end_time = 0.5;
       options.time_step = 4e-3 / (1 << k);
       options.rho_infinity = rho;
@@ -218,7 +219,7 @@ TEST(GeneralizedAlpha, HugeStepsOnASlenderBeam) {
   const Model model = BuildModel(scene);
   const int tip = model.RawIndex(0, 16, kY);
   auto TipAtOneSecond = [&](double h, double rho) {
-    DynamicOptions options;
+    DynamicOptions options = FixedStepOptions();
     options.end_time = 1.0;
     options.time_step = h;
     options.rho_infinity = rho;

@@ -24,6 +24,7 @@
 namespace ancf {
 
 using testing::BuildModel;
+using testing::FixedStepOptions;
 using testing::TestScene;
 namespace {
 
@@ -109,6 +110,8 @@ TEST(Integrators, AllSchemesAgreeOnTheFlexiblePendulum) {
     TestScene scene = SceneFile("d1_flexible_pendulum.json");
     scene.beams[0].elements = 4;
     scene.dynamic.integrator = integrator;
+    if (integrator != DynamicOptions::Integrator::kDopri5)
+      scene.dynamic.step_control = DynamicOptions::StepControl::kFixed;
     scene.dynamic.time_step = h;
     scene.dynamic.relative_tolerance = 1e-9;
     scene.dynamic.absolute_tolerance = 1e-11;
@@ -152,6 +155,7 @@ TEST(Integrators, ExplicitSchemesRefuseStiffOrConstrainedScenes) {
   EXPECT_NE(rk4.find("analysis.time_step: rk4 is unstable at this step"), std::string::npos) << rk4;
   DynamicOptions dopri = scene.dynamic;
   dopri.integrator = DynamicOptions::Integrator::kDopri5;
+  dopri.step_control = DynamicOptions::StepControl::kAutomatic;
   dopri.max_steps = 10000;
   const std::string adaptive = refusal(model, dopri);
   EXPECT_NE(adaptive.find("analysis.max_steps: dopri5 would need"), std::string::npos) << adaptive;
@@ -230,7 +234,7 @@ TEST(StoppingRule, StepLoadMatchesTightRun) {
   const Eigen::VectorXd scale = model.StepScale();
   for (const auto integrator : {DynamicOptions::Integrator::kGeneralizedAlpha, DynamicOptions::Integrator::kMidpoint})
     for (const bool modified : {true, false}) {
-      DynamicOptions options;
+      DynamicOptions options = FixedStepOptions();
       options.integrator = integrator;
       options.modified_newton = modified;
       options.time_step = 1e-3;

@@ -88,6 +88,7 @@ TEST(KernelCounters, ExplicitRunsNeverEvaluateAStiffnessKernel) {
   for (auto integrator : {DynamicOptions::Integrator::kRk4, DynamicOptions::Integrator::kDopri5}) {
     TestScene scene = Pendulum();
     scene.dynamic.integrator = integrator;
+    scene.dynamic.step_control = DynamicOptions::StepControl::kAutomatic;  // rk4 fixed, dopri5 error
     scene.dynamic.time_step = 1e-4;
     kernel_counters::Reset();
     const Model model = BuildModel(scene);

@@ -164,6 +164,7 @@ TEST(LibraryApi, IntegrateUsesTheOptionsItIsHanded) {
   InitialMotion initial;
   initial.velocity = Eigen::Vector2d(0.5, 0);
   DynamicOptions options;
+  options.step_control = DynamicOptions::StepControl::kFixed;  // the time step it sets
   options.end_time = 0.5;
   options.time_step = 1e-3;
   options.output_interval = 0.1;

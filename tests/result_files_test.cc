@@ -439,7 +439,7 @@ TEST(StrainCheck, DynamicRecordsTheFirstSampleOutsideTheBand) {
 // Over 100 000 fixed steps of h = 1e-3 the sampled times are n h exactly (the step clock),
 // within two ulps of k output_interval, and the run samples every 10th step.
 TEST(TimeColumn, FixedStepTimesAreMultiplesOfTheStep) {
-  for (const char* integrator : {"rk4", "generalized_alpha"}) {
+  for (const char* integrator : {"rk4", "generalized_alpha\", \"step_control\": \"fixed"}) {
     const Scene scene = ParseScene(std::string(R"({"beams": [{"name": "b", "start": [0, 0], "direction": [1, 0],
         "length": 1, "elements": 1, "EA": 10, "EI": 1, "rhoA": 1, "formulation": "gerstmayr_irschik"}],
         "initial": {"velocity": [0.1, 0]},

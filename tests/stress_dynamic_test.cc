@@ -22,6 +22,7 @@
 namespace ancf {
 
 using testing::BuildModel;
+using testing::FixedStepOptions;
 using testing::TestScene;
 namespace {
 
@@ -66,7 +67,7 @@ RunResult Release(const TestScene& scene, double end_time, double h, double rho)
   const ForceAssembler system(model);
   const SparseMatrix M = AssembleMassMatrix(model);
   const int tip = model.RawIndex(0, scene.beams[0].elements, kY);
-  DynamicOptions options;
+  DynamicOptions options = FixedStepOptions();
   options.end_time = end_time;
   options.time_step = h;
   options.rho_infinity = rho;

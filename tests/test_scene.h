@@ -11,9 +11,17 @@
 
 namespace ancf::testing {
 
+// Fixed steps: the tests of a scheme's properties (order, step counts, matrix reuse, times
+// n h) want the step they set; error control is asked for where it is tested.
+inline DynamicOptions FixedStepOptions() {
+  DynamicOptions options;
+  options.step_control = DynamicOptions::StepControl::kFixed;
+  return options;
+}
+
 struct TestScene : ModelSpec {
   StaticOptions analysis;
-  DynamicOptions dynamic;
+  DynamicOptions dynamic = FixedStepOptions();
   InitialMotion initial;
   OutputSpec output;
 };

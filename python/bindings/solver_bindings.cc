@@ -72,10 +72,18 @@ void BindOptions(py::module_& m) {
             o.integrator =
                 static_cast<DynamicOptions::Integrator>(Choice(name, kIntegratorNames, "dynamic_options.integrator"));
           })
+      .def_property(
+          "step_control", [](const DynamicOptions& o) { return std::string(StepControlName(o.step_control)); },
+          [](DynamicOptions& o, const std::string& name) {
+            o.step_control = static_cast<DynamicOptions::StepControl>(
+                Choice(name, kStepControlNames, "dynamic_options.step_control"));
+          })
       .def_readwrite("end_time", &DynamicOptions::end_time)
       .def_readwrite("time_step", &DynamicOptions::time_step)
       .def_readwrite("min_time_step", &DynamicOptions::min_time_step)
+      .def_readwrite("max_time_step", &DynamicOptions::max_time_step)
       .def_readwrite("rho_infinity", &DynamicOptions::rho_infinity)
+      .def_readwrite("numerical_dissipation", &DynamicOptions::numerical_dissipation)
       .def_readwrite("max_iterations", &DynamicOptions::max_iterations)
       .def_readwrite("tolerance", &DynamicOptions::tolerance)
       .def_readwrite("relative_tolerance", &DynamicOptions::relative_tolerance)
@@ -265,6 +273,10 @@ py::dict SimulatePy(const Model& model, const DynamicOptions& options, const Ini
   d["integrator"] = IntegratorName(options.integrator);
   d["steps"] = summary.steps;
   d["rejected_steps"] = summary.rejected_steps;
+  d["energy_rejected_steps"] = summary.energy_rejected_steps;
+  d["step_control"] = summary.error_controlled ? "error" : "fixed";
+  d["smallest_step"] = summary.smallest_step;
+  d["largest_step"] = summary.largest_step;
   d["iterations"] = summary.iterations;
   d["factorizations"] = summary.factorizations;
   d["force_evaluations"] = summary.force_evaluations;

@@ -282,10 +282,14 @@ Outcome RunDynamic(const ancf::Scene& scene, const std::string& scene_file, cons
             << model.num_dofs() << " dofs, " << ancf::MultiplierNames(model).size() << " multipliers\n  "
             << ancf::IntegratorName(options.integrator) << ": " << ancf::StatusName(summary.status)
             << (summary.message.empty() ? "" : " (" + summary.message + ")") << "\n  t = " << summary.time_reached
-            << ", " << summary.steps << " steps (" << summary.rejected_steps << " rejected), " << summary.iterations
-            << " Newton iterations (" << summary.factorizations << " factorizations), "
-            << summary.wall_time_seconds * 1e3 << " ms\n  energy balance drift " << summary.energy_drift
-            << " of the largest kinetic energy\n";
+            << ", " << summary.steps << " steps (" << summary.rejected_steps << " rejected"
+            << (summary.energy_rejected_steps > 0
+                    ? ", " + std::to_string(summary.energy_rejected_steps) + " for an energy jump"
+                    : std::string())
+            << "; " << (summary.error_controlled ? "error-controlled" : "fixed") << " step " << summary.smallest_step
+            << " to " << summary.largest_step << "), " << summary.iterations << " Newton iterations ("
+            << summary.factorizations << " factorizations), " << summary.wall_time_seconds * 1e3
+            << " ms\n  energy balance drift " << summary.energy_drift << " of the largest kinetic energy\n";
   if (!summary.warning.empty()) std::cout << "  warning: " << summary.warning << "\n";
   std::cout << "  results in " << directory << "/\n";
   if (!recorder.output_error().empty()) return {3, ancf::RunFolder::End::kOutputError, recorder.output_error()};

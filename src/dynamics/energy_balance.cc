@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace ancf {
@@ -15,27 +16,52 @@ EnergyBalance::EnergyBalance(const DynamicSystem& system, const DynamicOptions& 
   energy_in_play_ = 1e-3 * system.model().mass() * speed * speed;
 }
 
+EnergyBalance::StepWork EnergyBalance::Work(const DynamicState& s, const Eigen::VectorXd& x) const {
+  // By the trapezoidal rule where they are rates (exact for the loads' work when their
+  // factors are constant).
+  StepWork w;
+  const ConstraintSet& constraints = system_.constraints();
+  const double h = s.t - previous_.t;
+  const std::vector<double> factors = system_.LoadFactors(0.5 * (s.t + previous_.t));
+  w.loads = system_.forces().LoadWork(x_previous_, x, factors.empty() ? nullptr : &factors);
+  if (system_.damped()) {
+    w.dissipated = 0.5 * h * (system_.DampingPower(previous_.q, previous_.v) + system_.DampingPower(s.q, s.v));
+  }
+  if (!constraints.empty() && s.lambda.size() > 0) {
+    // The constraint forces -G^T lambda do work only through moving constraints: power
+    // -v^T G^T lambda = lambda^T g_t.
+    w.drives =
+        0.5 * h *
+        (previous_.lambda.dot(constraints.TimeDerivative(previous_.t)) + s.lambda.dot(constraints.TimeDerivative(s.t)));
+  }
+  return w;
+}
+
+double EnergyBalance::StepRise(const DynamicState& to) {
+  const Eigen::VectorXd x = system_.model().Expand(to.q, 1.0);
+  const StepWork w = Work(to, x);
+  trial_t_ = to.t;
+  trial_mechanical_ = system_.KineticEnergy(to.v) + system_.forces().StrainEnergy(to.q, 1.0);
+  if (!std::isfinite(previous_mechanical_)) return 0;  // nothing to compare with (not yet guarded)
+  const double rise = trial_mechanical_ - previous_mechanical_ - w.loads + w.dissipated - w.drives;
+  // Against the energy of the two states too: energy_in_play_ follows the samples, and a
+  // load may have put most of the energy in since the last one.
+  return rise /
+         std::max({energy_in_play_, previous_mechanical_, trial_mechanical_, std::abs(w.loads), std::abs(w.drives)});
+}
+
 void EnergyBalance::Step(DynamicState* state) {
   const DynamicState& s = *state;
   const Eigen::VectorXd x = system_.model().Expand(s.q, 1.0);
-  const ConstraintSet& constraints = system_.constraints();
   if (x_previous_.size() > 0) {
-    // Work, dissipation and drive work over the step, by the trapezoidal rule where they are
-    // rates (exact for the loads' work when their factors are constant).
-    const double h = s.t - previous_.t;
-    const std::vector<double> factors = system_.LoadFactors(0.5 * (s.t + previous_.t));
-    work_ += system_.forces().LoadWork(x_previous_, x, factors.empty() ? nullptr : &factors);
-    if (system_.damped()) {
-      dissipated_ += 0.5 * h * (system_.DampingPower(previous_.q, previous_.v) + system_.DampingPower(s.q, s.v));
-    }
-    if (!constraints.empty() && s.lambda.size() > 0) {
-      // The constraint forces -G^T lambda do work only through moving constraints: power
-      // -v^T G^T lambda = lambda^T g_t.
-      drive_work_ += 0.5 * h *
-                     (previous_.lambda.dot(constraints.TimeDerivative(previous_.t)) +
-                      s.lambda.dot(constraints.TimeDerivative(s.t)));
-    }
+    const StepWork w = Work(s, x);
+    work_ += w.loads;
+    dissipated_ += w.dissipated;
+    drive_work_ += w.drives;
   }
+  // T + U of this state for the next StepRise: the trial's, if this state was one.
+  const bool was_trial = s.t == trial_t_;
+  previous_mechanical_ = was_trial ? trial_mechanical_ : std::numeric_limits<double>::quiet_NaN();
   x_previous_ = x;
   previous_.t = s.t;
   previous_.q = s.q;
@@ -46,6 +72,7 @@ void EnergyBalance::Step(DynamicState* state) {
   last_sample_ = s.t;
   state->energy = Evaluate(s, x);
   const EnergySample& e = state->energy;
+  if (!was_trial) previous_mechanical_ = e.kinetic + e.strain;
   if (!have_first_) {
     first_ = e;
     have_first_ = true;

@@ -23,6 +23,12 @@ class EnergyBalance {
   // (generalized-alpha's velocity overshoot in modes far past omega h = 1, which the next
   // step removes when rho_inf < 1), while a run that diverges stays above it.
   void Step(DynamicState* state);
+  // The rise of T + U over a trial step from the last state Step saw to `to`, beyond what the
+  // work of the loads and drives and the damping's dissipation over it explain, relative to
+  // the energy in play (or the two states' T + U, or the step's work, if larger): what the implicit schemes' energy
+  // guard checks before accepting a step (one strain-energy pass). 0 when the last state's T + U is not known (it is
+  // after a sample or an accepted trial).
+  double StepRise(const DynamicState& to);
   // The drifts over the samples seen, into the summary's fields.
   void Summarize(DynamicSummary* summary) const;
 
@@ -33,6 +39,11 @@ class EnergyBalance {
   static constexpr double kDivergence = 0.5;
 
  private:
+  struct StepWork {
+    double loads = 0, dissipated = 0, drives = 0;
+  };
+  // Over the step from previous_ (x_previous_) to s (x).
+  StepWork Work(const DynamicState& s, const Eigen::VectorXd& x) const;
   EnergySample Evaluate(const DynamicState& state, const Eigen::VectorXd& x) const;
 
   const DynamicSystem& system_;
@@ -42,6 +53,8 @@ class EnergyBalance {
   DynamicState previous_;
   Eigen::VectorXd x_previous_;
   double work_ = 0, dissipated_ = 0, drive_work_ = 0;
+  double previous_mechanical_ = 0;              // T + U of previous_ (NaN: unknown)
+  double trial_t_ = -1, trial_mechanical_ = 0;  // of the last StepRise
   double energy_in_play_ = 0;
   bool have_first_ = false;
   EnergySample first_;

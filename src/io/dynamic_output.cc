@@ -150,8 +150,19 @@ void DynamicRecorder::Write(const DynamicSummary& summary, const DynamicOptions&
   json["integrator"] = IntegratorName(options.integrator);
   if (options.integrator == DynamicOptions::Integrator::kGeneralizedAlpha) json["rho_infinity"] = options.rho_infinity;
   json["time_reached"] = summary.time_reached;
+  json["step_control"] = summary.error_controlled ? "error" : "fixed";
+  if (summary.error_controlled) {
+    json["relative_tolerance"] = options.relative_tolerance;
+    json["absolute_tolerance"] = options.absolute_tolerance;
+  }
+  if (options.integrator == DynamicOptions::Integrator::kEnergyMomentum) {
+    json["numerical_dissipation"] = options.numerical_dissipation;
+  }
   json["steps"] = summary.steps;
   json["rejected_steps"] = summary.rejected_steps;
+  json["energy_rejected_steps"] = summary.energy_rejected_steps;
+  json["smallest_step"] = summary.smallest_step;
+  json["largest_step"] = summary.largest_step;
   json["iterations"] = summary.iterations;
   json["factorizations"] = summary.factorizations;
   json["force_evaluations"] = summary.force_evaluations;

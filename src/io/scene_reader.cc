@@ -63,10 +63,23 @@ constexpr const char* kCeresFields[] = {"form", "linear_solver", "trust_region"}
 constexpr const char* kCeresForms[] = {"energy", "equilibrium"};
 constexpr const char* kCeresLinearSolvers[] = {"sparse_normal_cholesky", "dense_qr", "dense_normal_cholesky", "cgnr"};
 constexpr const char* kCeresTrustRegions[] = {"levenberg_marquardt", "dogleg"};
-constexpr const char* kDynamicFields[] = {
-    "type",           "integrator",     "end_time",        "time_step", "min_time_step",      "rho_infinity",
-    "max_iterations", "tolerance",      "output_interval", "max_steps", "relative_tolerance", "absolute_tolerance",
-    "damping",        "modified_newton"};
+constexpr const char* kDynamicFields[] = {"type",
+                                          "integrator",
+                                          "end_time",
+                                          "time_step",
+                                          "min_time_step",
+                                          "rho_infinity",
+                                          "max_iterations",
+                                          "tolerance",
+                                          "output_interval",
+                                          "max_steps",
+                                          "relative_tolerance",
+                                          "absolute_tolerance",
+                                          "damping",
+                                          "modified_newton",
+                                          "step_control",
+                                          "max_time_step",
+                                          "numerical_dissipation"};
 constexpr const char* kInitialFields[] = {"velocity", "angular_velocity", "center"};
 constexpr const char* kSolvers[] = {"newton", "ceres"};
 constexpr const char* kControls[] = {"load", "displacement", "arc_length"};
@@ -366,19 +379,31 @@ DynamicOptions ReadDynamic(const Fields& f) {
   dynamic.output_interval = f.Number("output_interval", dynamic.output_interval);
   dynamic.integrator = static_cast<DynamicOptions::Integrator>(f.Choice("integrator", kIntegrators, 0));
   const bool adaptive = dynamic.integrator == DynamicOptions::Integrator::kDopri5;
-  if (!adaptive) {
-    f.Forbid("relative_tolerance", "only the adaptive \"dopri5\" integrator takes error tolerances");
-    f.Forbid("absolute_tolerance", "only the adaptive \"dopri5\" integrator takes error tolerances");
+  const bool explicit_scheme = dynamic.integrator == DynamicOptions::Integrator::kRk4 || adaptive;
+  if (explicit_scheme) f.Forbid("step_control", "the explicit schemes' step control is fixed: rk4 fixed, dopri5 error");
+  dynamic.step_control = static_cast<DynamicOptions::StepControl>(f.Choice("step_control", kStepControlNames, 0));
+  if (!dynamic.error_controlled()) {
+    const char* why = dynamic.integrator == DynamicOptions::Integrator::kRk4
+                          ? "rk4 takes a fixed step and no error tolerances"
+                          : "a fixed step (\"step_control\": \"fixed\") takes no error tolerances";
+    f.Forbid("relative_tolerance", why);
+    f.Forbid("absolute_tolerance", why);
+    f.Forbid("max_time_step", why);
   }
+  if (dynamic.integrator != DynamicOptions::Integrator::kEnergyMomentum) {
+    f.Forbid("numerical_dissipation", "only \"energy_momentum\" takes numerical_dissipation");
+  }
+  dynamic.max_time_step = f.Number("max_time_step", dynamic.max_time_step);
+  dynamic.numerical_dissipation = f.Number("numerical_dissipation", dynamic.numerical_dissipation);
   dynamic.relative_tolerance = f.Number("relative_tolerance", dynamic.relative_tolerance);
   dynamic.absolute_tolerance = f.Number("absolute_tolerance", dynamic.absolute_tolerance);
   dynamic.max_steps = f.Integer("max_steps", 1, static_cast<int>(dynamic.max_steps));
-  if (dynamic.integrator == DynamicOptions::Integrator::kRk4 || adaptive) {
+  if (explicit_scheme) {
     f.Forbid("rho_infinity", "only \"generalized_alpha\" takes rho_infinity");
     f.Forbid("max_iterations", "an explicit integrator does no Newton iterations");
     f.Forbid("tolerance", "an explicit integrator does no Newton iterations");
     f.Forbid("modified_newton", "an explicit integrator does no Newton iterations");
-  } else if (dynamic.integrator == DynamicOptions::Integrator::kMidpoint) {
+  } else if (dynamic.integrator != DynamicOptions::Integrator::kGeneralizedAlpha) {
     f.Forbid("rho_infinity", "only \"generalized_alpha\" takes rho_infinity");
   }
   if (f.Has("damping")) {

@@ -7,6 +7,7 @@
 
 #include "dynamics/dynamic_system.h"
 #include "linalg/sparse_ldlt.h"
+#include "solvers/error_control.h"
 #include "solvers/integrators.h"
 
 namespace ancf {
@@ -115,11 +116,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
     failure = stop.reason;
   }
 
-  // Per-component error scale (dopri5): positions against the structure's size, velocities
-  // against that size per unit of the run's duration.
-  Eigen::VectorXd atol(2 * n);
-  atol << options.absolute_tolerance * model.StepScale(),
-      options.absolute_tolerance * model.StepScale() / options.end_time;
+  const ErrorControl control(options, model.StepScale(), 4);
   double h = options.time_step;
   StepClock clock;
   while (failure.empty() && state.t < options.end_time) {
@@ -179,17 +176,12 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
         err_q += step * e[i] * kq[i];
         err_v += step * e[i] * kv[i];
       }
-      Eigen::VectorXd err(2 * n), y(2 * n), y_next(2 * n);
-      err << err_q, err_v;
-      y << q, v;
-      y_next << next.q, next.v;
-      const Eigen::VectorXd sc = atol + options.relative_tolerance * y.cwiseAbs().cwiseMax(y_next.cwiseAbs());
-      const double norm = std::sqrt(err.cwiseQuotient(sc).squaredNorm() / (2 * n));
+      const double norm = control.Norm(err_q, err_v, q, next.q, v, next.v);
       if (!std::isfinite(norm)) {
         failure = "the state is not finite";
         break;
       }
-      const double factor = std::min(5.0, std::max(0.2, 0.9 * std::pow(std::max(norm, 1e-10), -0.2)));
+      const double factor = control.Factor(norm);
       if (norm > 1) {
         ++summary.rejected_steps;
         h = step * factor;

@@ -6,6 +6,7 @@
 #include <ancf/input_error.h>
 
 #include "dynamics/dynamic_system.h"
+#include "solvers/error_control.h"
 #include "solvers/integrators.h"
 #include "solvers/step_solver.h"
 
@@ -44,6 +45,14 @@ constexpr int kMaxMatrixAge = 32;
 // steps) ended 2.2e-10 from the converged run, at 1e-6 9.4e-13 (docs/dynamics.md). Where
 // round-off keeps the corrections from contracting, a full iteration ends the step.
 constexpr double kErrorLeft = 1e-6;
+
+// Error control: the step grows at most this much per step, and only when it may grow by
+// kGrowthBand or more (each new step size costs a factorization).
+constexpr double kMaxGrowth = 2;
+constexpr double kGrowthBand = 1.25;
+// The energy guard: a step whose T + U rose by more than this fraction of the energy in play
+// beyond the work of its loads and drives (EnergyBalance::StepRise) is cut.
+constexpr double kEnergyJump = 1e-3;
 
 struct NewtonOutcome {
   bool converged = false;
@@ -168,8 +177,27 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
 
 }  // namespace
 
+namespace {
+
+// The accepted state's step history that the schemes and the error estimate need.
+struct StepHistory {
+  double a_step = 0;        // generalized-alpha: the step a was formed for (its lag scales with it)
+  double midpoint_lag = 0;  // midpoint: how far before t the acceleration in qdd was taken (h / 2)
+};
+
+// Generalized-alpha's a lags the acceleration by (alpha_m - alpha_f) h, to O(h^2) (Arnold &
+// Bruls 2007): a step of another size first moves it to that step's lag.
+void RescaleAcceleration(double step, DynamicState* state, StepHistory* history) {
+  if (history->a_step != step && history->a_step > 0) {
+    state->a = state->qdd + (step / history->a_step) * (state->a - state->qdd);
+  }
+  history->a_step = step;
+}
+
+}  // namespace
+
 DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
-                                 const Eigen::VectorXd& v0, const StepObserver& observe) {
+                                 const Eigen::VectorXd& v0, const StepObserver& observe, const EnergyRise& rise) {
   const auto start = std::chrono::steady_clock::now();
   const bool midpoint = options.integrator == DynamicOptions::Integrator::kMidpoint;
   const Model& model = system.model();
@@ -185,10 +213,13 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   const Eigen::VectorXd scale = model.StepScale();
   // Beyond this a converged step whose constraints are still violated has drifted.
   const double drift_tolerance = 1e-6 * model.length_scale();
+  const bool adaptive = options.error_controlled();
+  const ErrorControl control(options, scale, 2);
 
   ImplicitStepMatrix solver(system);
   const ConsistentStart consistent = MakeConsistentStart(system, &solver, q0, v0, 0.0);
   DynamicSummary summary;
+  summary.error_controlled = adaptive;
   if (!midpoint && !constraints.empty() && rho >= 1) {
     summary.warning =
         "rho_infinity = 1 leaves the index-3 multipliers undamped (Arnold & Bruls): "
@@ -209,8 +240,18 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   }
 
   Workspace workspace;
+  StepHistory history;
   double h = options.time_step;
   StepClock clock;
+  auto reject = [&](const std::string& why, double next_step) {
+    ++summary.rejected_steps;
+    h = next_step;
+    if (h >= options.min_time_step) return true;
+    std::ostringstream message;
+    message << why << " at t = " << state.t << " with the smallest step " << options.min_time_step;
+    summary.message = message.str();
+    return false;
+  };
   while (!stopped && state.t < options.end_time) {
     if (summary.steps >= options.max_steps) {
       summary.message =
@@ -219,10 +260,12 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     }
     const bool last = options.end_time - state.t <= h * (1 + 1e-9);
     const double step = last ? options.end_time - state.t : h;
+    if (!midpoint) RescaleAcceleration(step, &state, &history);
     DynamicState next = state;
     next.t = last ? options.end_time : clock.After(step);  // land on end_time exactly
     EvaluationPoint point;
     NewtonOutcome outcome;
+    Eigen::VectorXd error_q;  // the local error estimate of the positions
     if (midpoint) {
       // Unknown q_{n+1}, predicted at constant velocity; the equations hold at the midpoint.
       point.t = state.t + step / 2;
@@ -242,6 +285,10 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       next.v = 2 * point.v - state.v;
       next.qdd = point.a;
       next.a = next.qdd;
+      // q_{n+1} = q_n + h v_n + h^2/2 q''(t_n + h/2) + ... leaves h^3/12 q'''; successive
+      // steps' midpoint accelerations give q''' (the first step's, with q''(0)).
+      const double span = step / 2 + history.midpoint_lag;
+      error_q = (step * step * step / (12 * span)) * (next.qdd - state.qdd);
     } else {
       // Unknown q''_{n+1}, predicted constant; the equations hold at t_{n+1}.
       const double ka = (1 - alpha_f) / (1 - alpha_m);
@@ -259,6 +306,10 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       const double s = step * step * beta * ka, s_C = step * gamma * ka;
       outcome = SolveStep(system, &solver, options, scale, s, s_C, &point, &next.lambda, &workspace,
                           [&](const Eigen::VectorXd& dq) { update(next.qdd + dq / s); });
+      // With a = q''(t + (alpha_m - alpha_f) h) + O(h^2), the position update leaves
+      // h^3 (beta + (alpha_m - alpha_f) / 2 - 1/6) q'''; Zienkiewicz & Xie's estimate for
+      // Newmark (1991), with a's lag.
+      error_q = (step * step * (beta + 0.5 * (alpha_m - alpha_f) - 1.0 / 6)) * (next.a - state.a);
     }
     summary.iterations += outcome.iterations;
     std::string failure = outcome.failure;
@@ -274,20 +325,28 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       }
     }
     if (!outcome.converged) {
-      ++summary.rejected_steps;
-      h = step / 2;
-      if (h < options.min_time_step) {
-        std::ostringstream message;
-        message << (failure.empty() ? "Newton did not converge" : failure) << " at t = " << state.t
-                << " with the smallest step " << options.min_time_step;
-        summary.message = message.str();
-        break;
-      }
+      if (!reject(failure.empty() ? "Newton did not converge" : failure, step / 2)) break;
+      continue;
+    }
+    const double norm = adaptive ? control.Norm(error_q, state.q, next.q) : 0;
+    if (adaptive && !(norm <= 1)) {
+      if (!reject("the error control wants a smaller step", step * control.Factor(norm))) break;
+      continue;
+    }
+    // A step whose energy rose beyond what its work explains solved the step equations but
+    // not the motion (a step far too large for a fast transient): under error control never
+    // accepted (a fixed step is the user's to keep).
+    if (adaptive && rise && rise(next) > kEnergyJump) {
+      ++summary.energy_rejected_steps;
+      if (!reject("the energy rose more than the step's work explains", step / 2)) break;
       continue;
     }
     clock.Accept(step, next.t);
+    history.midpoint_lag = step / 2;
     state = std::move(next);
     ++summary.steps;
+    summary.smallest_step = summary.steps == 1 ? step : std::min(summary.smallest_step, step);
+    summary.largest_step = std::max(summary.largest_step, step);
     ++workspace.matrix_age;
     try {
       observe(&state);
@@ -296,9 +355,17 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       stopped = true;
       break;
     }
-    // Easy as the static solver counts it: few Newton iterations (here the full ones; a
-    // full iteration's check by the next residual is part of it).
-    if (outcome.full_iterations < kEasyStep && h < options.time_step) h = std::min(2 * h, options.time_step);
+    if (last) continue;
+    if (adaptive) {
+      // Held within a band, so that the factorized matrix (its s depends on h) serves runs of steps.
+      const double factor = std::min(kMaxGrowth, control.Factor(norm));
+      if (factor < 1 || factor >= kGrowthBand) h = step * factor;
+      if (options.max_time_step > 0) h = std::min(h, options.max_time_step);
+    } else if (outcome.full_iterations < kEasyStep && h < options.time_step) {
+      // Easy as the static solver counts it: few Newton iterations (here the full ones; a
+      // full iteration's check by the next residual is part of it).
+      h = std::min(2 * h, options.time_step);
+    }
   }
   if (state.t == options.end_time && !stopped) summary.status = SolveStatus::kConverged;
   summary.time_reached = state.t;

@@ -40,9 +40,14 @@ class StepClock {
   long n_ = 0;
 };
 
-// @pre options.Validate() passed.
+// The rise of T + U over a trial step beyond its work, relative to the energy in play
+// (EnergyBalance::StepRise): the implicit schemes cut a step whose rise is too large.
+using EnergyRise = std::function<double(const DynamicState& to)>;
+
+// @pre options.Validate() passed. `rise` may be null (no energy guard).
 DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
-                                 const Eigen::VectorXd& v0, const StepObserver& observe);
+                                 const Eigen::VectorXd& v0, const StepObserver& observe,
+                                 const EnergyRise& rise = nullptr);
 DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
                                  const Eigen::VectorXd& v0, const StepObserver& observe);
 

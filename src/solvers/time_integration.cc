@@ -21,7 +21,7 @@ namespace {
 // time_step at most; dopri5 chooses its own), and one whose samples, each a row of
 // time_series kept in memory, exceed kMaxSamples.
 void CheckRunLength(const DynamicOptions& o, const std::string& path) {
-  const bool adaptive = o.integrator == DynamicOptions::Integrator::kDopri5;
+  const bool adaptive = o.error_controlled();
   const double steps = std::ceil(o.end_time / o.time_step);
   if (!adaptive && steps > static_cast<double>(o.max_steps)) {
     throw InputError(path + ".time_step", "end_time / time_step = " + Show(steps) + " steps, more than max_steps " +
@@ -40,7 +40,26 @@ void CheckRunLength(const DynamicOptions& o, const std::string& path) {
 
 }  // namespace
 
+bool DynamicOptions::error_controlled() const {
+  if (integrator == Integrator::kDopri5) return true;
+  if (integrator == Integrator::kRk4) return false;
+  return step_control != StepControl::kFixed;
+}
+
 void DynamicOptions::Validate(const std::string& path) const {
+  if (integrator == Integrator::kRk4 && step_control == StepControl::kError) {
+    throw InputError(path + ".step_control", "rk4 has no error estimate: use \"dopri5\", or a fixed step");
+  }
+  if (integrator == Integrator::kDopri5 && step_control == StepControl::kFixed) {
+    throw InputError(path + ".step_control", "dopri5 always controls its error: a fixed step wants \"rk4\"");
+  }
+  if (max_time_step != 0 && !(max_time_step >= time_step)) {
+    throw InputError(path + ".max_time_step",
+                     "must be 0 (no limit) or at least time_step " + Show(time_step) + ", got " + Show(max_time_step));
+  }
+  if (!(numerical_dissipation >= 0 && numerical_dissipation <= 10)) {
+    throw InputError(path + ".numerical_dissipation", "must be in [0, 10], got " + Show(numerical_dissipation));
+  }
   RequireMagnitude(end_time, path + ".end_time");
   RequireMagnitude(time_step, path + ".time_step");
   RequireMagnitude(min_time_step, path + ".min_time_step");
@@ -146,10 +165,11 @@ DynamicSummary IntegrateSystem(const DynamicSystem& system, const DynamicOptions
     if (state->sampled && strain_warning.empty()) strain_warning = CheckSampledStrains(system.model(), *state);
     if (observe) observe(*state);
   };
-  const bool implicit = options.integrator == DynamicOptions::Integrator::kGeneralizedAlpha ||
-                        options.integrator == DynamicOptions::Integrator::kMidpoint;
-  DynamicSummary summary =
-      implicit ? IntegrateImplicit(system, options, q0, v0, step) : IntegrateExplicit(system, options, q0, v0, step);
+  const bool implicit = options.integrator != DynamicOptions::Integrator::kRk4 &&
+                        options.integrator != DynamicOptions::Integrator::kDopri5;
+  const EnergyRise rise = [&](const DynamicState& to) { return balance.StepRise(to); };
+  DynamicSummary summary = implicit ? IntegrateImplicit(system, options, q0, v0, step, rise)
+                                    : IntegrateExplicit(system, options, q0, v0, step);
   balance.Summarize(&summary);
   AppendWarning(&summary.warning, strain_warning);
   return summary;

@@ -10,7 +10,9 @@
 //                    and flushed as the run goes, so a run that stops or is killed leaves a
 //                    valid file up to its last row; a row that cannot be written (full disk)
 //                    stops the run (StopRun) with the file cut back to its last whole row.
-//   summary.json     status, message, warning, integrator, steps, rejected steps, Newton
+//   summary.json     status, message, warning, integrator, step control (and its tolerances),
+//                    steps, rejected steps (those for an energy jump), the smallest and largest
+//                    step, Newton
 //                    iterations, force evaluations, time reached, wall time, dofs, elements,
 //                    the tracked nodes' and bodies' final values, energy drift, and the
 //                    momentum drifts where the model conserves momentum (else

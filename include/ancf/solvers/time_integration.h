@@ -66,18 +66,29 @@ struct DampingOptions {
 //   schemes need every constraint eliminated (no multiplier joints or drives), and refuse a
 //   model whose stiffness would make the step absurd.
 struct DynamicOptions {
-  enum class Integrator { kGeneralizedAlpha, kMidpoint, kRk4, kDopri5 };
+  enum class Integrator { kGeneralizedAlpha, kMidpoint, kRk4, kDopri5, kEnergyMomentum };
   Integrator integrator = Integrator::kGeneralizedAlpha;
-  double relative_tolerance = 1e-6;  // dopri5 error control
-  double absolute_tolerance = 1e-9;  // dopri5, relative to the structure's length (positions)
+  // kAutomatic: error control for every integrator but rk4 (fixed). kError, kFixed: as named;
+  // dopri5 is always error-controlled and rk4 always fixed (Validate refuses the other).
+  enum class StepControl { kAutomatic, kError, kFixed };
+  StepControl step_control = StepControl::kAutomatic;
+  double relative_tolerance = 1e-6;  // error control: local error per step, per component
+  double absolute_tolerance = 1e-9;  // relative to the structure's length (positions)
   long max_steps = 10000000;         // a run that would need more steps is refused or stopped
   DampingOptions damping;
   double end_time = 1.0;
-  double time_step = 1e-3;      // h; cut by halves on Newton failure, regrown after easy steps
+  // h: with error control the first step; fixed, the step, cut by halves when a step fails
+  // (Newton, or an energy jump: docs/dynamics.md) and regrown after easy steps.
+  double time_step = 1e-3;
   double min_time_step = 1e-9;  // below this a failed step stops the run
+  double max_time_step = 0;     // error control: the largest step; 0: no limit
   double rho_infinity = 1.0;    // spectral radius at infinity in [0, 1]; 1: no numerical dissipation
-  int max_iterations = 20;      // Newton iterations per step
-  double tolerance = 1e-10;     // scaled Newton step, as in the static solver
+  // energy_momentum: algorithmic strain-rate damping of xi h, so a mode of frequency omega
+  // loses energy at the damping ratio xi omega h / 2 (high frequencies only; first order in h
+  // when on); 0: the energy is conserved.
+  double numerical_dissipation = 0;
+  int max_iterations = 20;   // Newton iterations per step
+  double tolerance = 1e-10;  // scaled Newton step, as in the static solver
   // Implicit schemes: keep a factorized iteration matrix across iterations and steps while
   // it converges fast (solvers/implicit_integrators.cc); false: a fresh one every step.
   bool modified_newton = true;
@@ -89,13 +100,21 @@ struct DynamicOptions {
   // ranges, and runs max_steps would stop or whose samples exceed 1e6 rows
   // (docs/scene-format.md, "Ranges").
   void Validate(const std::string& path = "dynamic_options") const;
+  // Whether the step follows a local error estimate: step_control resolved for the integrator.
+  bool error_controlled() const;
 };
 
 // The integrators by name, in Integrator order: "generalized_alpha", "midpoint", "rk4",
-// "dopri5" (the names scene files and result files use).
-inline constexpr const char* kIntegratorNames[] = {"generalized_alpha", "midpoint", "rk4", "dopri5"};
+// "dopri5", "energy_momentum" (the names scene files and result files use).
+inline constexpr const char* kIntegratorNames[] = {"generalized_alpha", "midpoint", "rk4", "dopri5", "energy_momentum"};
 inline const char* IntegratorName(DynamicOptions::Integrator integrator) {
   return kIntegratorNames[static_cast<int>(integrator)];
+}
+
+// The step controls by name, in StepControl order: "automatic", "error", "fixed".
+inline constexpr const char* kStepControlNames[] = {"automatic", "error", "fixed"};
+inline const char* StepControlName(DynamicOptions::StepControl control) {
+  return kStepControlNames[static_cast<int>(control)];
 }
 
 // Initial velocity field, a rigid motion: v(x) = velocity + angular_velocity k x (x - center),
@@ -135,9 +154,14 @@ struct DynamicSummary {
   // element and value
   std::string warning;
   int steps = 0, rejected_steps = 0, iterations = 0;
-  int factorizations = 0;      // implicit schemes: iteration matrices formed and factorized
-  long force_evaluations = 0;  // explicit schemes
-  double omega_max = 0;        // explicit schemes: the estimated highest frequency [rad/s]
+  // Of the rejected steps, those whose energy rose more than the step's work explains (the
+  // implicit schemes' guard: docs/dynamics.md).
+  int energy_rejected_steps = 0;
+  bool error_controlled = false;               // the step followed the local error estimate
+  double smallest_step = 0, largest_step = 0;  // of the accepted steps
+  int factorizations = 0;                      // implicit schemes: iteration matrices formed and factorized
+  long force_evaluations = 0;                  // explicit schemes
+  double omega_max = 0;                        // explicit schemes: the estimated highest frequency [rad/s]
   double time_reached = 0;
   double wall_time_seconds = 0;  // the run, the system's setup (pattern, mass matrix) included
   // Over the samples: max |total - total(0)| relative to the largest kinetic energy (or to
