@@ -136,55 +136,49 @@ ForceAssembler::Slots ForceAssembler::MakeSlots(const Gather& g) const {
   return s;
 }
 
-double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
-                                SparseMatrix* tangent, const std::vector<double>* load_factors) const {
+double* ForceAssembler::ResetOutputs(Eigen::VectorXd* residual, SparseMatrix* tangent) const {
   ANCF_CHECK(residual != nullptr);
   residual->setZero(num_dofs());
-  double* values = nullptr;
-  if (tangent != nullptr) {
-    if (tangent->nonZeros() != pattern_.nonZeros()) *tangent = pattern_;
-    values = tangent->valuePtr();
-    std::fill(values, values + tangent->nonZeros(), 0.0);
-  }
-  double force_scale = 0;
-  // Adds a local force g (and stiffness k) on gather rows into R (and K).
-  auto scatter = [&](const Gather& gather, const Slots& slots, const auto& g, const auto* k) {
-    const int rows = static_cast<int>(gather.raw.size());
-    const int m = static_cast<int>(gather.dofs.size());
-    if (slots.selection) {
-      for (int r = 0; r < rows; ++r) {
-        if (slots.local[r] >= 0) (*residual)(gather.dofs[slots.local[r]]) += g(r);
-      }
-      if (k == nullptr || values == nullptr) return;
-      for (int c = 0; c < rows; ++c) {
-        const int lc = slots.local[c];
-        if (lc < 0) continue;
-        for (int r = 0; r < rows; ++r) {
-          const int lr = slots.local[r];
-          if (lr >= 0) values[slots.value_index[lr + m * lc]] += (*k)(r, c);
-        }
-      }
-      return;
-    }
-    const Eigen::VectorXd gq = gather.T.transpose() * g;
-    for (int i = 0; i < m; ++i) (*residual)(gather.dofs[i]) += gq(i);
-    if (k == nullptr || values == nullptr) return;
-    const Eigen::MatrixXd kq = gather.T.transpose() * (*k) * gather.T;
-    for (int j = 0; j < m; ++j) {
-      for (int i = 0; i < m; ++i) values[slots.value_index[i + m * j]] += kq(i, j);
-    }
-  };
+  if (tangent == nullptr) return nullptr;
+  if (tangent->nonZeros() != pattern_.nonZeros()) *tangent = pattern_;
+  double* values = tangent->valuePtr();
+  std::fill(values, values + tangent->nonZeros(), 0.0);
+  return values;
+}
 
+template <int N>
+void ForceAssembler::Scatter(const Gather& gather, const Slots& slots, const Eigen::Matrix<double, N, 1>& g,
+                             const Eigen::Matrix<double, N, N>* k, Eigen::VectorXd* residual, double* values) {
+  const int m = static_cast<int>(gather.dofs.size());
+  if (slots.selection) {
+    for (int r = 0; r < N; ++r) {
+      if (slots.local[r] >= 0) (*residual)(gather.dofs[slots.local[r]]) += g(r);
+    }
+    if (k == nullptr || values == nullptr) return;
+    for (int c = 0; c < N; ++c) {
+      const int lc = slots.local[c];
+      if (lc < 0) continue;
+      for (int r = 0; r < N; ++r) {
+        const int lr = slots.local[r];
+        if (lr >= 0) values[slots.value_index[lr + m * lc]] += (*k)(r, c);
+      }
+    }
+    return;
+  }
+  const Eigen::VectorXd gq = gather.T.transpose() * g;
+  for (int i = 0; i < m; ++i) (*residual)(gather.dofs[i]) += gq(i);
+  if (k == nullptr || values == nullptr) return;
+  const Eigen::MatrixXd kq = gather.T.transpose() * (*k) * gather.T;
+  for (int j = 0; j < m; ++j) {
+    for (int i = 0; i < m; ++i) values[slots.value_index[i + m * j]] += kq(i, j);
+  }
+}
+
+template <typename Kernel>
+double ForceAssembler::AssembleElements(const Kernel& kernel, Eigen::VectorXd* residual, double* values) const {
   const std::vector<ModelElement>& elements = model_.elements();
   const size_t num_elements = elements.size();
-  auto kernel = [&](size_t n, ElementOutput* out) {
-    const Vector8 x = Local<8>(elements[n].gather, element_slots_[n], q, lambda);
-    if (values != nullptr) {
-      elements[n].element.EnergyForceStiffness(x, &out->force, &out->stiffness);
-    } else {
-      elements[n].element.EnergyForce(x, &out->force);
-    }
-  };
+  double force_scale = 0;
   auto add = [&](size_t n, const ElementOutput& out) {
     if (element_slots_[n].selection) {  // the order of the general scatter, one lookup less
       const ElementTargets& t = element_targets_[n];
@@ -197,7 +191,8 @@ double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::
         }
       }
     } else {
-      scatter(elements[n].gather, element_slots_[n], out.force, values != nullptr ? &out.stiffness : nullptr);
+      Scatter<8>(elements[n].gather, element_slots_[n], out.force, values != nullptr ? &out.stiffness : nullptr,
+                 residual, values);
     }
     force_scale = std::max(force_scale, out.force.cwiseAbs().maxCoeff());
   };
@@ -222,18 +217,20 @@ double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::
         }
       }
     }
-  } else
-#endif
-  {
-    ElementOutput out;
-    for (size_t n = 0; n < num_elements; ++n) {
-      kernel(n, &out);
-      add(n, out);
-    }
+    return force_scale;
   }
-  kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient,
-                       static_cast<long>(num_elements));
+#endif
+  ElementOutput out;
+  for (size_t n = 0; n < num_elements; ++n) {
+    kernel(n, &out);
+    add(n, out);
+  }
+  return force_scale;
+}
 
+double ForceAssembler::AddLoads(const Eigen::VectorXd& q, double lambda, const std::vector<double>* load_factors,
+                                Eigen::VectorXd* residual, double* values) const {
+  double force_scale = 0;
   const std::vector<NodalLoad>& loads = model_.nodal_loads();
   for (size_t n = 0; n < loads.size(); ++n) {
     const NodalLoad& load = loads[n];
@@ -244,7 +241,7 @@ double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::
     const double factor = lambda * (load_factors != nullptr ? (*load_factors)[load.load] : 1.0);
     const Eigen::Vector4d g = -factor * Q;
     const Eigen::Matrix4d k = -factor * Q_D_x;
-    scatter(load.gather, load_slots_[n], g, load.type == LoadSpec::Type::kForce ? nullptr : &k);
+    Scatter<4>(load.gather, load_slots_[n], g, load.type == LoadSpec::Type::kForce ? nullptr : &k, residual, values);
     force_scale = std::max(force_scale, g.cwiseAbs().maxCoeff());
   }
 
@@ -263,6 +260,24 @@ double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::
       add_distributed(d.value, lambda * (*load_factors)[d.load]);
   }
   return force_scale;
+}
+
+double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
+                                SparseMatrix* tangent, const std::vector<double>* load_factors) const {
+  double* values = ResetOutputs(residual, tangent);
+  const std::vector<ModelElement>& elements = model_.elements();
+  auto kernel = [&](size_t n, ElementOutput* out) {
+    const Vector8 x = Local<8>(elements[n].gather, element_slots_[n], q, lambda);
+    if (values != nullptr) {
+      elements[n].element.EnergyForceStiffness(x, &out->force, &out->stiffness);
+    } else {
+      elements[n].element.EnergyForce(x, &out->force);
+    }
+  };
+  const double element_scale = AssembleElements(kernel, residual, values);
+  kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient,
+                       static_cast<long>(elements.size()));
+  return std::max(element_scale, AddLoads(q, lambda, load_factors, residual, values));
 }
 
 Eigen::VectorXd ForceAssembler::RawResidual(const Eigen::VectorXd& q, double lambda) const {

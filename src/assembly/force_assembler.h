@@ -83,6 +83,21 @@ class ForceAssembler {
   template <int N>
   static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots, const Eigen::VectorXd& q,
                                            double lambda);
+  // R (of size num_dofs()) set to zero and, unless tangent is null, K to the pattern with
+  // zero values, whose value array is returned (else null).
+  double* ResetOutputs(Eigen::VectorXd* residual, SparseMatrix* tangent) const;
+  // Adds a local force g (and, unless either is null, stiffness k) on a gather's rows into R
+  // (and K's values).
+  template <int N>
+  static void Scatter(const Gather& gather, const Slots& slots, const Eigen::Matrix<double, N, 1>& g,
+                      const Eigen::Matrix<double, N, N>* k, Eigen::VectorXd* residual, double* values);
+  // Runs kernel(n, ElementOutput*) for every element n and adds the outputs into R (and K's
+  // values, unless null), threaded as described below. Returns the largest force entry.
+  template <typename Kernel>
+  double AssembleElements(const Kernel& kernel, Eigen::VectorXd* residual, double* values) const;
+  // Adds -lambda Q(x(q, lambda)) and its tangent; returns the largest load entry.
+  double AddLoads(const Eigen::VectorXd& q, double lambda, const std::vector<double>* load_factors,
+                  Eigen::VectorXd* residual, double* values) const;
 
   // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
   // kParallelElements elements on): the
