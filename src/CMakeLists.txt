@@ -39,6 +39,7 @@ target_link_libraries(ancf_model PUBLIC ancf_element)
 
 ancf_layer(ancf_solvers solvers
   loads/nodal_loads.cc
+  assembly/discrete_gradient.cc
   assembly/force_assembler.cc
   assembly/mass_matrix.cc
   linalg/sparse_ldlt.cc

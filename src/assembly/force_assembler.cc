@@ -10,6 +10,7 @@
 
 #include <ancf/input_error.h>
 
+#include "assembly/discrete_gradient.h"
 #include "common/check.h"
 #include "common/kernel_counters.h"
 #include "loads/nodal_loads.h"
@@ -278,6 +279,24 @@ double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::
   kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient,
                        static_cast<long>(elements.size()));
   return std::max(element_scale, AddLoads(q, lambda, load_factors, residual, values));
+}
+
+double ForceAssembler::DiscreteGradient(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1, double lambda,
+                                        Eigen::VectorXd* residual, SparseMatrix* tangent,
+                                        const std::vector<double>* load_factors) const {
+  double* values = ResetOutputs(residual, tangent);
+  const std::vector<ModelElement>& elements = model_.elements();
+  auto kernel = [&](size_t n, ElementOutput* out) {
+    const Vector8 x0 = Local<8>(elements[n].gather, element_slots_[n], q0, lambda);
+    const Vector8 x1 = Local<8>(elements[n].gather, element_slots_[n], q1, lambda);
+    ElementDiscreteGradient(elements[n].element, x0, x1, &out->force, values != nullptr ? &out->stiffness : nullptr);
+  };
+  const double element_scale = AssembleElements(kernel, residual, values);
+  const long num_elements = static_cast<long>(elements.size());
+  kernel_counters::Add(kernel_counters::kEnergy, 2 * num_elements);
+  kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient, num_elements);
+  const Eigen::VectorXd q_mid = 0.5 * (q0 + q1);
+  return std::max(element_scale, AddLoads(q_mid, lambda, load_factors, residual, values));
 }
 
 Eigen::VectorXd ForceAssembler::RawResidual(const Eigen::VectorXd& q, double lambda) const {

@@ -40,6 +40,18 @@ class ForceAssembler {
   double Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual, SparseMatrix* tangent,
                   const std::vector<double>* load_factors = nullptr) const;
 
+  // Evaluate with the internal force replaced by the discrete gradient of the strain energy
+  // between x(q0, lambda) and x(q1, lambda) (assembly/discrete_gradient.h; docs/dynamics.md,
+  // "Discrete gradient (energy-momentum)"), the residual of energy-momentum schemes:
+  //     R(q0, q1) = T^T sum_e gradU_e(x0_e, x1_e) - lambda Q(x(q_mid, lambda)),  q_mid = (q0 + q1) / 2,
+  // so that R . (q1 - q0) = U(q1) - U(q0) - lambda Q . (q1 - q0) with the loads at the
+  // midpoint. Unless null, `tangent` gets K(q_mid) = dR/dq of Evaluate at q_mid; the
+  // derivative of the correction term is left out. Returns the force scale, scatter and
+  // `load_factors` as Evaluate. @pre residual != nullptr.
+  double DiscreteGradient(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1, double lambda,
+                          Eigen::VectorXd* residual, SparseMatrix* tangent,
+                          const std::vector<double>* load_factors = nullptr) const;
+
   // f_int - lambda Q in raw coordinates: at a supported or driven coordinate, the reaction
   // that the constraint exerts on the node it names.
   Eigen::VectorXd RawResidual(const Eigen::VectorXd& q, double lambda) const;

@@ -8,7 +8,8 @@
 // Each assembly adds its number of element kernel calls once, after its loop: one relaxed
 // atomic add per assembly, never one per element, so counting costs nothing measurable and
 // is safe from any thread. Callers that count (grep kernel_counters::Add):
-//   energy, gradient, hessian   ForceAssembler::Evaluate (gradient or hessian), StrainEnergy
+//   energy, gradient, hessian   ForceAssembler::Evaluate (gradient or hessian), StrainEnergy,
+//                               DiscreteGradient (two energies and a gradient or hessian)
 //   distributed_load            BeamElement::DistributedLoad (Model::Build, once per element)
 //   mass_matrix                 AssembleMassMatrix (one per assembly of the whole model)
 //   strain_residuals, damping   the callers of the strain-residual and damping kernels
