@@ -42,6 +42,19 @@ void DynamicSystem::Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, d
                            SparseMatrix* K, SparseMatrix* C) const {
   const std::vector<double> factors = LoadFactors(t);
   forces_.Evaluate(q, 1.0, F, K, factors.empty() ? nullptr : &factors);
+  AddDamping(q, v, F, C);
+}
+
+void DynamicSystem::DiscreteGradientForces(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1,
+                                           const Eigen::VectorXd& v_mid, double t_mid, Eigen::VectorXd* F,
+                                           SparseMatrix* K, SparseMatrix* C) const {
+  const std::vector<double> factors = LoadFactors(t_mid);
+  forces_.DiscreteGradient(q0, q1, 1.0, F, K, factors.empty() ? nullptr : &factors);
+  if (damping_.active()) AddDamping(0.5 * (q0 + q1), v_mid, F, C);
+}
+
+void DynamicSystem::AddDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd* F,
+                               SparseMatrix* C) const {
   if (!damping_.active()) return;
   if (C != nullptr) {
     if (C->nonZeros() != M_.nonZeros()) *C = M_;

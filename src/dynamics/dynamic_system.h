@@ -50,6 +50,19 @@ class DynamicSystem {
   void Forces(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, Eigen::VectorXd* F, SparseMatrix* K,
               SparseMatrix* C) const;
 
+  // Forces with the internal force from the discrete gradient of the strain energy between
+  // q0 and q1 (ForceAssembler::DiscreteGradient), for energy-momentum schemes: loads at
+  // q_mid = (q0 + q1) / 2 with their time functions at t_mid, damping at (q_mid, v_mid), K at
+  // q_mid (the correction term's derivative left out). Then F . (q1 - q0) is exactly
+  // U(q1) - U(q0), minus exactly the work f(t_mid) Q . (x1 - x0) of dead forces, distributed
+  // loads and gravity (constant generalized forces: linear potentials), plus
+  // h v_mid . D(q_mid, v_mid) when v_mid = (q1 - q0) / h. A moment's generalized force turns
+  // with the slope: at the midpoint slope it works 2 M tan(phi/2) over a turn phi at constant
+  // slope length, not M phi, so for moments the energy identity holds only to
+  // M (phi - 2 tan(phi/2)) ~ -M phi^3 / 12 per step (docs/dynamics.md, "Discrete gradient").
+  void DiscreteGradientForces(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1, const Eigen::VectorXd& v_mid,
+                              double t_mid, Eigen::VectorXd* F, SparseMatrix* K, SparseMatrix* C) const;
+
   // Kinetic energy v^T M v / 2, and the linear and angular momentum (about the origin) of
   // the raw state x, x' (beams: integral of rhoA r x r'; bodies: m X x X' + J angle').
   double KineticEnergy(const Eigen::VectorXd& v) const { return 0.5 * v.dot(M_ * v); }
@@ -58,6 +71,9 @@ class DynamicSystem {
   double DampingPower(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
 
  private:
+  // Adds the damping force at (q, v) to F and, unless null, sets C (Forces).
+  void AddDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd* F, SparseMatrix* C) const;
+
   const Model& model_;
   ForceAssembler forces_;
   ConstraintSet constraints_;
