@@ -6,7 +6,7 @@ foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compar
               element_validation scene_reader static_solver static_extreme
               static_structures modes buckling generalized_alpha mechanisms integrators
               assembly_threads kernel_counters sparse_ldlt library_api curved_beam run_folder result_files
-              stability)
+              stability discrete_gradient)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
