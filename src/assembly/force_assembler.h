@@ -40,6 +40,18 @@ class ForceAssembler {
   double Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual, SparseMatrix* tangent,
                   const std::vector<double>* load_factors = nullptr) const;
 
+  // Evaluate with the internal force replaced by the discrete gradient of the strain energy
+  // between x(q0, lambda) and x(q1, lambda) (assembly/discrete_gradient.h; docs/dynamics.md,
+  // "Discrete gradient (energy-momentum)"), the residual of energy-momentum schemes:
+  //     R(q0, q1) = T^T sum_e gradU_e(x0_e, x1_e) - lambda Q(x(q_mid, lambda)),  q_mid = (q0 + q1) / 2,
+  // so that R . (q1 - q0) = U(q1) - U(q0) - lambda Q . (q1 - q0) with the loads at the
+  // midpoint. Unless null, `tangent` gets K(q_mid) = dR/dq of Evaluate at q_mid; the
+  // derivative of the correction term is left out. Returns the force scale, scatter and
+  // `load_factors` as Evaluate. @pre residual != nullptr.
+  double DiscreteGradient(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1, double lambda,
+                          Eigen::VectorXd* residual, SparseMatrix* tangent,
+                          const std::vector<double>* load_factors = nullptr) const;
+
   // f_int - lambda Q in raw coordinates: at a supported or driven coordinate, the reaction
   // that the constraint exerts on the node it names.
   Eigen::VectorXd RawResidual(const Eigen::VectorXd& q, double lambda) const;
@@ -83,6 +95,21 @@ class ForceAssembler {
   template <int N>
   static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots, const Eigen::VectorXd& q,
                                            double lambda);
+  // R (of size num_dofs()) set to zero and, unless tangent is null, K to the pattern with
+  // zero values, whose value array is returned (else null).
+  double* ResetOutputs(Eigen::VectorXd* residual, SparseMatrix* tangent) const;
+  // Adds a local force g (and, unless either is null, stiffness k) on a gather's rows into R
+  // (and K's values).
+  template <int N>
+  static void Scatter(const Gather& gather, const Slots& slots, const Eigen::Matrix<double, N, 1>& g,
+                      const Eigen::Matrix<double, N, N>* k, Eigen::VectorXd* residual, double* values);
+  // Runs kernel(n, ElementOutput*) for every element n and adds the outputs into R (and K's
+  // values, unless null), threaded as described below. Returns the largest force entry.
+  template <typename Kernel>
+  double AssembleElements(const Kernel& kernel, Eigen::VectorXd* residual, double* values) const;
+  // Adds -lambda Q(x(q, lambda)) and its tangent; returns the largest load entry.
+  double AddLoads(const Eigen::VectorXd& q, double lambda, const std::vector<double>* load_factors,
+                  Eigen::VectorXd* residual, double* values) const;
 
   // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
   // kParallelElements elements on): the
