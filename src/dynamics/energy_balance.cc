@@ -91,8 +91,14 @@ void EnergyBalance::Step(DynamicState* state) {
   const bool last = s.t >= end_time_;
   if (out_of_balance && (out_of_balance_ || last)) {
     std::ostringstream reason;
-    reason << "the energy balance is lost (error " << balance_error << " of the energy in play) at t = " << s.t
-           << ": the run diverged or its step is far too large";
+    reason << "the energy balance is lost (error " << balance_error << " of the energy in play) at t = " << s.t;
+    if (e.total < first_.total) {
+      reason << ": the energy was lost, not gained: numerical dissipation (a step far too large for the motion, "
+                "with rho_infinity < 1 or numerical_dissipation; error control, \"step_control\": \"error\", "
+                "follows the motion)";
+    } else {
+      reason << ": the run diverged or its step is far too large";
+    }
     throw StopRun{reason.str()};
   }
   out_of_balance_ = out_of_balance;

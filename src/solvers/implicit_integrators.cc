@@ -1,4 +1,5 @@
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -71,10 +72,17 @@ struct NewtonOutcome {
 // from the last step that measured it. An iterate is accepted, as in full Newton, when its
 // correction is within the tolerance, and with a reused matrix only when the error left is
 // also within kErrorLeft of it. Otherwise the iterate gets a full Newton iteration.
+// What a scheme's step equations evaluate at the evaluation point: F and, for Newton's
+// matrix, K and (when `damped`) C.
+struct StepForces {
+  std::function<void(const EvaluationPoint&, Eigen::VectorXd* F, SparseMatrix* K, SparseMatrix* C)> evaluate;
+  bool damped = false;
+};
+
 template <typename Move>
-NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver, const DynamicOptions& options,
-                        const Eigen::VectorXd& scale, double s, double s_C, EvaluationPoint* point,
-                        Eigen::VectorXd* lambda, Workspace* w, Move move) {
+NewtonOutcome SolveStep(const DynamicSystem& system, const StepForces& forces, ImplicitStepMatrix* solver,
+                        const DynamicOptions& options, const Eigen::VectorXd& scale, double s, double s_C,
+                        EvaluationPoint* point, Eigen::VectorXd* lambda, Workspace* w, Move move) {
   const ConstraintSet& constraints = system.constraints();
   const bool constrained = !constraints.empty();
   NewtonOutcome outcome;
@@ -82,8 +90,7 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
   SparseMatrix &K = w->K, &C = w->C;
   RowSparseMatrix& G = w->G;
   auto residual = [&](bool with_tangent) {
-    system.Forces(point->q, point->v, point->t, &F, with_tangent ? &K : nullptr,
-                  with_tangent && system.damped() ? &C : nullptr);
+    forces.evaluate(*point, &F, with_tangent ? &K : nullptr, with_tangent && forces.damped ? &C : nullptr);
     r.noalias() = system.mass() * point->a;
     r += F;
     if (constrained) {
@@ -156,7 +163,7 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
     ++w->factorizations;
     ++outcome.full_iterations;
     w->matrix_age = 0;
-    if (!solver->Factorize(K, system.damped() ? &C : nullptr, s, s_C, point->q, *lambda, constrained ? &G : nullptr)) {
+    if (!solver->Factorize(K, forces.damped ? &C : nullptr, s, s_C, point->q, *lambda, constrained ? &G : nullptr)) {
       outcome.failure = constrained ? "the iteration matrix [M + sK, G^T; G, 0] is singular"
                                     : "the iteration matrix M + s K is singular";
       return outcome;
@@ -179,6 +186,33 @@ NewtonOutcome SolveStep(const DynamicSystem& system, ImplicitStepMatrix* solver,
 
 namespace {
 
+// The equations of motion at the evaluation point (generalized-alpha, midpoint).
+StepForces PointForces(const DynamicSystem& system) {
+  return {[&system](const EvaluationPoint& p, Eigen::VectorXd* F, SparseMatrix* K, SparseMatrix* C) {
+            system.Forces(p.q, p.v, p.t, F, K, C);
+          },
+          system.damped()};
+}
+
+// The energy-momentum scheme: the internal force is the discrete gradient between q0 and the
+// iterate q1 (DynamicSystem::DiscreteGradientForces), plus, with numerical_dissipation xi,
+// a strain-rate damping of xi h at the midpoint (a mode of frequency omega then loses energy
+// at the damping ratio xi omega h / 2; rigid motions are not damped).
+StepForces EnergyMomentumForces(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
+                                const Eigen::VectorXd& q1, double step) {
+  const double eta = options.numerical_dissipation * step;
+  return {[&system, &q0, &q1, eta](const EvaluationPoint& p, Eigen::VectorXd* F, SparseMatrix* K, SparseMatrix* C) {
+            system.DiscreteGradientForces(q0, q1, p.v, p.t, F, K, C);
+            if (eta == 0) return;
+            if (C != nullptr && !system.damped()) {
+              *C = system.mass();
+              Eigen::Map<Eigen::VectorXd>(C->valuePtr(), C->nonZeros()).setZero();
+            }
+            system.forces().AddStrainRateDamping(p.q, p.v, eta, F, C);
+          },
+          system.damped() || eta > 0};
+}
+
 // The accepted state's step history that the schemes and the error estimate need.
 struct StepHistory {
   double a_step = 0;        // generalized-alpha: the step a was formed for (its lag scales with it)
@@ -199,13 +233,15 @@ void RescaleAcceleration(double step, DynamicState* state, StepHistory* history)
 DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptions& options, const Eigen::VectorXd& q0,
                                  const Eigen::VectorXd& v0, const StepObserver& observe, const EnergyRise& rise) {
   const auto start = std::chrono::steady_clock::now();
-  const bool midpoint = options.integrator == DynamicOptions::Integrator::kMidpoint;
+  const bool energy_momentum = options.integrator == DynamicOptions::Integrator::kEnergyMomentum;
+  // The midpoint rule and the energy-momentum scheme share the step: q_{n+1} = q_n + h v_{n+1/2}.
+  const bool midpoint = energy_momentum || options.integrator == DynamicOptions::Integrator::kMidpoint;
   const Model& model = system.model();
   const ConstraintSet& constraints = system.constraints();
   if (midpoint && !constraints.empty()) {
-    throw InputError(constraints.FirstPath(),
-                     "the midpoint integrator takes no multiplier constraints; "
-                     "use \"generalized_alpha\"");
+    throw InputError(constraints.FirstPath(), std::string("the ") + IntegratorName(options.integrator) +
+                                                  " integrator takes no multiplier constraints; "
+                                                  "use \"generalized_alpha\"");
   }
   const double rho = options.rho_infinity;
   const double alpha_m = (2 * rho - 1) / (rho + 1), alpha_f = rho / (rho + 1);
@@ -276,8 +312,10 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
         point.a = 2 * (point.v - state.v) / step;
       };
       set();
-      outcome = SolveStep(system, &solver, options, scale, step * step / 4, step / 2, &point, &next.lambda, &workspace,
-                          [&](const Eigen::VectorXd& dq) {
+      const StepForces forces = energy_momentum ? EnergyMomentumForces(system, options, state.q, q1, step)
+                                                : PointForces(system);
+      outcome = SolveStep(system, forces, &solver, options, scale, step * step / 4, step / 2, &point, &next.lambda,
+                          &workspace, [&](const Eigen::VectorXd& dq) {
                             q1 += 2 * dq;
                             set();
                           });
@@ -304,8 +342,8 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
       point.t = next.t;
       update(state.qdd);
       const double s = step * step * beta * ka, s_C = step * gamma * ka;
-      outcome = SolveStep(system, &solver, options, scale, s, s_C, &point, &next.lambda, &workspace,
-                          [&](const Eigen::VectorXd& dq) { update(next.qdd + dq / s); });
+      outcome = SolveStep(system, PointForces(system), &solver, options, scale, s, s_C, &point, &next.lambda,
+                          &workspace, [&](const Eigen::VectorXd& dq) { update(next.qdd + dq / s); });
       // With a = q''(t + (alpha_m - alpha_f) h) + O(h^2), the position update leaves
       // h^3 (beta + (alpha_m - alpha_f) / 2 - 1/6) q'''; Zienkiewicz & Xie's estimate for
       // Newmark (1991), with a's lag.

@@ -72,7 +72,9 @@ struct DynamicOptions {
   // dopri5 is always error-controlled and rk4 always fixed (Validate refuses the other).
   enum class StepControl { kAutomatic, kError, kFixed };
   StepControl step_control = StepControl::kAutomatic;
-  double relative_tolerance = 1e-6;  // error control: local error per step, per component
+  // 1e-7: D1's energy balance holds to ~1e-4 over 100 s with the implicit schemes
+  // (docs/dynamics-study.md); 1e-6 let it drift by 1.6e-3.
+  double relative_tolerance = 1e-7;  // error control: local error per step, per component
   double absolute_tolerance = 1e-9;  // relative to the structure's length (positions)
   long max_steps = 10000000;         // a run that would need more steps is refused or stopped
   DampingOptions damping;
