@@ -6,7 +6,7 @@ foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compar
               element_validation scene_reader static_solver static_extreme
               static_structures modes buckling generalized_alpha mechanisms integrators
               assembly_threads kernel_counters sparse_ldlt library_api curved_beam run_folder result_files
-              stability discrete_gradient)
+              stability discrete_gradient step_control)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -29,6 +29,14 @@ foreach(suite stress_scaling stress_degenerate stress_dynamic stress_determinism
   target_link_libraries(${suite}_test PRIVATE ancf::ancf GTest::gtest_main)
   gtest_discover_tests(${suite}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 endforeach()
+# Long runs (docs/dynamics.md, "Long runs"): D1 for 100 s, D3 for 1000 s; label `stress`,
+# named LongRun*, which the sanitizer pass of .ci/run leaves out (their code paths run in the
+# short tests; under the sanitizers these would take ~20 minutes).
+add_executable(long_run_test long_run_test.cc)
+target_include_directories(long_run_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(long_run_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(long_run_test PRIVATE ancf::ancf GTest::gtest_main)
+gtest_discover_tests(long_run_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 target_link_libraries(stress_malformed_test PRIVATE nlohmann_json::nlohmann_json)  # reads its data file
 target_link_libraries(result_files_test PRIVATE nlohmann_json::nlohmann_json)  # reads summary.json
 # The command line's result files do not depend on the thread count: a static cantilever of

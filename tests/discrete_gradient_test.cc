@@ -154,13 +154,14 @@ Vector8 ElementState(const Model& model, int e, const Eigen::VectorXd& x) {
 // (assembly/discrete_gradient.h), recomputed here from the element kernels, and N itself.
 struct ElementStep {
   double N = 0, S = 0;
-  Vector8 g;  // dU/dx at the midpoint
+  Vector8 g;  // dU/dx at the turned midpoint, less its rigid components at the midpoint
 };
 
 ElementStep MeasureStep(const BeamElement& element, const Vector8& x0, const Vector8& x1) {
   ElementStep step;
   const Vector8 m = 0.5 * (x0 + x1), delta = x1 - x0;
-  element.EnergyForce(m, &step.g);
+  element.EnergyForce(TurnedMidpoint(x0, x1), &step.g);
+  step.g = RigidComplement(m, step.g);
   const double U0 = element.Energy(x0), U1 = element.Energy(x1);
   step.N = (U1 - U0) - step.g.dot(delta);
   const double rho = std::sqrt((m.segment<2>(4) - m.segment<2>(0)).squaredNorm() + m.segment<2>(2).squaredNorm() +
@@ -308,7 +309,7 @@ TEST(DiscreteGradient, OrthogonalToTheRigidMotionsOfAFreeBeam) {
 // R(q0, q0 + s p) - dU/dq(q0 + s p / 2) = O(s^2), p a rotation of 1 rad with strains of 5 %:
 // the error's ratio between successive s = 1e-1 .. 1e-4 (100 at second order). Below, at
 // s = 1e-5 .. 1e-12, where N sinks into its rounding error, the error keeps to C s^2 (C
-// from s = 1e-4) or to round-off, 64 eps of the force scale: no rounding error is divided
+// from s = 1e-4) or to round-off, 512 eps of the force scale: no rounding error is divided
 // by |Delta|.
 TEST(DiscreteGradient, ConsistentWithTheMidpointGradientAtSecondOrder) {
   std::mt19937 rng(13);
@@ -336,7 +337,9 @@ TEST(DiscreteGradient, ConsistentWithTheMidpointGradientAtSecondOrder) {
         previous = error;
         C = error / (s * s);
       } else {
-        const double allowed = std::max(2 * C * s * s, 64 * kEps * step.scale);
+        // The turned midpoint's rotation and the projection of g round at a few eps of the
+        // force per element and coordinate: 512 eps of the force scale (measured up to 170).
+        const double allowed = std::max(2 * C * s * s, 512 * kEps * step.scale);
         EXPECT_LE(error, allowed) << "s = " << s;
         worst_small = std::max(worst_small, error / allowed);
       }
@@ -347,8 +350,8 @@ TEST(DiscreteGradient, ConsistentWithTheMidpointGradientAtSecondOrder) {
 }
 
 // Rigid steps (1 rad and a translation) with a deformation of size delta on top, from the
-// stress-free reference and from a strained state: finite, both identities, and R within
-// the bound below of dU/dq(q_mid).
+// stress-free reference and from a strained state: finite, both identities, R within the
+// bound below of dU/dq(q_mid), and no force at all for the stress-free state's rigid step.
 TEST(DiscreteGradient, RigidAndNearlyRigidSteps) {
   std::mt19937 rng(14);
   double worst_energy = 0, worst_momentum = 0, worst_bound = 0, worst_rigid = 0;
@@ -387,13 +390,18 @@ TEST(DiscreteGradient, RigidAndNearlyRigidSteps) {
         const double momentum = MomentumDefect(model, forces, q0, q1);
         EXPECT_LT(momentum, 16 * kEps);
         worst_momentum = std::max(worst_momentum, momentum);
-        if (delta == 0) worst_rigid = std::max(worst_rigid, deviation / s.scale);
+        // A rigid step of the stress-free state: no force at its halfway state (the midpoint
+        // gradient dU/dq(q_mid) is the shrunken midpoint's spurious compression).
+        if (delta == 0 && start == 0) {
+          EXPECT_LT(s.R.norm(), 1e-12 * bound);
+          worst_rigid = std::max(worst_rigid, s.R.norm() / bound);
+        }
       }
     }
   }
   std::printf(
-      "nearly rigid: energy defect %.2f of its bound, momentum %.2e, |R - g| %.3f of its bound; rigid: |R - g| %.2e "
-      "of the force scale\n",
+      "nearly rigid: energy defect %.2f of its bound, momentum %.2e, |R - g| %.3f of its bound; rigid, stress-free: "
+      "|R| %.2e of that bound\n",
       worst_energy, worst_momentum, worst_bound, worst_rigid);
 }
 
@@ -426,31 +434,42 @@ Eigen::MatrixXd Dense(const SparseMatrix& A) {
   return Eigen::MatrixXd(A);
 }
 
-TEST(DiscreteGradient, TangentIsTheMidpointStiffness) {
+// The tangent is K at the turned midpoints, m + O(|Delta|^2): it departs from K(q_mid) at
+// second order in the step (ratio ~100 per decade; 50..200 allowed), through the assembly
+// (a rotated clamp: a gather that is no selection), with the kernel calls the header states.
+TEST(DiscreteGradient, TangentIsTheStiffnessNearTheMidpoint) {
   std::mt19937 rng(16);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  double worst = 0;
+  double worst_ratio = 1e300;
   for (const Case& c : Cases()) {
     SCOPED_TRACE(c.Name());
-    const Model model = Beam(c, Ends::kClamped);  // rotated clamp: a gather that is no selection
+    const Model model = Beam(c, Ends::kClamped);
     const ForceAssembler forces(model);
     const Eigen::VectorXd q0 = model.ReferenceDofs();
-    Eigen::VectorXd q1 = q0;
-    for (int d = 0; d < q1.size(); ++d) q1(d) += 0.1 * unit(rng);
-    Eigen::VectorXd R, R_mid;
-    SparseMatrix K, K_mid;
-    kernel_counters::Reset();
-    forces.DiscreteGradient(q0, q1, 1.0, &R, &K);
-    const kernel_counters::Snapshot counts = kernel_counters::Read();
-    EXPECT_EQ(counts.energy, 2 * kElements);
-    EXPECT_EQ(counts.hessian, kElements);
-    EXPECT_EQ(counts.gradient, 0);
-    forces.Evaluate(0.5 * (q0 + q1), 1.0, &R_mid, &K_mid);
-    const double difference = (Dense(K) - Dense(K_mid)).cwiseAbs().maxCoeff() / Dense(K_mid).cwiseAbs().maxCoeff();
-    EXPECT_LT(difference, 1e-14);
-    worst = std::max(worst, difference);
+    Eigen::VectorXd p = q0;
+    for (int d = 0; d < p.size(); ++d) p(d) = unit(rng);
+    double previous = 0;
+    for (const double s : {1e-2, 1e-3}) {
+      const Eigen::VectorXd q1 = q0 + s * p;
+      Eigen::VectorXd R, R_mid;
+      SparseMatrix K, K_mid;
+      kernel_counters::Reset();
+      forces.DiscreteGradient(q0, q1, 1.0, &R, &K);
+      const kernel_counters::Snapshot counts = kernel_counters::Read();
+      EXPECT_EQ(counts.energy, 2 * kElements);
+      EXPECT_EQ(counts.hessian, kElements);
+      EXPECT_EQ(counts.gradient, 0);
+      forces.Evaluate(0.5 * (q0 + q1), 1.0, &R_mid, &K_mid);
+      const double difference = (Dense(K) - Dense(K_mid)).cwiseAbs().maxCoeff() / Dense(K_mid).cwiseAbs().maxCoeff();
+      if (previous > 0) {
+        EXPECT_GT(previous / difference, 50);
+        EXPECT_LT(previous / difference, 200);
+        worst_ratio = std::min(worst_ratio, previous / difference);
+      }
+      previous = difference;
+    }
   }
-  std::printf("tangent: largest entry difference from K(q_mid) %.2e of its largest entry\n", worst);
+  std::printf("tangent: difference from K(q_mid) falls by at least %.1f per decade of the step\n", worst_ratio);
 }
 
 // A cantilever (clamped start) with a dead tip force, gravity and, if `moment`, a tip moment.
@@ -564,13 +583,18 @@ TEST(DiscreteGradient, DynamicSystemForcesAtTheMidpoint) {
   EXPECT_GT(dissipated, 1e-3 * in_play);
   EXPECT_NEAR(F.dot(q1 - q0), U1 - U0 - W + dissipated, 64 * kEps * in_play);
   EXPECT_EQ(Dense(C), Dense(C_mid));
-  EXPECT_LT((Dense(K) - Dense(K_mid)).cwiseAbs().maxCoeff(), 1e-14 * Dense(K_mid).cwiseAbs().maxCoeff());
+  Eigen::VectorXd R;
+  SparseMatrix K_assembler;
+  forces.DiscreteGradient(q0, q1, 1.0, &R, &K_assembler, &factors);
+  EXPECT_EQ(Dense(K), Dense(K_assembler));  // the assembler's tangent, at the turned midpoints
 }
 
-// What the tangent leaves out: d R / d q1 by central differences against K(q_mid) / 2, on
-// an 8-element free beam, for a step p turning 1 rad with strain increments of 2e-2, scaled
-// by s = 1e-1, 1e-2, 1e-3. First order in s (the correction's derivative), below 5e-3 of
-// K / 2 at s = 0.1; the same differences of the midpoint gradient agree to 1e-8 (control).
+// What the tangent leaves out: d R / d q1 by central differences against K / 2 (K at the
+// turned midpoint), on an 8-element free beam, for a step p turning 1 rad with strain
+// increments of 2e-2, scaled by s = 1e-1, 1e-2, 1e-3. First order in s (the correction's
+// derivative and the turn's, which moves the turned midpoint), below 6e-2 of K / 2 at s = 0.1
+// (measured 4.4e-2); the same differences of the midpoint gradient agree with K(q_mid) / 2 to
+// 1e-8 (control).
 TEST(DiscreteGradient, TangentLeavesOutAFirstOrderPart) {
   std::mt19937 rng(20);
   for (const Entry& entry : AvailableFormulations()) {
@@ -600,6 +624,10 @@ TEST(DiscreteGradient, TangentLeavesOutAFirstOrderPart) {
       SparseMatrix K;
       forces.DiscreteGradient(q0, q1, 1.0, &R, &K);
       const Eigen::MatrixXd half_K = Dense(K) / 2;
+      Eigen::VectorXd R_mid;
+      SparseMatrix K_mid;
+      forces.Evaluate(0.5 * (q0 + q1), 1.0, &R_mid, &K_mid);
+      const Eigen::MatrixXd half_K_mid = Dense(K_mid) / 2;
       Eigen::MatrixXd J(n, n), J_mid(n, n);
       const double h = 1e-7;
       for (int j = 0; j < n; ++j) {
@@ -610,9 +638,9 @@ TEST(DiscreteGradient, TangentLeavesOutAFirstOrderPart) {
         J_mid.col(j) = (Gradient(forces, 0.5 * (q0 + plus)) - Gradient(forces, 0.5 * (q0 + minus))) / (2 * h);
       }
       const double left_out = (J - half_K).norm() / half_K.norm();
-      EXPECT_LT((J_mid - half_K).norm(), 1e-8 * half_K.norm());
+      EXPECT_LT((J_mid - half_K_mid).norm(), 1e-8 * half_K_mid.norm());
       if (s == 1e-1) {
-        EXPECT_LT(left_out, 5e-3);
+        EXPECT_LT(left_out, 6e-2);
       }
       if (previous > 0) {
         EXPECT_GT(previous / left_out, 8);
@@ -622,6 +650,43 @@ TEST(DiscreteGradient, TangentLeavesOutAFirstOrderPart) {
       std::printf(" %.2e (s %.0e)", left_out, s);
     }
     std::printf("\n");
+  }
+}
+
+// The turned midpoint of a rigid step is the rigid motion's halfway state (turned by half the
+// angle about the centre, at the mean centre), where (x0 + x1) / 2 is shrunk by cos(theta/2);
+// for a general step it is (x0 + x1) / 2 + O(|Delta|^2) (ratio ~100 per decade).
+TEST(DiscreteGradient, TurnedMidpointOfARigidStepIsItsHalfwayState) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Vector8 x0;
+    for (int c = 0; c < 8; ++c) x0(c) = unit(rng);
+    const double theta = 2 * unit(rng);
+    const Eigen::Vector2d t(unit(rng), unit(rng));
+    const Eigen::Rotation2Dd R(theta), half(theta / 2);
+    Vector8 x1, expected;
+    const Eigen::Vector2d c0 = 0.5 * (x0.segment<2>(0) + x0.segment<2>(4));
+    const Eigen::Vector2d c1 = R * c0 + t;
+    for (int k = 0; k < 4; ++k) {
+      const bool position = k % 2 == 0;
+      x1.segment<2>(2 * k) = R * x0.segment<2>(2 * k) + (position ? t : Eigen::Vector2d::Zero());
+      expected.segment<2>(2 * k) = position ? Eigen::Vector2d(0.5 * (c0 + c1) + half * (x0.segment<2>(2 * k) - c0))
+                                            : Eigen::Vector2d(half * x0.segment<2>(2 * k));
+    }
+    EXPECT_LT((TurnedMidpoint(x0, x1) - expected).norm(), 1e-14) << "theta " << theta;
+    Vector8 p;
+    for (int c = 0; c < 8; ++c) p(c) = unit(rng);
+    double previous = 0;
+    for (const double s : {1e-2, 1e-3, 1e-4}) {
+      const Vector8 x = x0 + s * p;
+      const double gap = (TurnedMidpoint(x0, x) - 0.5 * (x0 + x)).norm();
+      if (previous > 0) {
+        EXPECT_GT(previous / gap, 80);
+        EXPECT_LT(previous / gap, 125);
+      }
+      previous = gap;
+    }
   }
 }
 }  // namespace

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "common/check.h"
 
 namespace ancf {
@@ -26,6 +28,8 @@ Vector8 RotationGenerator(const Vector8& m) {
 
 // P v: v less its components along the rigid motions at m. (An element whose nodes coincide
 // and whose slopes are zero has no rotation generator; then only translations are removed.)
+}  // namespace
+
 Vector8 RigidComplement(const Vector8& m, Vector8 v) {
   const Vector8 w = RotationGenerator(m);
   const double ww = w.squaredNorm();
@@ -40,6 +44,34 @@ Vector8 RigidComplement(const Vector8& m, Vector8 v) {
   }
   return v;
 }
+
+// The element's state halfway through its step's rigid part: the chord's turn theta from x0
+// to x1, each end turned by half of it towards the other about its centre, averaged, at the
+// mean centre. It is the rigid motion's own midpoint when x1 is a rigid image of x0, where
+// m = (x0 + x1) / 2 is shrunk by cos(theta / 2): evaluated at m, the gradient would carry a
+// spurious compression, and the correction N d / (d . Delta) would then tend, as the
+// deformation of a nearly rigid step vanishes, to a force of that size along whatever
+// direction the deformation has (a residual that jumps under Newton's iterates: a step in 40
+// failed to converge on a free beam spinning 6 rad/s at h = 1e-3). Away from rigid steps
+// it is m + O(|Delta|^2), so the scheme stays second order.
+Vector8 TurnedMidpoint(const Vector8& x0, const Vector8& x1) {
+  const Eigen::Vector2d c0 = 0.5 * (x0.segment<2>(0) + x0.segment<2>(4));
+  const Eigen::Vector2d c1 = 0.5 * (x1.segment<2>(0) + x1.segment<2>(4));
+  const Eigen::Vector2d a = x0.segment<2>(4) - x0.segment<2>(0), b = x1.segment<2>(4) - x1.segment<2>(0);
+  const double half = 0.5 * std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+  const Eigen::Rotation2Dd forward(half), back(-half);
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero(), centre = 0.5 * (c0 + c1);
+  Vector8 m;
+  for (int k = 0; k < 4; ++k) {
+    const bool position = k % 2 == 0;  // slopes turn, positions turn about the centre
+    const Eigen::Vector2d p0 = x0.segment<2>(2 * k) - (position ? c0 : zero);
+    const Eigen::Vector2d p1 = x1.segment<2>(2 * k) - (position ? c1 : zero);
+    m.segment<2>(2 * k) = 0.5 * (forward * p0 + back * p1) + (position ? centre : zero);
+  }
+  return m;
+}
+
+namespace {
 
 // |rho(x)|: the chord and the two slopes, the coordinates the generated kernels work in.
 double RelativeSize(const Vector8& x) {
@@ -69,25 +101,32 @@ void ElementDiscreteGradient(const BeamElement& element, const Vector8& x0, cons
   ANCF_CHECK(gradient != nullptr);
   const Vector8 m = 0.5 * (x0 + x1);
   const Vector8 delta = x1 - x0;
+  const Vector8 turned = TurnedMidpoint(x0, x1);
   if (hessian != nullptr) {
-    element.EnergyForceStiffness(m, gradient, hessian);
+    element.EnergyForceStiffness(turned, gradient, hessian);
   } else {
-    element.EnergyForce(m, gradient);
+    element.EnergyForce(turned, gradient);
   }
+  // Orthogonal to the rigid motions at m, as the momentum identities need (it is to those at
+  // the turned state).
+  *gradient = RigidComplement(m, *gradient);
   const double U0 = element.Energy(x0);
   const double U1 = element.Energy(x1);
   // U1 - U0 first: exact when the two are within a factor 2 of each other (a small or nearly
   // rigid step), so what is left is the energies' own rounding and that of g . Delta.
   const double N = (U1 - U0) - gradient->dot(delta);
   const Vector8 d = RigidComplement(m, delta);
-  // Left out when N is round-off, or when d is too short for its direction to be more than
-  // round-off (which also keeps d . Delta away from zero: an exactly rigid step has d = 0).
-  // Not-a-number compares false: it reaches the gradient, for the caller to see.
-  if (std::abs(N) <= kNoiseFactor * NoiseOfN(element, U0, U1, *gradient, m, delta) ||
-      d.norm() <= kNoiseFactor * kEps * delta.norm()) {
-    return;
-  }
-  *gradient += (N / d.dot(delta)) * d;
+  // Left out when d is too short for its direction to be more than round-off (which also
+  // keeps d . Delta away from zero: an exactly rigid step has d = 0), and when N is round-off.
+  // Between noise and twice it the correction is phased in linearly: a switch would make the
+  // step's residual jump as Newton's iterate crosses it (measured on a spinning free beam: a
+  // step in 40 failed to converge at h = 1e-3). Not-a-number compares false: it reaches the
+  // gradient, for the caller to see.
+  if (d.norm() <= kNoiseFactor * kEps * delta.norm()) return;
+  const double noise = kNoiseFactor * NoiseOfN(element, U0, U1, *gradient, m, delta);
+  const double weight = std::abs(N) >= 2 * noise ? 1.0 : std::abs(N) <= noise ? 0.0 : std::abs(N) / noise - 1;
+  if (weight == 0) return;
+  *gradient += (weight * N / d.dot(delta)) * d;
 }
 
 }  // namespace ancf

@@ -3,7 +3,7 @@
 // The projected Gonzalez discrete gradient of one element's strain energy (Gonzalez, "Time
 // integration and discrete Hamiltonian systems", J. Nonlinear Sci. 6 (1996) 449-467;
 // docs/dynamics.md, "Discrete gradient (energy-momentum)"): between x0 and x1, with
-// Delta = x1 - x0, m = (x0 + x1) / 2 and g = dU/dx(m),
+// Delta = x1 - x0, m = (x0 + x1) / 2 and g = P dU/dx(m~) at the turned midpoint m~,
 //
 //     gradU = g + N d / (d . Delta),    N = U(x1) - U(x0) - g . Delta,    d = P Delta,
 //
@@ -23,8 +23,17 @@ namespace ancf {
 // the estimate.
 inline constexpr double kNoiseFactor = 16;
 
+// The state halfway through the rigid part of the step x0 -> x1: each end turned by half the
+// chord's turn towards the other about its centre, averaged, at the mean centre. A rigid
+// motion's own midpoint when x1 is a rigid image of x0 (m = (x0 + x1) / 2 is then shrunk by
+// cos(theta / 2)); m + O(|Delta|^2) otherwise.
+Vector8 TurnedMidpoint(const Vector8& x0, const Vector8& x1);
+
+// v less its components along the element's rigid motions at m (translations, A m).
+Vector8 RigidComplement(const Vector8& m, Vector8 v);
+
 // The discrete gradient of `element`'s energy between x0 and x1 into `gradient` and, unless
-// null, the Hessian at the midpoint into `hessian`. The correction is left out when it is
+// null, the Hessian at the turned midpoint into `hessian`. The correction is left out when it is
 // round-off: |N| <= kNoiseFactor S, S the rounding error of N,
 //     S = eps (|U0| + |U1| + |g| (|Delta| + |rho(m)|) + sqrt(2 (|U0| + |U1|) k)),
 // or |d| <= kNoiseFactor eps |Delta| (then d's direction is round-off). rho is the chord and

@@ -1,6 +1,6 @@
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -312,8 +312,8 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
         point.a = 2 * (point.v - state.v) / step;
       };
       set();
-      const StepForces forces = energy_momentum ? EnergyMomentumForces(system, options, state.q, q1, step)
-                                                : PointForces(system);
+      const StepForces forces =
+          energy_momentum ? EnergyMomentumForces(system, options, state.q, q1, step) : PointForces(system);
       outcome = SolveStep(system, forces, &solver, options, scale, step * step / 4, step / 2, &point, &next.lambda,
                           &workspace, [&](const Eigen::VectorXd& dq) {
                             q1 += 2 * dq;

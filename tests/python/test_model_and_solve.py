@@ -156,10 +156,26 @@ def test_simulate_series_by_column_and_energy_balance(scenes):
     assert result.status == "converged"
     t, total = result["t"], result["total"]
     assert t[0] == 0 and t[-1] == pytest.approx(1.0)
-    # The balance drift is the summary's (docs/dynamics.md: 4.6e-5 for D1).
+    # The balance drift is the summary's (docs/dynamics.md; D1 under error control: 7.8e-6).
     drift = np.abs(total - total[0]).max() / result["kinetic"].max()
     assert drift == pytest.approx(result.energy_drift, rel=1e-12)
     assert drift < 1e-4
+
+
+def test_step_control_and_energy_momentum_from_python(scenes):
+    # D1 under error control (the default), at fixed steps, and with the energy-momentum
+    # scheme, whose energy balance holds to the Newton tolerance (docs/dynamics.md).
+    scene = ancf.load(str(scenes / "d1_flexible_pendulum.json"))
+    adaptive = ancf.simulate(scene.model, scene.analysis.dynamic, end_time=0.5)
+    assert adaptive.step_control == "error" and adaptive.smallest_step < adaptive.largest_step
+    fixed = ancf.simulate(scene.model, scene.analysis.dynamic, end_time=0.5, step_control="fixed")
+    assert fixed.step_control == "fixed" and fixed.steps == 1000
+    em = ancf.simulate(scene.model, scene.analysis.dynamic, end_time=0.5, integrator="energy_momentum",
+                       step_control="fixed")
+    total = em["total"]
+    assert np.abs(total - total[0]).max() < 1e-9 * em["kinetic"].max()
+    with pytest.raises(ancf.InputError, match="dynamic_options.step_control"):
+        ancf.simulate(scene.model, scene.analysis.dynamic, step_control="sometimes")
 
 
 def test_python_time_function_is_called_and_matches_the_builtin():

@@ -2,7 +2,7 @@
 
 // Time integration of the equations of motion of a Model,
 //     M q'' + F(q, q', t) + G(q)^T lambda = 0,    g(q, t) = 0,
-// from (q0, v0) at t = 0. Four integrators (DynamicOptions::Integrator; docs/dynamics.md):
+// from (q0, v0) at t = 0. Five integrators (DynamicOptions::Integrator; docs/dynamics.md):
 //
 // generalized_alpha (Chung & Hulbert 1993, in the form of Arnold & Bruls 2007 for index-3
 // constrained systems):
@@ -19,11 +19,20 @@
 // quadratic first integral exactly: the linear and angular momentum of a free body. No
 // multiplier constraints.
 //
-// Both implicit schemes solve each step by Newton on the exact tangent (the damping's
-// dependence on q aside), scaled so the iteration matrix M + s K + s_C C stays well
-// conditioned as h -> 0, with the multipliers in a saddle-point system when there are
-// multiplier constraints. A step whose Newton iteration fails is halved (down to
-// min_time_step), and the step grows back after easy steps.
+// energy_momentum: the midpoint step with the internal force replaced by a discrete gradient
+// of the strain energy between q_n and q_{n+1} (Gonzalez 1996, per element, projected so it
+// keeps the rigid motions' symmetry): the energy is conserved to the Newton tolerance and the
+// linear and angular momentum of a free system exactly, for any step; numerical_dissipation
+// adds a strain-rate damping xi h. No multiplier constraints.
+//
+// The implicit schemes solve each step by Newton on the exact tangent (the damping's
+// dependence on q and the discrete gradient's correction aside), scaled so the iteration
+// matrix M + s K + s_C C stays well conditioned as h -> 0, with the multipliers in a
+// saddle-point system when there are multiplier constraints. Under error control (the
+// default; step_control) each step is checked by a local error estimate of the positions
+// and by an energy guard before it is accepted, and the next step follows the estimate; at
+// fixed steps a step whose Newton iteration fails is halved (down to min_time_step), and the
+// step grows back after easy steps.
 //
 // rk4 (fixed step) and dopri5 (Dormand-Prince 5(4), adaptive, error per component against
 // relative_tolerance |y| + absolute_tolerance scale): explicit, M factorized once, forces only
