@@ -124,20 +124,7 @@ TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
 // per direction is conserved to round-off by any Newmark-type update (the internal forces sum
 // to zero); the energy stays bounded.
 TEST(GeneralizedAlpha, FreeSpinningBeamConservesLinearMomentum) {
-  TestScene scene;
-  BeamSpec beam;
-  beam.name = "spinner";
-  beam.start = Eigen::Vector2d(-0.5, 0);
-  beam.length = 1.0;
-  beam.elements = 8;
-  beam.section.EA = 1e4;
-  beam.section.EI = 10;
-  beam.section.rhoA = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  scene.beams.push_back(beam);
-  // A rigid spin about the midpoint plus a drift (0.3, -0.2).
-  scene.initial.angular_velocity = 6.0;
-  scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
+  const TestScene scene = testing::FreeSpinner();
   const Model model = BuildModel(scene);
   const ForceAssembler system(model);
   const SparseMatrix M = AssembleMassMatrix(model);

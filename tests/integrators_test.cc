@@ -32,19 +32,7 @@ using testing::SceneFile;
 
 // D3: a free beam spinning at 6 rad/s about its midpoint and drifting.
 TestScene FreeSpinner() {
-  TestScene scene;
-  BeamSpec beam;
-  beam.name = "spinner";
-  beam.start = Eigen::Vector2d(-0.5, 0);
-  beam.length = 1.0;
-  beam.elements = 8;
-  beam.section.EA = 1e4;
-  beam.section.EI = 10;
-  beam.section.rhoA = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  scene.beams.push_back(beam);
-  scene.initial.angular_velocity = 6.0;
-  scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
+  TestScene scene = testing::FreeSpinner();
   scene.dynamic.end_time = 2.0;
   scene.dynamic.time_step = 1e-3;
   return scene;

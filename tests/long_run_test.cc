@@ -116,19 +116,7 @@ TEST(LongRun, Rk4AtTheScenesStepStopsClearlyInAWhip) {
 // distance (measured: 8.7e-10 after 100 s, 3.2e-7 after 1000 s, 2.5e-9 of |x| |p|; a
 // tighter Newton tolerance, 1e-12, changes nothing); linear momentum 1.5e-9.
 TEST(LongRun, FreeRotatingBeamEnergyMomentum1000s) {
-  TestScene scene;
-  BeamSpec beam;
-  beam.name = "spinner";
-  beam.start = Eigen::Vector2d(-0.5, 0);
-  beam.length = 1.0;
-  beam.elements = 8;
-  beam.section.EA = 1e4;
-  beam.section.EI = 10;
-  beam.section.rhoA = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  scene.beams.push_back(beam);
-  scene.initial.angular_velocity = 6.0;
-  scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
+  TestScene scene = testing::FreeSpinner();
   scene.dynamic.integrator = Integrator::kEnergyMomentum;
   scene.dynamic.end_time = 1000;
   scene.dynamic.time_step = 2e-3;

@@ -129,22 +129,9 @@ struct FreeBeam {
 };
 
 FreeBeam KickedSpinner() {
-  TestScene scene;
-  BeamSpec beam;
-  beam.name = "spinner";
-  beam.start = Eigen::Vector2d(-0.5, 0);
-  beam.length = 1.0;
-  beam.elements = 8;
-  beam.section.EA = 1e4;
-  beam.section.EI = 10;
-  beam.section.rhoA = 1;
-  beam.section.formulation = "gerstmayr_irschik";
-  scene.beams.push_back(beam);
-  InitialMotion initial;
-  initial.angular_velocity = 6.0;
-  initial.velocity = Eigen::Vector2d(0.3, -0.2);
+  const TestScene scene = testing::FreeSpinner();
   FreeBeam out{BuildModel(scene), Eigen::VectorXd()};
-  out.v0 = InitialVelocities(out.model, initial);
+  out.v0 = InitialVelocities(out.model, scene.initial);
   out.v0(out.model.RawIndex(0, 4, 1)) += 2.0;  // no supports: raw coordinates are the dofs
   return out;
 }

@@ -36,6 +36,26 @@ inline DrivenCoordinate Driven(const NodeRef& node, int coordinate, double targe
   return driven;
 }
 
+// D3 (docs/reference-problems.md): a free beam of unit length, 8 gerstmayr_irschik elements,
+// EA = 1e4, EI = 10, rhoA = 1, from (-0.5, 0) along x, spinning at 6 rad/s about its midpoint
+// and drifting at (0.3, -0.2).
+inline TestScene FreeSpinner() {
+  TestScene scene;
+  BeamSpec beam;
+  beam.name = "spinner";
+  beam.start = Eigen::Vector2d(-0.5, 0);
+  beam.length = 1.0;
+  beam.elements = 8;
+  beam.section.EA = 1e4;
+  beam.section.EI = 10;
+  beam.section.rhoA = 1;
+  beam.section.formulation = "gerstmayr_irschik";
+  scene.beams.push_back(beam);
+  scene.initial.angular_velocity = 6.0;
+  scene.initial.velocity = Eigen::Vector2d(0.3, -0.2);
+  return scene;
+}
+
 // A straight cantilever of unit length along x, clamped at its start (beams[0], "cantilever").
 inline TestScene Cantilever(int elements, double EA, double EI, double rhoA,
                             const std::string& formulation = "gerstmayr_irschik") {
