@@ -71,6 +71,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
   mass.Analyze(system.mass());
   if (!mass.Factorize(system.mass())) throw InputError("beams", "the mass matrix is singular");
   DynamicSummary summary;
+  summary.error_controlled = adaptive;
   auto solve = [&](const Eigen::VectorXd& f) -> Eigen::VectorXd { return mass.Solve(f); };
 
   // Refuse a step or a run that stiffness makes absurd.
@@ -202,10 +203,12 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
     clock.Accept(step, next.t);
     state = std::move(next);
     ++summary.steps;
+    summary.smallest_step = summary.steps == 1 ? step : std::min(summary.smallest_step, step);
+    summary.largest_step = std::max(summary.largest_step, step);
     try {
       observe(&state);
     } catch (const StopRun& stop) {
-      failure = stop.reason;
+      summary.message = stop.reason;  // it says when
       break;
     }
   }
@@ -214,7 +217,7 @@ DynamicSummary IntegrateExplicit(const DynamicSystem& system, const DynamicOptio
     message << failure << " at t = " << state.t;
     summary.message = message.str();
   }
-  if (state.t == options.end_time && failure.empty()) summary.status = SolveStatus::kConverged;
+  if (state.t == options.end_time && summary.message.empty()) summary.status = SolveStatus::kConverged;
   summary.time_reached = state.t;
   summary.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

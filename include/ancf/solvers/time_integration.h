@@ -81,15 +81,15 @@ struct DynamicOptions {
   // dopri5 is always error-controlled and rk4 always fixed (Validate refuses the other).
   enum class StepControl { kAutomatic, kError, kFixed };
   StepControl step_control = StepControl::kAutomatic;
-  // 1e-7: D1's energy balance holds to ~1e-4 over 100 s with the implicit schemes
-  // (docs/dynamics-study.md); 1e-6 let it drift by 1.6e-3.
+  // 1e-7: D1's energy balance holds to ~1e-4 over 100 s with generalized-alpha at rho = 1
+  // and the midpoint rule (docs/dynamics.md, "Long runs"); 1e-6 let it drift by 1.6e-3.
   double relative_tolerance = 1e-7;  // error control: local error per step, per component
   double absolute_tolerance = 1e-9;  // relative to the structure's length (positions)
   long max_steps = 10000000;         // a run that would need more steps is refused or stopped
   DampingOptions damping;
   double end_time = 1.0;
-  // h: with error control the first step; fixed, the step, cut by halves when a step fails
-  // (Newton, or an energy jump: docs/dynamics.md) and regrown after easy steps.
+  // h: with error control the first step; fixed, the step, cut by halves when Newton fails
+  // and regrown after easy steps.
   double time_step = 1e-3;
   double min_time_step = 1e-9;  // below this a failed step stops the run
   double max_time_step = 0;     // error control: the largest step; 0: no limit
