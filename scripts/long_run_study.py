@@ -598,11 +598,9 @@ def splice(doc, text):
     begin, end = "<!-- long_run_study.py: begin -->", "<!-- long_run_study.py: end -->"
     with open(doc) as f:
         old = f.read()
-    lines = text.split("\n")
-    heading, body = lines[0], "\n".join(lines[1:])
     if begin in old and end in old:
         i, j = old.index(begin), old.index(end) + len(end)
-        new = old[:i] + body.strip("\n")[body.strip("\n").index(begin):] + old[j:]
+        new = old[:i] + text[text.index(begin):text.index(end) + len(end)] + old[j:]
     else:
         new = old.rstrip("\n") + "\n\n" + text.rstrip("\n") + "\n"
     with open(doc, "w") as f:
