@@ -38,30 +38,34 @@ EnergyBalance::StepWork EnergyBalance::Work(const DynamicState& s, const Eigen::
 }
 
 double EnergyBalance::StepRise(const DynamicState& to) {
-  const Eigen::VectorXd x = system_.model().Expand(to.q, 1.0);
-  const StepWork w = Work(to, x);
-  trial_t_ = to.t;
-  trial_mechanical_ = system_.KineticEnergy(to.v) + system_.forces().StrainEnergy(to.q, 1.0);
+  trial_.t = to.t;
+  trial_.q = to.q;
+  trial_.x = system_.model().Expand(to.q, 1.0);
+  trial_.work = Work(to, trial_.x);
+  trial_.strain = system_.forces().StrainEnergy(to.q, 1.0);
+  trial_.mechanical = system_.KineticEnergy(to.v) + trial_.strain;
   if (!std::isfinite(previous_mechanical_)) return 0;  // nothing to compare with (not yet guarded)
-  const double rise = trial_mechanical_ - previous_mechanical_ - w.loads + w.dissipated - w.drives;
+  const StepWork& w = trial_.work;
+  const double rise = trial_.mechanical - previous_mechanical_ - w.loads + w.dissipated - w.drives;
   // Against the energy of the two states too: energy_in_play_ follows the samples, and a
   // load may have put most of the energy in since the last one.
   return rise /
-         std::max({energy_in_play_, previous_mechanical_, trial_mechanical_, std::abs(w.loads), std::abs(w.drives)});
+         std::max({energy_in_play_, previous_mechanical_, trial_.mechanical, std::abs(w.loads), std::abs(w.drives)});
 }
 
 void EnergyBalance::Step(DynamicState* state) {
   const DynamicState& s = *state;
-  const Eigen::VectorXd x = system_.model().Expand(s.q, 1.0);
+  // An accepted trial's expansion, work and energies were computed by StepRise.
+  const bool was_trial = s.t == trial_.t && s.q == trial_.q;
+  const Eigen::VectorXd x = was_trial ? trial_.x : system_.model().Expand(s.q, 1.0);
   if (x_previous_.size() > 0) {
-    const StepWork w = Work(s, x);
+    const StepWork w = was_trial ? trial_.work : Work(s, x);
     work_ += w.loads;
     dissipated_ += w.dissipated;
     drive_work_ += w.drives;
   }
   // T + U of this state for the next StepRise: the trial's, if this state was one.
-  const bool was_trial = s.t == trial_t_;
-  previous_mechanical_ = was_trial ? trial_mechanical_ : std::numeric_limits<double>::quiet_NaN();
+  previous_mechanical_ = was_trial ? trial_.mechanical : std::numeric_limits<double>::quiet_NaN();
   x_previous_ = x;
   previous_.t = s.t;
   previous_.q = s.q;
@@ -70,7 +74,7 @@ void EnergyBalance::Step(DynamicState* state) {
   state->sampled = last_sample_ < 0 || s.t >= last_sample_ + interval_ * (1 - 1e-9) || s.t >= end_time_;
   if (!state->sampled) return;
   last_sample_ = s.t;
-  state->energy = Evaluate(s, x);
+  state->energy = Evaluate(s, x, was_trial ? trial_.strain : system_.forces().StrainEnergy(s.q, 1.0));
   const EnergySample& e = state->energy;
   if (!was_trial) previous_mechanical_ = e.kinetic + e.strain;
   if (!have_first_) {
@@ -104,10 +108,10 @@ void EnergyBalance::Step(DynamicState* state) {
   out_of_balance_ = out_of_balance;
 }
 
-EnergySample EnergyBalance::Evaluate(const DynamicState& s, const Eigen::VectorXd& x) const {
+EnergySample EnergyBalance::Evaluate(const DynamicState& s, const Eigen::VectorXd& x, double strain) const {
   EnergySample e;
   e.kinetic = system_.KineticEnergy(s.v);
-  e.strain = system_.forces().StrainEnergy(s.q, 1.0);
+  e.strain = strain;
   e.potential = -work_;
   e.dissipated = dissipated_;
   e.drive_work = drive_work_;

@@ -44,7 +44,8 @@ class EnergyBalance {
   };
   // Over the step from previous_ (x_previous_) to s (x).
   StepWork Work(const DynamicState& s, const Eigen::VectorXd& x) const;
-  EnergySample Evaluate(const DynamicState& state, const Eigen::VectorXd& x) const;
+  // The sample at `state` (x its expansion, `strain` its strain energy).
+  EnergySample Evaluate(const DynamicState& state, const Eigen::VectorXd& x, double strain) const;
 
   const DynamicSystem& system_;
   double interval_, end_time_;
@@ -53,8 +54,14 @@ class EnergyBalance {
   DynamicState previous_;
   Eigen::VectorXd x_previous_;
   double work_ = 0, dissipated_ = 0, drive_work_ = 0;
-  double previous_mechanical_ = 0;              // T + U of previous_ (NaN: unknown)
-  double trial_t_ = -1, trial_mechanical_ = 0;  // of the last StepRise
+  double previous_mechanical_ = 0;  // T + U of previous_ (NaN: unknown)
+  // The last StepRise's state, what Step reuses when that state is accepted.
+  struct Trial {
+    double t = -1;
+    Eigen::VectorXd q, x;
+    StepWork work;
+    double strain = 0, mechanical = 0;
+  } trial_;
   double energy_in_play_ = 0;
   bool have_first_ = false;
   EnergySample first_;

@@ -204,8 +204,8 @@ StepForces EnergyMomentumForces(const DynamicSystem& system, const DynamicOption
   return {[&system, &q0, &q1, eta](const EvaluationPoint& p, Eigen::VectorXd* F, SparseMatrix* K, SparseMatrix* C) {
             system.DiscreteGradientForces(q0, q1, p.v, p.t, F, K, C);
             if (eta == 0) return;
-            if (C != nullptr && !system.damped()) {
-              *C = system.mass();
+            if (C != nullptr && !system.damped()) {  // M's pattern, as Forces sets it with damping
+              if (C->nonZeros() != system.mass().nonZeros()) *C = system.mass();
               Eigen::Map<Eigen::VectorXd>(C->valuePtr(), C->nonZeros()).setZero();
             }
             system.forces().AddStrainRateDamping(p.q, p.v, eta, F, C);
