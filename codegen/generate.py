@@ -91,62 +91,90 @@ def variant_outputs(derivation, variant):
     return outputs
 
 
-def write_outputs(body, derivation, variant, reduced):
+class ScalarTargets:
+    """Where a scalar kernel writes its outputs: its Eigen and array arguments."""
+    gradient = staticmethod(lambda k: f"(*gradient)({k})")
+    hessian = staticmethod(lambda a, b: f"(*hessian)({a}, {b})")
+    residual = staticmethod(lambda n, i: f"residuals[{i}]")
+    jacobian = staticmethod(lambda n, k: f"jacobian[{k}]")
+    energy = "return energy;"
+
+
+class BatchTargets:
+    """Where a batched kernel writes its outputs, in one array `out` (see BATCH_REGISTRY_H):
+    U, dU/de (8), d2U/de2 (64, column-major); or r (n), dr/de (n x 8, row-major)."""
+    gradient = staticmethod(lambda k: f"out[{1 + k}]")
+    hessian = staticmethod(lambda a, b: f"out[{9 + a + 8 * b}]")
+    residual = staticmethod(lambda n, i: f"out[{i}]")
+    jacobian = staticmethod(lambda n, k: f"out[{n + k}]")
+    energy = "out[0] = energy;"
+
+
+def write_outputs(body, derivation, variant, reduced, to=ScalarTargets):
     """Assigns the reduced outputs; rho-space derivatives are mapped to e by sign pattern."""
     if variant == "Strains":
         for i, v in enumerate(reduced):
-            body.raw(f"strains[{i}] = {cpp.to_cpp(v)};")
-            body.flops += cpp.count_flops(cpp.to_cpp(v))
+            body.assign(f"strains[{i}]", v)
         return
     if variant.startswith("StrainResiduals"):
         n = len(derivation.residuals)
         for i in range(n):
             body.define(f"r{i}", reduced[i])
-            body.raw(f"residuals[{i}] = r{i};")
+            body.raw(f"{to.residual(n, i)} = r{i};")
         if variant == "StrainResidualsJacobian":
             for i in range(n):
                 for j in range(6):
                     body.define(f"dr{i}_{j}", reduced[n + 6 * i + j])
                 for k, (j, sign) in enumerate(ea.E_TO_RHO):
-                    body.raw(f"jacobian[{8 * i + k}] = {'-' if sign < 0 else ''}dr{i}_{j};")
+                    body.raw(f"{to.jacobian(n, 8 * i + k)} = {'-' if sign < 0 else ''}dr{i}_{j};")
         return
     body.define("energy", reduced[0])
     if variant != "Energy":
         for i in range(6):
             body.define(f"g{i}", reduced[1 + i])
         for k, (i, s) in enumerate(ea.E_TO_RHO):
-            body.raw(f"(*gradient)({k}) = {'-' if s < 0 else ''}g{i};")
+            body.raw(f"{to.gradient(k)} = {'-' if s < 0 else ''}g{i};")
     if variant == "EnergyGradientHessian":
         for n, (i, j) in enumerate(UPPER):
             body.define(f"h{i}{j}", reduced[7 + n])
         for a, (i, si) in enumerate(ea.E_TO_RHO):
             for b, (j, sj) in enumerate(ea.E_TO_RHO):
                 name = f"h{min(i, j)}{max(i, j)}"
-                body.raw(f"(*hessian)({a}, {b}) = {'-' if si * sj < 0 else ''}{name};")
-    body.raw("return energy;")
+                body.raw(f"{to.hessian(a, b)} = {'-' if si * sj < 0 else ''}{name};")
+    body.raw(to.energy)
 
 
-def elastic_kernel(module, rule, derivation, variant, curved=False):
+def batch_outputs(derivation, variant):
+    """Size of a batched kernel's `out` (in lanes)."""
+    n = len(derivation.residuals)
+    return {"Energy": 1, "EnergyGradient": 9, "EnergyGradientHessian": 73, "StrainResiduals": n,
+            "StrainResidualsJacobian": 9 * n}[variant]
+
+
+def elastic_kernel(module, rule, derivation, variant, curved=False, batch=False):
     """One variant of one formulation, as (name, (declaration, definition), op count); curved:
-    the strains are measured from KernelInput::reference_strains (see curved_terms)."""
+    the strains are measured from KernelInput::reference_strains (see curved_terms); batch:
+    the same statements over lanes of elements (see BATCH_REGISTRY_H)."""
     outputs = variant_outputs(derivation, variant)
     strains = [d for stage in STAGES[variant] for d in derivation.strain_definitions[stage]]
 
-    body = cpp.Body()
+    body = cpp.Body("V" if batch else "double")
     body.comment("Inputs")
     stages = derivation.hessian_stages if variant == "EnergyGradientHessian" else []
     later = [v for _, v in strains] + [v for _, _, defs in stages for _, v in defs]
     needed = set().union(*(sp.sympify(x).free_symbols for x in outputs + later))
     coordinates = [(s, v) for s, v in derivation.coordinate_definitions]
     needed |= set().union(set(), *(v.free_symbols for _, v in derivation.p_definitions + coordinates))
-    for param in PARAMS:
+    for k, param in enumerate(PARAMS):
         if param in needed:
-            body.raw(f"const double {param} = in.{param};")
+            body.raw(f"const V {param} = in[{k}];" if batch else f"const double {param} = in.{param};")
     for k, z0 in enumerate(REFERENCE):
         if z0 in needed:
-            body.raw(f"const double {z0} = in.reference_strains[{k}];")
+            body.raw(f"const V {z0} = in[{len(PARAMS) + k}];" if batch
+                     else f"const double {z0} = in.reference_strains[{k}];")
+    coordinate = "e[{}]" if batch else "e({})"
     for r, v in zip(ea.rho, ea.RHO_OF_E):
-        body.define(str(r), v.subs({ek: sp.Symbol(f"e({k})") for k, ek in enumerate(ea.e)}))
+        body.define(str(r), v.subs({ek: sp.Symbol(coordinate.format(k)) for k, ek in enumerate(ea.e)}))
     if coordinates:
         body.comment(derivation.coordinate_comment)
         for symbol, v in coordinates:
@@ -178,17 +206,24 @@ def elastic_kernel(module, rule, derivation, variant, curved=False):
     body.comment("Quadratic forms in the strains")
     reduced = cpp.cse_block(body, outputs)
     body.comment("Outputs")
-    write_outputs(body, derivation, variant, reduced)
+    write_outputs(body, derivation, variant, reduced, BatchTargets if batch else ScalarTargets)
 
     reads = ", reference_strains" if curved else (", eps0, kappa0" if module.USES_REFERENCE_STRAIN
                                                   and variant != "Strains" else "")
+    fname = f"{camel(module.NAME)}{camel(rule)}{'Curved' if curved else ''}{variant}"
+    if batch:
+        doc = (f"{fname}, batched: the same operations on every lane of L::V "
+               f"(out: {batch_outputs(derivation, variant)} entries).\n")
+        sig = (f"template <typename L>\nvoid {fname}Batch(const typename L::V* e, "
+               "const typename L::V* in, typename L::V* out)")
+        body.lines.insert(0, "  using V = typename L::V;")
+        return fname + "Batch", (cpp.documented_definition(sig, doc, body), None), body.flops
     doc = (f"{module.TITLE}, rule {rule} ({module.RULES[rule]}).\n"
            + ("Curved reference: strains measured from in.reference_strains (the Strains kernel "
               "at e0).\n" if curved else "") + f"{WHAT[variant]}\n"
            "e: nodal vector [r(0), r'(0), r(l), r'(l)] (Eq. 3-4); in: l"
            + ("" if variant == "Strains" else ", EA, EI") + reads + ".\n"
            + ("" if variant == "Energy" else "Outputs must not be null.\n"))
-    fname = f"{camel(module.NAME)}{camel(rule)}{'Curved' if curved else ''}{variant}"
     return fname, cpp.function(signature(fname, variant), doc, body), body.flops
 
 
@@ -207,13 +242,19 @@ def curved_terms(module, rule):
 def formulation_files(module):
     """generated/<name>.h and .cc: every rule and variant of one formulation, for a straight
     and a curved reference, and the Strains kernel that gives a curved element its z0."""
-    declarations, definitions, entries = [], [], []
+    declarations, definitions, batch_definitions, entries = [], [], [], []
 
     def add(rule, derivation, variant, curved):
         fname, (decl, defn), n = elastic_kernel(module, rule, derivation, variant, curved)
         declarations.append(decl)
         definitions.append(defn)
+        if variant in VARIANTS:
+            batch_definitions.append(batch_kernel(rule, derivation, variant, curved))
         return fname, n
+
+    def batch_kernel(rule, derivation, variant, curved):
+        _, (definition, _), _ = elastic_kernel(module, rule, derivation, variant, curved, batch=True)
+        return definition
 
     for rule in module.RULES:
         straight = ea.Derivation(module.terms(rule, EA, EI, eps0, kappa0))
@@ -229,7 +270,12 @@ def formulation_files(module):
     cc = (cpp.BANNER.format(source=source) + f'#include "{module.NAME}.h"\n\n#include <cmath>\n\n'
           "namespace ancf::generated {\n\n" + "\n".join(definitions)
           + "\n}  // namespace ancf::generated\n")
-    return {f"{module.NAME}.h": header, f"{module.NAME}.cc": cc}, entries
+    batch = (cpp.BANNER.format(source=source) + "#pragma once\n\n"
+             "// Included only by the per-ISA translation units of src/element (batch_kernels.h):\n"
+             "// L is a lane type, L::V a double or a vector of doubles and L::Sqrt its square root.\n\n"
+             "namespace ancf::generated {\n\n" + "\n".join(batch_definitions)
+             + "\n}  // namespace ancf::generated\n")
+    return {f"{module.NAME}.h": header, f"{module.NAME}.cc": cc, f"{module.NAME}_batch.h": batch}, entries
 
 
 def load_files():
@@ -367,6 +413,65 @@ def registry_file(entries):
             "}  // namespace ancf::generated\n")
 
 
+def batch_registry_file(entries, max_residuals):
+    """generated/batch_registry.h: every batched kernel, type-erased, for a lane type."""
+    rows = []
+    for module, rule, kinds, _, n in entries:
+        sizes = [1, 9, 73, n, 9 * n]
+        refs = ["{" + ", ".join(f"&ErasedBatch<L, &{name}Batch<L>, {size}>"
+                                for name, size in zip(names, sizes)) + "}" for names, _ in kinds]
+        rows.append(f"      {{{refs[0]},\n       {refs[1]}}},  // {module.NAME}, {rule}")
+    includes = "".join(f'#include "{m.NAME}_batch.h"\n' for m in FORMULATIONS)
+    return (cpp.BANNER.format(source="formulations/__init__.py")
+            + BATCH_REGISTRY_H.replace("INCLUDES", includes)
+            .replace("NUM_INPUTS", str(len(PARAMS) + max_residuals))
+            .replace("NUM_FORMULATIONS", str(len(entries))).replace("ROWS", "\n".join(rows)))
+
+
+BATCH_REGISTRY_H = """#pragma once
+
+// The batched kernels: the scalar kernels' statements on lanes of elements, one element per
+// lane. Included only by the per-ISA translation units of src/element (batch_kernels.h),
+// which supply the lane type L (L::V, double or a vector of doubles, and L::Sqrt); it must
+// include nothing else with inline functions, since those are compiled for that ISA.
+
+#include <cstring>
+
+INCLUDES
+namespace ancf::generated {
+
+// Element constants per lane: l, EA, EI, eps0, kappa0, then the reference strains z0
+// (KernelInput's fields, in its order).
+constexpr int kBatchInputs = NUM_INPUTS;
+constexpr int kNumBatchFormulations = NUM_FORMULATIONS;  // kNumFormulationKernels
+
+// A batched kernel of W lanes on arrays of doubles, lane j of entry k at [k * W + j]: e has 8
+// entries, in kBatchInputs, out those of its variant: U (1); U, dU/de (9); U, dU/de, d2U/de2
+// column-major (73); r (n); r, dr/de row-major (9 n), n = num_strain_residuals.
+using BatchKernel = void (*)(const double* e, const double* in, double* out);
+
+template <typename L, void (*Kernel)(const typename L::V*, const typename L::V*, typename L::V*), int kOutputs>
+void ErasedBatch(const double* e, const double* in, double* out) {
+  typename L::V ev[8], iv[kBatchInputs], ov[kOutputs];
+  std::memcpy(ev, e, sizeof ev);
+  std::memcpy(iv, in, sizeof iv);
+  Kernel(ev, iv, ov);
+  std::memcpy(out, ov, sizeof ov);
+}
+
+// Every batched kernel for lanes L: [formulation and rule, as kFormulationKernels][curved][variant,
+// as KernelVariants].
+template <typename L>
+struct BatchKernelTable {
+  static constexpr BatchKernel kernels[kNumBatchFormulations][2][5] = {
+ROWS
+  };
+};
+
+}  // namespace ancf::generated
+"""
+
+
 KERNEL_TYPES_H = """#pragma once
 
 #include <Eigen/Core>
@@ -450,6 +555,7 @@ def all_files():
     files["kernel_types.h"] = banner + KERNEL_TYPES_H.replace("MAX_RESIDUALS", str(max_residuals))
     files["kernel_registry.h"] = banner + KERNEL_REGISTRY_H
     files["kernel_registry.cc"] = registry_file(entries)
+    files["batch_registry.h"] = batch_registry_file(entries, max_residuals)
     files.update(expanded_files())
     return files
 

@@ -28,10 +28,24 @@ set(ANCF_KERNEL_SOURCES
   ${PROJECT_SOURCE_DIR}/generated/berzeri_shabana.cc
   ${PROJECT_SOURCE_DIR}/generated/element_loads.cc
   ${PROJECT_SOURCE_DIR}/generated/kernel_registry.cc)
+# The batched kernels, one translation unit per instruction set, chosen at run time
+# (element/kernel_isa.cc); only the ISA's own unit is compiled for it.
+set(ANCF_BATCH_SOURCES element/batch_kernels_scalar.cc)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  list(APPEND ANCF_BATCH_SOURCES element/batch_kernels_sse2.cc element/batch_kernels_avx2.cc
+       element/batch_kernels_avx512.cc)
+  set_source_files_properties(element/batch_kernels_avx2.cc PROPERTIES COMPILE_OPTIONS -mavx2)
+  set_source_files_properties(element/batch_kernels_avx512.cc PROPERTIES COMPILE_OPTIONS -mavx512f)
+  set_source_files_properties(element/kernel_isa.cc PROPERTIES COMPILE_DEFINITIONS ANCF_X86_KERNELS)
+endif()
 # The kernels never read errno: sqrt becomes one instruction instead of a call guarded by a
-# domain check (same results).
-set_source_files_properties(${ANCF_KERNEL_SOURCES} PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-ancf_layer(ancf_element element element/beam_element.cc ${ANCF_KERNEL_SOURCES})
+# domain check (same results). No contraction into fused multiply-adds (with -march=native):
+# every path then performs the same IEEE operations, so scalar and vector agree to the bit.
+foreach(source ${ANCF_KERNEL_SOURCES} ${ANCF_BATCH_SOURCES})
+  set_property(SOURCE ${source} APPEND PROPERTY COMPILE_OPTIONS -fno-math-errno -ffp-contract=off)
+endforeach()
+ancf_layer(ancf_element element element/beam_element.cc element/kernel_isa.cc ${ANCF_KERNEL_SOURCES}
+           ${ANCF_BATCH_SOURCES})
 target_link_libraries(ancf_element PUBLIC Eigen3::Eigen)
 
 ancf_layer(ancf_model model model/beam_mesh.cc model/beam_sampling.cc model/model.cc model/model_builder.cc model/time_function.cc)

@@ -6,7 +6,7 @@ foreach(suite mass_matrix element_kernels chord_frame_energy formulations_compar
               element_validation scene_reader static_solver static_extreme
               static_structures modes buckling generalized_alpha mechanisms integrators
               assembly_threads kernel_counters sparse_ldlt library_api curved_beam run_folder result_files
-              stability discrete_gradient step_control)
+              stability discrete_gradient step_control batch_kernels)
   add_executable(${suite}_test ${suite}_test.cc)
   target_include_directories(${suite}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${suite}_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -38,6 +38,8 @@ target_compile_definitions(long_run_test PRIVATE ANCF_SOURCE_DIR="${PROJECT_SOUR
 target_link_libraries(long_run_test PRIVATE ancf::ancf GTest::gtest_main)
 gtest_discover_tests(long_run_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
 target_link_libraries(stress_malformed_test PRIVATE nlohmann_json::nlohmann_json)  # reads its data file
+# Sets the thread count itself (without OpenMP the test is skipped).
+target_link_libraries(assembly_threads_test PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)
 target_link_libraries(result_files_test PRIVATE nlohmann_json::nlohmann_json)  # reads summary.json
 # The command line's result files do not depend on the thread count: a static cantilever of
 # 5 000 elements and a dynamic one of 2 000 (the assembly is threaded from 1 000 elements,

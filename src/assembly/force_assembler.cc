@@ -13,6 +13,7 @@
 #include "assembly/discrete_gradient.h"
 #include "common/check.h"
 #include "common/kernel_counters.h"
+#include "element/batch_kernels.h"
 #include "loads/nodal_loads.h"
 
 namespace ancf {
@@ -48,7 +49,7 @@ Eigen::Matrix<double, N, 1> ForceAssembler::Local(const Gather& g, const Slots& 
   return x;
 }
 
-ForceAssembler::ForceAssembler(const Model& model) : model_(model) {
+ForceAssembler::ForceAssembler(const Model& model, KernelIsa isa) : batch_kernels_(&BatchKernels(isa)), model_(model) {
   // The pattern, built column by column: every pair of dofs a gather couples, and the
   // diagonal. (Triplets and setFromTriplets took 4x the memory and, with the page faults
   // of that fresh memory, as long as a whole Newton solve of 512 elements.)
@@ -104,10 +105,42 @@ ForceAssembler::ForceAssembler(const Model& model) : model_(model) {
       }
     }
   }
+  MakeBatches();
   if (model.elements().size() >= kParallelElements) {
-    block_elements_ = (model.elements().size() + kBlocks - 1) / kBlocks;
-    element_buffer_.resize(2 * block_elements_);
+    block_batches_ = (batches_.size() + kBlocks - 1) / kBlocks;
+    element_buffer_.resize(2 * block_batches_ * kBatchMaxOutputs * width());
   }
+}
+
+void ForceAssembler::MakeBatches() {
+  const std::vector<ModelElement>& elements = model_.elements();
+  const int w = width();
+  for (size_t n = 0; n < elements.size(); ++n) {
+    const BeamElement& element = elements[n].element;
+    const bool join = !batches_.empty() && batches_.back().count < w &&
+                      batches_.back().formulation == element.kernel_index() &&
+                      batches_.back().curved == static_cast<int>(element.curved());
+    if (!join) batches_.push_back({n, 0, element.kernel_index(), element.curved(), {}});
+    ++batches_.back().count;
+  }
+  for (Batch& batch : batches_) {
+    batch.inputs.resize(kBatchInputs * w);
+    for (int j = 0; j < w; ++j) {
+      const generated::KernelInput& in = elements[batch.first + std::min(j, batch.count - 1)].element.kernel_input();
+      const double fields[5] = {in.l, in.EA, in.EI, in.eps0, in.kappa0};
+      for (int k = 0; k < kBatchInputs; ++k) {
+        batch.inputs[k * w + j] = k < 5 ? fields[k] : in.reference_strains[k - 5];
+      }
+    }
+  }
+}
+
+int ForceAssembler::width() const {
+  return batch_kernels_->width;
+}
+
+KernelIsa ForceAssembler::kernel_isa() const {
+  return batch_kernels_->isa;
 }
 
 ForceAssembler::Slots ForceAssembler::MakeSlots(const Gather& g) const {
@@ -175,56 +208,88 @@ void ForceAssembler::Scatter(const Gather& gather, const Slots& slots, const Eig
   }
 }
 
-template <typename Kernel>
-double ForceAssembler::AssembleElements(const Kernel& kernel, Eigen::VectorXd* residual, double* values) const {
-  const std::vector<ModelElement>& elements = model_.elements();
-  const size_t num_elements = elements.size();
+double ForceAssembler::AddElement(size_t n, const double* out, int j, Eigen::VectorXd* residual, double* values) const {
+  const int w = width();
+  auto force = [&](int r) { return out[(1 + r) * w + j]; };
+  auto stiffness = [&](int k) { return out[(9 + k) * w + j]; };  // column-major
   double force_scale = 0;
-  auto add = [&](size_t n, const ElementOutput& out) {
-    if (element_slots_[n].selection) {  // the order of the general scatter, one lookup less
-      const ElementTargets& t = element_targets_[n];
-      for (int r = 0; r < 8; ++r) {
-        if (t.row[r] >= 0) (*residual)(t.row[r]) += out.force(r);
-      }
-      if (values != nullptr) {
-        for (int k = 0; k < 64; ++k) {
-          if (t.slot[k] >= 0) values[t.slot[k]] += out.stiffness.data()[k];
-        }
-      }
-    } else {
-      Scatter<8>(elements[n].gather, element_slots_[n], out.force, values != nullptr ? &out.stiffness : nullptr,
-                 residual, values);
+  for (int r = 0; r < 8; ++r) force_scale = std::max(force_scale, std::abs(force(r)));
+  if (element_slots_[n].selection) {  // the order of the general scatter, one lookup less
+    const ElementTargets& t = element_targets_[n];
+    for (int r = 0; r < 8; ++r) {
+      if (t.row[r] >= 0) (*residual)(t.row[r]) += force(r);
     }
-    force_scale = std::max(force_scale, out.force.cwiseAbs().maxCoeff());
+    if (values != nullptr) {
+      for (int k = 0; k < 64; ++k) {
+        if (t.slot[k] >= 0) values[t.slot[k]] += stiffness(k);
+      }
+    }
+    return force_scale;
+  }
+  Vector8 g;
+  Matrix8 k;
+  for (int r = 0; r < 8; ++r) g(r) = force(r);
+  if (values != nullptr) {
+    for (int i = 0; i < 64; ++i) k.data()[i] = stiffness(i);
+  }
+  Scatter<8>(model_.elements()[n].gather, element_slots_[n], g, values != nullptr ? &k : nullptr, residual, values);
+  return force_scale;
+}
+
+void ForceAssembler::GatherBatch(size_t b, const Eigen::VectorXd& q, double lambda, double* e) const {
+  const Batch& batch = batches_[b];
+  const int w = width();
+  const std::vector<ModelElement>& elements = model_.elements();
+  for (int j = 0; j < w; ++j) {
+    const size_t n = batch.first + std::min(j, batch.count - 1);
+    const Vector8 x = Local<8>(elements[n].gather, element_slots_[n], q, lambda);
+    for (int k = 0; k < 8; ++k) e[k * w + j] = x(k);
+  }
+}
+
+void ForceAssembler::RunBatch(size_t b, int variant, const Eigen::VectorXd& q, double lambda, double* out) const {
+  double e[8 * 8];
+  GatherBatch(b, q, lambda, e);
+  const Batch& batch = batches_[b];
+  batch_kernels_->kernels[batch.formulation][batch.curved][variant](e, batch.inputs.data(), out);
+}
+
+template <typename Kernel>
+double ForceAssembler::AssembleElements(const Kernel& kernel, int outputs, Eigen::VectorXd* residual,
+                                        double* values) const {
+  const size_t num_batches = batches_.size();
+  double force_scale = 0;
+  auto add = [&](size_t b, const double* out) {
+    for (int j = 0; j < batches_[b].count; ++j) {
+      force_scale = std::max(force_scale, AddElement(batches_[b].first + j, out, j, residual, values));
+    }
   };
+  const size_t stride = static_cast<size_t>(outputs) * width();
 #ifdef _OPENMP
   if (!element_buffer_.empty() && AssemblyThreads() > 1) {  // getenv only where threads could run
-    const size_t size = block_elements_;
-    ElementOutput* buffer = element_buffer_.data();
+    const size_t size = block_batches_;
+    double* buffer = element_buffer_.data();
+    auto slot = [&](size_t b) { return buffer + (b / size % 2 * size + b % size) * stride; };
 #pragma omp parallel
-    for (size_t b = 0; b <= kBlocks; ++b) {
-      if (b > 0) {
-        // One thread adds block b - 1 while the others start on block b (the other half of
-        // the buffer); it joins them when done.
+    for (size_t block = 0; block <= kBlocks; ++block) {
+      if (block > 0) {
+        // One thread adds block - 1 while the others start on block (the other half of the
+        // buffer); it joins them when done.
 #pragma omp single nowait
-        for (size_t n = (b - 1) * size; n < std::min(b * size, num_elements); ++n) {
-          add(n, buffer[(b - 1) % 2 * size + n % size]);
-        }
+        for (size_t b = (block - 1) * size; b < std::min(block * size, num_batches); ++b) add(b, slot(b));
       }
-      if (b < kBlocks) {
-#pragma omp for schedule(dynamic, 16)
-        for (size_t n = b * size; n < std::min((b + 1) * size, num_elements); ++n) {
-          kernel(n, &buffer[b % 2 * size + n % size]);
-        }
+      if (block < kBlocks) {
+#pragma omp for schedule(dynamic, 4)
+        for (size_t b = block * size; b < std::min((block + 1) * size, num_batches); ++b) kernel(b, slot(b));
       }
     }
     return force_scale;
   }
 #endif
-  ElementOutput out;
-  for (size_t n = 0; n < num_elements; ++n) {
-    kernel(n, &out);
-    add(n, out);
+  double out[kBatchMaxOutputs * 8];
+  for (size_t b = 0; b < num_batches; ++b) {
+    kernel(b, out);
+    add(b, out);
   }
   return force_scale;
 }
@@ -266,18 +331,11 @@ double ForceAssembler::AddLoads(const Eigen::VectorXd& q, double lambda, const s
 double ForceAssembler::Evaluate(const Eigen::VectorXd& q, double lambda, Eigen::VectorXd* residual,
                                 SparseMatrix* tangent, const std::vector<double>* load_factors) const {
   double* values = ResetOutputs(residual, tangent);
-  const std::vector<ModelElement>& elements = model_.elements();
-  auto kernel = [&](size_t n, ElementOutput* out) {
-    const Vector8 x = Local<8>(elements[n].gather, element_slots_[n], q, lambda);
-    if (values != nullptr) {
-      elements[n].element.EnergyForceStiffness(x, &out->force, &out->stiffness);
-    } else {
-      elements[n].element.EnergyForce(x, &out->force);
-    }
-  };
-  const double element_scale = AssembleElements(kernel, residual, values);
+  const int variant = values != nullptr ? 2 : 1;  // energy, gradient (and Hessian)
+  auto kernel = [&](size_t b, double* out) { RunBatch(b, variant, q, lambda, out); };
+  const double element_scale = AssembleElements(kernel, values != nullptr ? 73 : 9, residual, values);
   kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient,
-                       static_cast<long>(elements.size()));
+                       static_cast<long>(model_.elements().size()));
   return std::max(element_scale, AddLoads(q, lambda, load_factors, residual, values));
 }
 
@@ -286,12 +344,21 @@ double ForceAssembler::DiscreteGradient(const Eigen::VectorXd& q0, const Eigen::
                                         const std::vector<double>* load_factors) const {
   double* values = ResetOutputs(residual, tangent);
   const std::vector<ModelElement>& elements = model_.elements();
-  auto kernel = [&](size_t n, ElementOutput* out) {
-    const Vector8 x0 = Local<8>(elements[n].gather, element_slots_[n], q0, lambda);
-    const Vector8 x1 = Local<8>(elements[n].gather, element_slots_[n], q1, lambda);
-    ElementDiscreteGradient(elements[n].element, x0, x1, &out->force, values != nullptr ? &out->stiffness : nullptr);
+  const int w = width();
+  auto kernel = [&](size_t b, double* out) {
+    for (int j = 0; j < batches_[b].count; ++j) {
+      const size_t n = batches_[b].first + j;
+      const Vector8 x0 = Local<8>(elements[n].gather, element_slots_[n], q0, lambda);
+      const Vector8 x1 = Local<8>(elements[n].gather, element_slots_[n], q1, lambda);
+      Vector8 force;
+      Matrix8 stiffness;
+      ElementDiscreteGradient(elements[n].element, x0, x1, &force, values != nullptr ? &stiffness : nullptr);
+      for (int r = 0; r < 8; ++r) out[(1 + r) * w + j] = force(r);
+      if (values == nullptr) continue;
+      for (int k = 0; k < 64; ++k) out[(9 + k) * w + j] = stiffness.data()[k];
+    }
   };
-  const double element_scale = AssembleElements(kernel, residual, values);
+  const double element_scale = AssembleElements(kernel, values != nullptr ? 73 : 9, residual, values);
   const long num_elements = static_cast<long>(elements.size());
   kernel_counters::Add(kernel_counters::kEnergy, 2 * num_elements);
   kernel_counters::Add(values != nullptr ? kernel_counters::kHessian : kernel_counters::kGradient, num_elements);
@@ -349,11 +416,12 @@ double ForceAssembler::DrivenReaction(const Eigen::VectorXd& q, double lambda) c
 
 double ForceAssembler::StrainEnergy(const Eigen::VectorXd& q, double lambda) const {
   double U = 0;
-  const std::vector<ModelElement>& elements = model_.elements();
-  for (size_t n = 0; n < elements.size(); ++n) {
-    U += elements[n].element.Energy(Local<8>(elements[n].gather, element_slots_[n], q, lambda));
+  double out[8];
+  for (size_t b = 0; b < batches_.size(); ++b) {
+    RunBatch(b, 0, q, lambda, out);
+    for (int j = 0; j < batches_[b].count; ++j) U += out[j];  // in element order, as one at a time
   }
-  kernel_counters::Add(kernel_counters::kEnergy, static_cast<long>(elements.size()));
+  kernel_counters::Add(kernel_counters::kEnergy, static_cast<long>(model_.elements().size()));
   return U;
 }
 

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include <ancf/element/kernel_isa.h>
 #include <ancf/model/model.h>
 
 #include "linalg/sparse_matrix.h"
@@ -24,9 +25,13 @@ namespace ancf {
 // no driven coordinate: what arc-length continuation scales (followers turn with x).
 Eigen::VectorXd LoadVector(const Model& model, const Eigen::VectorXd& q, double lambda);
 
+struct BatchKernelSet;
+
 class ForceAssembler {
  public:
-  explicit ForceAssembler(const Model& model);
+  // The element kernels run in batches on `isa` (ancf/element/kernel_isa.h); every path gives
+  // the same bits. @pre KernelIsaSupported(isa).
+  explicit ForceAssembler(const Model& model, KernelIsa isa = DefaultKernelIsa());
 
   const Model& model() const { return model_; }
   int num_dofs() const { return model_.num_dofs(); }
@@ -84,6 +89,7 @@ class ForceAssembler {
                             SparseMatrix* damping) const;
 
   const SparseMatrix& pattern() const { return pattern_; }
+  KernelIsa kernel_isa() const;
 
  private:
   struct Slots {
@@ -92,6 +98,7 @@ class ForceAssembler {
     bool selection = true;         // every row of T has at most one entry, equal to 1
   };
   Slots MakeSlots(const Gather& g) const;
+  void MakeBatches();
   template <int N>
   static Eigen::Matrix<double, N, 1> Local(const Gather& g, const Slots& slots, const Eigen::VectorXd& q,
                                            double lambda);
@@ -103,27 +110,46 @@ class ForceAssembler {
   template <int N>
   static void Scatter(const Gather& gather, const Slots& slots, const Eigen::Matrix<double, N, 1>& g,
                       const Eigen::Matrix<double, N, N>* k, Eigen::VectorXd* residual, double* values);
-  // Runs kernel(n, ElementOutput*) for every element n and adds the outputs into R (and K's
-  // values, unless null), threaded as described below. Returns the largest force entry.
+  // Runs kernel(b, out) for every batch b, which writes its elements' outputs into out in the
+  // layout of a batched kernel (an energy and gradient, and a Hessian unless values is null:
+  // `outputs` entries of width lanes), and adds them into R (and K's values, unless null),
+  // threaded as described below. Returns the largest force entry.
   template <typename Kernel>
-  double AssembleElements(const Kernel& kernel, Eigen::VectorXd* residual, double* values) const;
+  double AssembleElements(const Kernel& kernel, int outputs, Eigen::VectorXd* residual, double* values) const;
   // Adds -lambda Q(x(q, lambda)) and its tangent; returns the largest load entry.
   double AddLoads(const Eigen::VectorXd& q, double lambda, const std::vector<double>* load_factors,
                   Eigen::VectorXd* residual, double* values) const;
+  // Adds lane j of a batch output into R (and K's values, unless null); returns its largest
+  // force entry.
+  double AddElement(size_t n, const double* out, int j, Eigen::VectorXd* residual, double* values) const;
+  // Nodal vectors x(q, lambda) of batch b's elements into e (8 entries of width lanes); lanes
+  // past its last element repeat that element.
+  void GatherBatch(size_t b, const Eigen::VectorXd& q, double lambda, double* e) const;
+  // Runs batched kernel `variant` (as generated::KernelVariants) on batch b at x(q, lambda).
+  void RunBatch(size_t b, int variant, const Eigen::VectorXd& q, double lambda, double* out) const;
+
+  // Elements in batches of up to width() consecutive ones with the same kernels, one element
+  // per lane; inputs: their generated::KernelInput fields, kBatchInputs entries of width lanes.
+  struct Batch {
+    size_t first;
+    int count;
+    int formulation;  // index in generated::kFormulationKernels
+    int curved;
+    std::vector<double> inputs;
+  };
+  int width() const;
+  const BatchKernelSet* batch_kernels_;
+  std::vector<Batch> batches_;
 
   // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
-  // kParallelElements elements on): the
-  // elements are cut into kBlocks blocks; the kernels of a block run in parallel into
-  // element_buffer_, and the scatter of each block into R and K runs on one thread in element
-  // order, overlapped with the kernels of the next block (two blocks in the buffer). Every
-  // entry of R and K is thus summed in the same order for any thread count: the results are
-  // bit-identical. A fixed number of blocks keeps the barriers few (each one costs a time
-  // slice when another process holds a core). The buffer is sized here, so Evaluate
-  // allocates nothing, and makes Evaluate unsafe to call concurrently on one ForceAssembler.
-  struct ElementOutput {
-    Vector8 force;
-    Matrix8 stiffness;
-  };
+  // kParallelElements elements on): the batches are cut into kBlocks blocks; the kernels of a
+  // block run in parallel into element_buffer_, and the scatter of each block into R and K
+  // runs on one thread in element order, overlapped with the kernels of the next block (two
+  // blocks in the buffer). Every entry of R and K is thus summed in the same order for any
+  // thread count: the results are bit-identical. A fixed number of blocks keeps the barriers
+  // few (each one costs a time slice when another process holds a core). The buffer is sized
+  // here, so Evaluate allocates nothing, and makes Evaluate unsafe to call concurrently on
+  // one ForceAssembler.
   // Where the kernel outputs of an element whose gather is a selection go: the entry of R
   // per row and the value slot of K per entry (column-major), -1 for a fixed coordinate. One
   // indirection per entry: the serial scatter is what limits the threaded assembly.
@@ -133,8 +159,8 @@ class ForceAssembler {
   };
   std::vector<ElementTargets> element_targets_;
   static constexpr size_t kBlocks = 8;
-  size_t block_elements_ = 0;
-  mutable std::vector<ElementOutput> element_buffer_;  // 2 * block_elements_, 576 bytes each
+  size_t block_batches_ = 0;
+  mutable std::vector<double> element_buffer_;  // 2 * block_batches_ batch outputs
 
   const Model& model_;
   SparseMatrix pattern_;

@@ -58,6 +58,11 @@ class BeamElement {
   const generated::FormulationKernels& kernels() const { return *kernels_; }
   // The variants this element calls: kernels().curved with a reference shape, else straight.
   const generated::KernelVariants& variants() const { return *variants_; }
+  // What batched evaluation needs (assembly): the index of kernels() in
+  // generated::kFormulationKernels, whether variants() are the curved ones, and the constants.
+  int kernel_index() const { return static_cast<int>(kernels_ - generated::kFormulationKernels); }
+  bool curved() const { return variants_ == &kernels_->curved; }
+  const generated::KernelInput& kernel_input() const { return input_; }
 
   double Energy(const Vector8& e) const;
   // @pre force != nullptr.
