@@ -169,6 +169,17 @@ TEST(BatchKernels, AssemblyOnEveryPathEqualsTheScalarPathToTheBitAndRepeats) {
       const double scale0 = scalar.Evaluate(q, 0.7, &R0, &K0);
       scalar.Evaluate(q, 0.7, &G0, nullptr);
       const double U0 = scalar.StrainEnergy(q, 0.7);
+      // The energy-momentum residual (its kernels at both ends and the turned midpoint) and
+      // the strain-rate damping (the strain residuals' Jacobian).
+      Eigen::VectorXd q1 = q, v = q;
+      for (int d = 0; d < q.size(); ++d) {
+        q1(d) += 0.01 * unit(rng);
+        v(d) = unit(rng);
+      }
+      Eigen::VectorXd D0, C0_force = Eigen::VectorXd::Zero(q.size());
+      SparseMatrix DK0, C0 = scalar.pattern();
+      scalar.DiscreteGradient(q, q1, 0.7, &D0, &DK0);
+      scalar.AddStrainRateDamping(q, v, 0.3, &C0_force, &C0);
       for (KernelIsa isa : isas) {
         const ForceAssembler vector(model, isa);
         ASSERT_EQ(vector.kernel_isa(), isa);
@@ -185,11 +196,21 @@ TEST(BatchKernels, AssemblyOnEveryPathEqualsTheScalarPathToTheBitAndRepeats) {
           EXPECT_TRUE(SameBits(K.valuePtr(), K0.valuePtr(), K.nonZeros())) << what;
           EXPECT_TRUE(SameBits(scale, scale0)) << what;
           EXPECT_TRUE(SameBits(vector.StrainEnergy(q, 0.7), U0)) << what;
+          Eigen::VectorXd D, C_force = Eigen::VectorXd::Zero(q.size());
+          SparseMatrix DK, C = vector.pattern();
+          vector.DiscreteGradient(q, q1, 0.7, &D, &DK);
+          vector.AddStrainRateDamping(q, v, 0.3, &C_force, &C);
+          EXPECT_TRUE(SameBits(D.data(), D0.data(), D.size())) << what;
+          EXPECT_TRUE(SameBits(DK.valuePtr(), DK0.valuePtr(), DK.nonZeros())) << what;
+          EXPECT_TRUE(SameBits(C_force.data(), C0_force.data(), C_force.size())) << what;
+          EXPECT_TRUE(SameBits(C.valuePtr(), C0.valuePtr(), C.nonZeros())) << what;
         }
       }
       // Not vacuous: the state is strained, so R and K carry the kernels' outputs.
       EXPECT_GT(U0, 0);
       EXPECT_GT(G0.norm(), 0);
+      EXPECT_GT((D0 - G0).norm(), 0);  // the discrete gradient is not the gradient at q
+      EXPECT_GT(C0_force.norm(), 0);
     }
   }
 }

@@ -99,19 +99,23 @@ double NoiseOfN(const BeamElement& element, double U0, double U1, const Vector8&
 void ElementDiscreteGradient(const BeamElement& element, const Vector8& x0, const Vector8& x1, Vector8* gradient,
                              Matrix8* hessian) {
   ANCF_CHECK(gradient != nullptr);
-  const Vector8 m = 0.5 * (x0 + x1);
-  const Vector8 delta = x1 - x0;
   const Vector8 turned = TurnedMidpoint(x0, x1);
   if (hessian != nullptr) {
     element.EnergyForceStiffness(turned, gradient, hessian);
   } else {
     element.EnergyForce(turned, gradient);
   }
+  CorrectDiscreteGradient(element, x0, x1, element.Energy(x0), element.Energy(x1), gradient);
+}
+
+void CorrectDiscreteGradient(const BeamElement& element, const Vector8& x0, const Vector8& x1, double U0, double U1,
+                             Vector8* gradient) {
+  ANCF_CHECK(gradient != nullptr);
+  const Vector8 m = 0.5 * (x0 + x1);
+  const Vector8 delta = x1 - x0;
   // Orthogonal to the rigid motions at m, as the momentum identities need (it is to those at
   // the turned state).
   *gradient = RigidComplement(m, *gradient);
-  const double U0 = element.Energy(x0);
-  const double U1 = element.Energy(x1);
   // U1 - U0 first: exact when the two are within a factor 2 of each other (a small or nearly
   // rigid step), so what is left is the energies' own rounding and that of g . Delta.
   const double N = (U1 - U0) - gradient->dot(delta);

@@ -43,4 +43,10 @@ Vector8 RigidComplement(const Vector8& m, Vector8 v);
 void ElementDiscreteGradient(const BeamElement& element, const Vector8& x0, const Vector8& x1, Vector8* gradient,
                              Matrix8* hessian);
 
+// ElementDiscreteGradient's work after its kernels, for a caller that ran them in batches:
+// `gradient` holds dU/dx at TurnedMidpoint(x0, x1) and becomes the discrete gradient;
+// U0 = U(x0), U1 = U(x1). @pre gradient != nullptr.
+void CorrectDiscreteGradient(const BeamElement& element, const Vector8& x0, const Vector8& x1, double U0, double U1,
+                             Vector8* gradient);
+
 }  // namespace ancf

@@ -345,17 +345,29 @@ double ForceAssembler::DiscreteGradient(const Eigen::VectorXd& q0, const Eigen::
   double* values = ResetOutputs(residual, tangent);
   const std::vector<ModelElement>& elements = model_.elements();
   const int w = width();
+  const int variant = values != nullptr ? 2 : 1;  // at the turned midpoint; energies at both ends
+  auto lane = [w](const double* e, int j) {
+    Vector8 x;
+    for (int k = 0; k < 8; ++k) x(k) = e[k * w + j];
+    return x;
+  };
   auto kernel = [&](size_t b, double* out) {
-    for (int j = 0; j < batches_[b].count; ++j) {
-      const size_t n = batches_[b].first + j;
-      const Vector8 x0 = Local<8>(elements[n].gather, element_slots_[n], q0, lambda);
-      const Vector8 x1 = Local<8>(elements[n].gather, element_slots_[n], q1, lambda);
-      Vector8 force;
-      Matrix8 stiffness;
-      ElementDiscreteGradient(elements[n].element, x0, x1, &force, values != nullptr ? &stiffness : nullptr);
-      for (int r = 0; r < 8; ++r) out[(1 + r) * w + j] = force(r);
-      if (values == nullptr) continue;
-      for (int k = 0; k < 64; ++k) out[(9 + k) * w + j] = stiffness.data()[k];
+    double e0[8 * 8], e1[8 * 8], turned[8 * 8], U0[8], U1[8];
+    GatherBatch(b, q0, lambda, e0);
+    GatherBatch(b, q1, lambda, e1);
+    for (int j = 0; j < w; ++j) {
+      const Vector8 m = TurnedMidpoint(lane(e0, j), lane(e1, j));
+      for (int k = 0; k < 8; ++k) turned[k * w + j] = m(k);
+    }
+    const Batch& batch = batches_[b];
+    const generated::BatchKernel* kernels = batch_kernels_->kernels[batch.formulation][batch.curved];
+    kernels[variant](turned, batch.inputs.data(), out);
+    kernels[0](e0, batch.inputs.data(), U0);
+    kernels[0](e1, batch.inputs.data(), U1);
+    for (int j = 0; j < batch.count; ++j) {
+      Vector8 g = lane(out + w, j);
+      CorrectDiscreteGradient(elements[batch.first + j].element, lane(e0, j), lane(e1, j), U0[j], U1[j], &g);
+      for (int k = 0; k < 8; ++k) out[(1 + k) * w + j] = g(k);
     }
   };
   const double element_scale = AssembleElements(kernel, values != nullptr ? 73 : 9, residual, values);
@@ -454,25 +466,29 @@ double ForceAssembler::TotalPotential(const Eigen::VectorXd& q, double lambda, c
 void ForceAssembler::AddStrainRateDamping(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double eta,
                                           Eigen::VectorXd* residual, SparseMatrix* damping) const {
   const std::vector<ModelElement>& elements = model_.elements();
-  for (size_t n = 0; n < elements.size(); ++n) {
-    const ModelElement& e = elements[n];
-    const Gather& g = e.gather;
-    const int m = static_cast<int>(g.dofs.size());
-    const Vector8 x = Local<8>(g, element_slots_[n], q, 1.0);
-    Eigen::VectorXd v_local(m);
-    for (int j = 0; j < m; ++j) v_local(j) = v(g.dofs[j]);
-    const Vector8 x_dot = g.T * v_local;
-    const int rows = e.element.num_strain_residuals();
-    Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> J(rows, 8);
-    Eigen::VectorXd r(rows);
-    e.element.StrainResidualsJacobian(x, r.data(), J.data());
-    const Eigen::VectorXd force = g.T.transpose() * (eta * (J.transpose() * (J * x_dot)));
-    for (int i = 0; i < m; ++i) (*residual)(g.dofs[i]) += force(i);
-    if (damping == nullptr) continue;
-    const Eigen::MatrixXd C = g.T.transpose() * (eta * J.transpose() * J) * g.T;
-    const Slots& slots = element_slots_[n];
-    for (int j = 0; j < m; ++j) {
-      for (int i = 0; i < m; ++i) damping->valuePtr()[slots.value_index[i + m * j]] += C(i, j);
+  const int w = width();
+  double out[kBatchMaxOutputs * 8];
+  for (size_t b = 0; b < batches_.size(); ++b) {
+    RunBatch(b, 4, q, 1.0, out);  // r, dr/de
+    for (int lane = 0; lane < batches_[b].count; ++lane) {
+      const size_t n = batches_[b].first + lane;
+      const ModelElement& e = elements[n];
+      const Gather& g = e.gather;
+      const int m = static_cast<int>(g.dofs.size());
+      Eigen::VectorXd v_local(m);
+      for (int j = 0; j < m; ++j) v_local(j) = v(g.dofs[j]);
+      const Vector8 x_dot = g.T * v_local;
+      const int rows = e.element.num_strain_residuals();
+      Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor, generated::kMaxStrainResiduals, 8> J(rows, 8);
+      for (int k = 0; k < 8 * rows; ++k) J.data()[k] = out[(rows + k) * w + lane];
+      const Eigen::VectorXd force = g.T.transpose() * (eta * (J.transpose() * (J * x_dot)));
+      for (int i = 0; i < m; ++i) (*residual)(g.dofs[i]) += force(i);
+      if (damping == nullptr) continue;
+      const Eigen::MatrixXd C = g.T.transpose() * (eta * J.transpose() * J) * g.T;
+      const Slots& slots = element_slots_[n];
+      for (int j = 0; j < m; ++j) {
+        for (int i = 0; i < m; ++i) damping->valuePtr()[slots.value_index[i + m * j]] += C(i, j);
+      }
     }
   }
   kernel_counters::Add(kernel_counters::kStrainResiduals, static_cast<long>(elements.size()));
