@@ -3,7 +3,8 @@
 //   build/benchmarks/ancf_benchmarks --benchmark_filter='^BM_batch_'
 // BM_batch_<isa>_<formulation>_<rule>_<straight|curved>/<variant>: each iteration evaluates one
 // batch (the path's width of elements, each lane a different strongly deformed state);
-// "per_element" is the time per element, "flops" the emitted operations per element over it.
+// "per_element" is the time per element, "flops" the emitted operations per element over it,
+// "cycles" the cycles per element; BM_machine_clock gives the clock (machine_clock.h).
 
 #include <cmath>
 #include <string>
@@ -15,6 +16,7 @@
 #include <ancf/element/kernel_isa.h>
 
 #include "element/batch_kernels.h"
+#include "machine_clock.h"
 
 namespace ancf {
 namespace {
@@ -53,16 +55,28 @@ BatchData Batch(const generated::FormulationKernels& f, bool curved, int w) {
   return d;
 }
 
+// "cycles" is CPU time per element times the clock measured right after: the figure that
+// does not move with the clock.
 void RunBatch(benchmark::State& state, generated::BatchKernel kernel, BatchData d, int w, int flops) {
+  const double t0 = bench::ThreadSeconds();
   for (auto _ : state) {
     benchmark::DoNotOptimize(d.e.data());
     kernel(d.e.data(), d.in.data(), d.out.data());
     benchmark::ClobberMemory();
   }
+  const double seconds = (bench::ThreadSeconds() - t0) / static_cast<double>(state.iterations()) / w;
+  state.counters["cycles"] = seconds * bench::CyclesPerSecond();
   state.counters["per_element"] =
       benchmark::Counter(w, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["flops"] = benchmark::Counter(flops * w, benchmark::Counter::kIsIterationInvariantRate);
 }
+
+// The clock the kernel times were taken at (machine_clock.h).
+void BM_machine_clock(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(bench::CyclesPerSecond());
+  state.counters["GHz"] = bench::CyclesPerSecond() * 1e-9;
+}
+BENCHMARK(BM_machine_clock);
 
 const bool kRegistered = [] {
   for (KernelIsa isa : {KernelIsa::kScalar, KernelIsa::kSse2, KernelIsa::kAvx2, KernelIsa::kAvx512}) {
