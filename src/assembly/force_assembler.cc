@@ -104,6 +104,7 @@ ForceAssembler::ForceAssembler(const Model& model, KernelIsa isa) : batch_kernel
         t.slot[r + 8 * c] = free ? slots.value_index[slots.local[r] + m * slots.local[c]] : -1;
       }
     }
+    t.all_free = std::all_of(t.slot, t.slot + 64, [](int slot) { return slot >= 0; });
   }
   MakeBatches();
   if (model.elements().size() >= kParallelElements) {
@@ -216,8 +217,16 @@ double ForceAssembler::AddElement(size_t n, const double* out, int j, Eigen::Vec
   for (int r = 0; r < 8; ++r) force_scale = std::max(force_scale, std::abs(force(r)));
   if (element_slots_[n].selection) {  // the order of the general scatter, one lookup less
     const ElementTargets& t = element_targets_[n];
+    double* R = residual->data();
+    if (t.all_free) {
+      for (int r = 0; r < 8; ++r) R[t.row[r]] += force(r);
+      if (values == nullptr) return force_scale;
+      const double* k = out + 9 * w + j;
+      for (int i = 0; i < 64; ++i) values[t.slot[i]] += k[i * w];
+      return force_scale;
+    }
     for (int r = 0; r < 8; ++r) {
-      if (t.row[r] >= 0) (*residual)(t.row[r]) += force(r);
+      if (t.row[r] >= 0) R[t.row[r]] += force(r);
     }
     if (values != nullptr) {
       for (int k = 0; k < 64; ++k) {
