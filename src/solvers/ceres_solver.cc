@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include <ceres/ceres.h>
@@ -46,44 +47,64 @@ struct StepState {
   double lambda = 0;
 };
 
-// A residual block that reads the raw coordinates of one Gather.
+// A residual block that reads the raw coordinates of one Gather: N of them (8 for an
+// element, 4 for a node). T is mostly identity columns, so it is kept as its nonzeros.
+template <int N>
 class GatherCost : public ceres::CostFunction {
  protected:
+  using Raw = Eigen::Matrix<double, N, 1>;
+  // d(residuals)/d(x_local), row-major, up to kMaxRows residuals: no allocation per evaluation.
+  static constexpr int kMaxRows = 16;
+  using RowJacobian = Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor, kMaxRows, N>;
+
   GatherCost(const Gather& gather, const BlockLayout& layout, const StepState& state, int residuals)
-      : gather_(gather), state_(state) {
+      : state_(state), offset_(gather.offset), offset_rate_(gather.offset_rate) {
+    if (gather.raw.size() != N || residuals > kMaxRows) {
+      throw std::logic_error("ceres_solver: a residual block of unexpected size");
+    }
     set_num_residuals(residuals);
-    for (int dof : gather.dofs) {
-      const int block = layout.block_of_dof[dof];
+    for (size_t j = 0; j < gather.dofs.size(); ++j) {
+      const int block = layout.block_of_dof[gather.dofs[j]];
       if (blocks_.empty() || blocks_.back() != block) {
         blocks_.push_back(block);
         mutable_parameter_block_sizes()->push_back(layout.block_size[block]);
+        covered_.push_back(0);
       }
-      column_.push_back({static_cast<int>(blocks_.size()) - 1, layout.offset_of_dof[dof]});
+      Column column{static_cast<int>(blocks_.size()) - 1, layout.offset_of_dof[gather.dofs[j]], {}};
+      for (int k = 0; k < N; ++k) {
+        if (gather.T(k, static_cast<int>(j)) != 0) column.entries.push_back({k, gather.T(k, static_cast<int>(j))});
+      }
+      ++covered_[column.block];
+      columns_.push_back(std::move(column));
     }
   }
 
   // x_local = T q[dofs] + offset + lambda offset_rate.
-  Eigen::VectorXd Local(double const* const* parameters) const {
-    Eigen::VectorXd x = gather_.offset + state_.lambda * gather_.offset_rate;
-    for (size_t j = 0; j < column_.size(); ++j) {
-      x += gather_.T.col(j) * parameters[column_[j].first][column_[j].second];
+  Raw Local(double const* const* parameters) const {
+    Raw x = offset_ + state_.lambda * offset_rate_;
+    for (const Column& c : columns_) {
+      const double q = parameters[c.block][c.offset];
+      for (const auto& [k, t] : c.entries) x(k) += t * q;
     }
     return x;
   }
 
-  // Writes d(residuals)/d(blocks) from d(residuals)/d(x_local) (row-major rows x raw).
-  void WriteJacobians(const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& dr_dx,
-                      double** jacobians) const {
-    const Eigen::MatrixXd dr_dq = dr_dx * gather_.T;
+  // Writes d(residuals)/d(blocks) = dr_dx T, column by column.
+  void WriteJacobians(const RowJacobian& dr_dx, double** jacobians) const {
     for (size_t b = 0; b < blocks_.size(); ++b) {
-      if (jacobians[b] == nullptr) continue;
+      // Every column written below unless the gather reads only some of the block's dofs.
+      if (jacobians[b] == nullptr || covered_[b] == parameter_block_sizes()[b]) continue;
       std::fill(jacobians[b], jacobians[b] + num_residuals() * parameter_block_sizes()[b], 0.0);
     }
-    for (size_t j = 0; j < column_.size(); ++j) {
-      double* J = jacobians[column_[j].first];
+    for (const Column& c : columns_) {
+      double* J = jacobians[c.block];
       if (J == nullptr) continue;
-      const int width = parameter_block_sizes()[column_[j].first];
-      for (int i = 0; i < num_residuals(); ++i) J[i * width + column_[j].second] = dr_dq(i, j);
+      const int width = parameter_block_sizes()[c.block];
+      for (int i = 0; i < num_residuals(); ++i) {
+        double sum = 0;
+        for (const auto& [k, t] : c.entries) sum += dr_dx(i, k) * t;
+        J[i * width + c.offset] = sum;
+      }
     }
   }
 
@@ -91,14 +112,22 @@ class GatherCost : public ceres::CostFunction {
   const std::vector<int>& blocks() const { return blocks_; }
 
  protected:
-  const Gather& gather_;
   const StepState& state_;
-  std::vector<int> blocks_;                  // parameter blocks, in order of first use
-  std::vector<std::pair<int, int>> column_;  // per gather dof: (index into blocks_, offset)
+
+ private:
+  struct Column {
+    int block;                                    // index into blocks_
+    int offset;                                   // within the block
+    std::vector<std::pair<int, double>> entries;  // (raw index, T entry), nonzeros only
+  };
+  Raw offset_, offset_rate_;
+  std::vector<int> blocks_;      // parameter blocks, in order of first use
+  std::vector<int> covered_;     // per block: how many of its dofs the gather reads
+  std::vector<Column> columns_;  // per gather dof
 };
 
 // Strain residuals of one element.
-class ElementCost : public GatherCost {
+class ElementCost : public GatherCost<8> {
  public:
   ElementCost(const ModelElement& element, const BlockLayout& layout, const StepState& state)
       : GatherCost(element.gather, layout, state, element.element.num_strain_residuals()), element_(element.element) {}
@@ -108,7 +137,7 @@ class ElementCost : public GatherCost {
     if (jacobians == nullptr) {
       element_.StrainResiduals(e, residuals);
     } else {
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(num_residuals(), 8);
+      RowJacobian J(num_residuals(), 8);
       element_.StrainResidualsJacobian(e, residuals, J.data());
       WriteJacobians(J, jacobians);
     }
@@ -123,7 +152,7 @@ class ElementCost : public GatherCost {
 };
 
 // The loads on one node as r = sqrt(2 (C + V)), V = -lambda [Q.(x - x_start) + M (phi - phi_start)].
-class NodeLoadCost : public GatherCost {
+class NodeLoadCost : public GatherCost<4> {
  public:
   NodeLoadCost(const Gather& gather, const Eigen::Vector4d& Q, double moment, double length_scale,
                const BlockLayout& layout, const StepState& state)
@@ -152,7 +181,7 @@ class NodeLoadCost : public GatherCost {
     if (jacobians != nullptr) {
       Eigen::Vector4d dV = -lambda * Q_;
       dV.tail<2>() -= lambda * moment_ * Eigen::Vector2d(-s.y(), s.x()) / s.squaredNorm();
-      const Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor> dr = dV.transpose() / residuals[0];
+      const RowJacobian dr = dV.transpose() / residuals[0];
       WriteJacobians(dr, jacobians);
     }
     return true;
@@ -291,7 +320,12 @@ class IterationForwarder : public ceres::IterationCallback {
 class CeresStepSolver : public StepSolver {
  public:
   CeresStepSolver(const Model& model, const StaticOptions& options)
-      : model_(model), options_(options), system_(model), layout_(MakeLayout(model)), q_(model.ReferenceDofs()) {
+      : model_(model),
+        options_(options),
+        system_(model),
+        layout_(MakeLayout(model)),
+        q_(model.ReferenceDofs()),
+        reference_(model.ReferenceDofs()) {
     problem_options_.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     const bool equilibrium = options.ceres.form == CeresOptions::Form::kEquilibrium;
     if (equilibrium) {
@@ -357,11 +391,14 @@ class CeresStepSolver : public StepSolver {
       node_costs_[n]->StartStep(x.segment<4>(node_raw_[n]), lambda);
     }
     Eigen::VectorXd R;
-    const double start_scale = system_.Evaluate(q_, lambda, &R, nullptr);
-    // Energy form: the gradient is R itself, in force units. Equilibrium form: K R, which
+    // Energy form: the gradient is R itself, in force units, judged against the forces of
+    // the last converged state or the loads at lambda (the unstressed reference's), not the
+    // start's: the secant predictor's start can be stretched, its forces 1e4 times the
+    // answer's (S2), and that scale stopped Ceres 2e-6 short. Equilibrium form: K R, which
     // has no natural scale, so only the step and cost tolerances stop it.
+    const double scale = std::max(converged_scale_, system_.Evaluate(reference_, lambda, &R, nullptr));
     solver_options_.gradient_tolerance =
-        options_.ceres.form == CeresOptions::Form::kEnergy ? options_.tolerance * start_scale : 0.0;
+        options_.ceres.form == CeresOptions::Form::kEnergy ? options_.tolerance * scale : 0.0;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options_, problem_.get(), &summary);
     forwarder_.Rethrow();
@@ -374,6 +411,7 @@ class CeresStepSolver : public StepSolver {
     result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
     *q = q_;
     result.force_scale = system_.Evaluate(q_, lambda, &R, nullptr);
+    if (summary.termination_type == ceres::CONVERGENCE) converged_scale_ = result.force_scale;
     result.residual_norm = R.lpNorm<Eigen::Infinity>();
     if (!std::isfinite(result.residual_norm)) {
       result.status = SolveStatus::kNonFinite;
@@ -397,13 +435,23 @@ class CeresStepSolver : public StepSolver {
     solver_options_.function_tolerance = 1e-16;
     solver_options_.logging_type = ceres::SILENT;
     solver_options_.num_threads = 1;
+    // Start as Gauss-Newton (the largest radius Ceres allows: LM's damping 1/radius on the
+    // Jacobi-scaled J^T J is 1e-16) instead of Ceres' 1e4, whose damping 1e-4 dwarfs the
+    // bending modes of the scaled J^T J (~EI/(EA L^2) ~ 1e-7 at EA L^2/EI = 1e7): every step
+    // became a gradient step, and LM's radius grows only ~1 % an iteration at a relative
+    // decrease near 0.5. S2 (k = 1, 8 steps) failed its second step three times at 1000
+    // iterations and took 50 steps, 4027 iterations; now 8 steps, 211 (docs/static-solver.md).
+    // A first step that overshoots costs ~9 rejections more: each divides the radius by a
+    // factor that doubles (2, 4, 8, ...).
+    solver_options_.initial_trust_region_radius = solver_options_.max_trust_region_radius;
   }
 
   // Ceres' budget per step, in units of the options' Newton iterations: LM needs ~500
   // iterations at EA L^2/EI = 1e9 where Newton needs 8 (docs/static-solver.md).
   static constexpr int kIterationsPerNewton = 20;
 
-  void AddResidual(GatherCost* cost) {
+  template <int N>
+  void AddResidual(GatherCost<N>* cost) {
     std::vector<double*> blocks;
     for (int b : cost->blocks()) blocks.push_back(q_.data() + layout_.block_start[b]);
     problem_->AddResidualBlock(cost, nullptr, blocks);
@@ -414,6 +462,7 @@ class CeresStepSolver : public StepSolver {
   ForceAssembler system_;
   BlockLayout layout_;
   Eigen::VectorXd q_;  // parameter block storage
+  const Eigen::VectorXd reference_;
   StepState state_;
   std::unique_ptr<AssembleAtEvaluationPoint> assembled_;  // equilibrium form only
   ceres::Problem::Options problem_options_;
@@ -421,6 +470,7 @@ class CeresStepSolver : public StepSolver {
   std::vector<std::unique_ptr<Gather>> gathers_;
   std::vector<NodeLoadCost*> node_costs_;  // owned by problem_
   std::vector<int> node_raw_;
+  double converged_scale_ = 0;  // force scale of the last converged state
   ceres::Solver::Options solver_options_;
   IterationForwarder forwarder_{[this](const ceres::IterationSummary& s) {
     if (s.iteration > 0) Report(state_.lambda, s.iteration, s.gradient_max_norm);
