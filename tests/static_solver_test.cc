@@ -147,6 +147,38 @@ TEST_P(Reference, CeresAgreesWithNewton) {
   }
 }
 
+// S2 (k = 1, 8 steps) takes the 8 steps asked for, none cut back, and every point of the
+// path agrees with Newton's to 5e-7 in every coordinate (positions / L, slopes). Before Ceres
+// started its steps as Gauss-Newton (docs/static-solver.md, "Ceres: where the time goes")
+// the second step crawled: three 1000-iteration failures, 50 steps in all. The agreement is
+// that of the energy form's floor, ~sqrt(eps) (measured 2e-8 .. 1e-7; the same at tolerance
+// 1e-14): a minimizer that judges steps by the energy cannot place the minimum closer.
+TEST_P(Reference, CeresTakesTheRequestedStepsOnS2) {
+  const Case& c = GetParam();
+  const TestScene scene = testing::S2(c.formulation, 32, 1.0, 8);
+  const Model model = BuildModel(scene);
+  const StaticSummary newton = Solve(scene, model);
+  StaticOptions options = scene.analysis;
+  options.solver = StaticOptions::Solver::kCeres;
+  const StaticSummary ceres = SolveStatic(model, options);
+  ASSERT_TRUE(newton.usable()) << newton.BriefReport();
+  ASSERT_TRUE(ceres.usable()) << ceres.BriefReport();
+  EXPECT_EQ(ceres.steps, 8);
+  EXPECT_EQ(ceres.rejected_steps, 0);
+  ASSERT_EQ(ceres.path.size(), newton.path.size());
+  double worst = 0;
+  for (size_t k = 0; k < ceres.path.size(); ++k) {
+    const double lambda = ceres.path[k].load_factor;
+    EXPECT_EQ(lambda, newton.path[k].load_factor);
+    worst = std::max(
+        worst,
+        (model.Expand(ceres.path[k].q, lambda) - model.Expand(newton.path[k].q, lambda)).lpNorm<Eigen::Infinity>());
+  }
+  std::printf("%s: S2 Ceres %d iterations (Newton %d), largest difference %.1e\n", c.formulation, ceres.iterations,
+              newton.iterations, worst);
+  EXPECT_LE(worst, 5e-7);
+}
+
 INSTANTIATE_TEST_SUITE_P(Formulations, Reference, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            return std::string(info.param.formulation);
