@@ -442,8 +442,12 @@ class CeresStepSolver : public StepSolver {
     // decrease near 0.5. S2 (k = 1, 8 steps) failed its second step three times at 1000
     // iterations and took 50 steps, 4027 iterations; now 8 steps, 211 (docs/static-solver.md).
     // A first step that overshoots costs ~9 rejections more: each divides the radius by a
-    // factor that doubles (2, 4, 8, ...).
-    solver_options_.initial_trust_region_radius = solver_options_.max_trust_region_radius;
+    // factor that doubles (2, 4, 8, ...). Dogleg's radius bounds the step itself, and it
+    // took more iterations from 1e16 (S1: 89, 153, 445 at EA L^2/EI = 1e3, 1e5, 1e7 against
+    // 52, 122, 426), so it keeps Ceres' start.
+    if (solver_options_.trust_region_strategy_type == ceres::LEVENBERG_MARQUARDT) {
+      solver_options_.initial_trust_region_radius = solver_options_.max_trust_region_radius;
+    }
   }
 
   // Ceres' budget per step, in units of the options' Newton iterations: LM needs ~500
