@@ -15,8 +15,10 @@
 // scene with follower forces is refused with an InputError naming the load (the equilibrium
 // form, kept for comparison, takes them).
 //
-// Prefer Newton (StaticOptions::Solver::kNewton): same answers, 10-100x fewer iterations. This one
-// is the independent cross-check the project promises.
+// Prefer Newton (StaticOptions::Solver::kNewton): 3-50x fewer iterations, 6-30x less time at
+// EA L^2/EI <= 1e7 (docs/static-solver.md, "Ceres: where the time goes"), and answers that
+// Ceres agrees with only to ~1e-8 of L, the floor of a minimizer that judges its steps by the
+// energy. This one is the independent cross-check the project promises.
 
 #include <memory>
 
