@@ -255,5 +255,50 @@ TEST(StoppingRule, StepLoadMatchesTightRun) {
     }
 }
 
+// The peer's self-weight cantilever (benchmarks/peer_scenes.py) at 128 elements, released
+// from straight: modified Newton's corrections reach a round-off floor near 6e-15 of the
+// size, above the 1e-16 that the error-left bound asks, so a step ends on the round-off rule
+// (a correction breaking the step's contraction tenfold, 1e-3 of the tolerance or less)
+// rather than with a fresh matrix. The path must stay within round-off of full Newton at
+// tolerance 1e-14, and matrices come from the age limit (2000 / 13 = 154) and slow
+// contraction only: 165 measured, against 297 when a fresh matrix ended such steps.
+TEST(StoppingRule, RoundOffFloorMatchesTightFullNewton) {
+  TestScene scene = testing::Cantilever(128, 1e6, 1e6 / 1200, 78);
+  scene.beams[0].length = 2;
+  scene.beams[0].section.quadrature = "gauss_5_3";
+  LoadSpec gravity;
+  gravity.type = LoadSpec::Type::kGravity;
+  gravity.value = Eigen::Vector2d(0, -9.81);
+  gravity.path = "loads[0]";
+  scene.loads.push_back(gravity);
+  const Model model = BuildModel(scene);
+  DynamicOptions options = FixedStepOptions();
+  options.rho_infinity = 0.9;
+  options.time_step = 1e-4;
+  options.end_time = 0.2;
+  DynamicOptions tight = options;
+  tight.modified_newton = false;
+  tight.tolerance = 1e-14;
+  std::vector<Eigen::VectorXd> path, converged_path;
+  const DynamicSummary by_default =
+      Integrate(model, options, InitialMotion{}, [&](const DynamicState& s) { path.push_back(s.q); });
+  const DynamicSummary converged =
+      Integrate(model, tight, InitialMotion{}, [&](const DynamicState& s) { converged_path.push_back(s.q); });
+  ASSERT_TRUE(by_default.usable()) << by_default.message;
+  ASSERT_TRUE(converged.usable()) << converged.message;
+  ASSERT_EQ(path.size(), converged_path.size());
+  const Eigen::VectorXd scale = model.StepScale();
+  double worst = 0;
+  for (size_t k = 0; k < path.size(); ++k) {
+    worst = std::max(worst, (path[k] - converged_path[k]).cwiseQuotient(scale).lpNorm<Eigen::Infinity>());
+  }
+  // Round-off carried along: 1.0e-12 measured (the slopes' fast modes, barely damped at
+  // rho_inf = 0.9, keep each step's 6e-15), 1.1e-12 when a fresh matrix ended such steps.
+  EXPECT_LE(worst, 2e-12);
+  EXPECT_LE(by_default.factorizations, by_default.steps / 10);
+  std::printf("default %.1e from full Newton at 1e-14; %d iterations, %d factorizations over %d steps\n", worst,
+              by_default.iterations, by_default.factorizations, by_default.steps);
+}
+
 }  // namespace
 }  // namespace ancf

@@ -24,6 +24,7 @@ DynamicSystem::DynamicSystem(const Model& model, const DampingOptions& damping)
   // M in K's pattern (M's entries are a subset), so iteration matrices are value-wise sums.
   M_ = SparseMatrix(forces_.pattern() * 0.0 + AssembleMassMatrix(model));
   ANCF_CHECK(M_.nonZeros() == forces_.pattern().nonZeros());
+  M_nonzeros_ = M_.pruned(0.0, 0.0);
   for (const LoadSpec& load : model.loads()) {
     if (load.function && (load.function->type != TimeFunction::Type::kConstant || load.function->value != 1)) {
       constant_loads_ = false;

@@ -37,6 +37,9 @@ class DynamicSystem {
   const ConstraintSet& constraints() const { return constraints_; }
   // M in K's sparsity pattern (ForceAssembler::pattern()).
   const SparseMatrix& mass() const { return M_; }
+  // M x, from M's own nonzeros (half of K's pattern: a beam's x and y rows do not couple in
+  // M), so the product costs half; the same sums as mass() * x, as the terms left out are 0.
+  void MassTimes(const Eigen::VectorXd& x, Eigen::VectorXd* out) const { out->noalias() = M_nonzeros_ * x; }
   bool damped() const { return damping_.active(); }
 
   // Each load's time function at t (Model::loads() order); empty when every load is
@@ -65,7 +68,7 @@ class DynamicSystem {
 
   // Kinetic energy v^T M v / 2, and the linear and angular momentum (about the origin) of
   // the raw state x, x' (beams: integral of rhoA r x r'; bodies: m X x X' + J angle').
-  double KineticEnergy(const Eigen::VectorXd& v) const { return 0.5 * v.dot(M_ * v); }
+  double KineticEnergy(const Eigen::VectorXd& v) const { return 0.5 * v.dot(M_nonzeros_ * v); }
   Eigen::Vector3d Momentum(const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot) const;
   // The power the damping dissipates, v^T D(q, v) >= 0 (0 without damping).
   double DampingPower(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
@@ -78,6 +81,7 @@ class DynamicSystem {
   ForceAssembler forces_;
   ConstraintSet constraints_;
   SparseMatrix M_;
+  SparseMatrix M_nonzeros_;  // M_ without its structural zeros
   DampingOptions damping_;
   bool constant_loads_ = true;
 };

@@ -3,6 +3,7 @@
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include <ancf/input_error.h>
 
@@ -17,16 +18,18 @@ namespace {
 
 // Where an implicit step evaluates the equations, as an affine function of the step's
 // unknown: a change dq of the evaluation point's q comes with dv = (s_C / s) dq and
-// da = dq / s, so Newton's matrix, scaled by s, is M + s K + s_C C.
+// da = dq / s, so Newton's matrix, scaled by s, is M + s K + s_C C. The vectors are the
+// scheme's own (generalized-alpha: the new state's; midpoint: Workspace::mid_*).
 struct EvaluationPoint {
   double t = 0;
-  Eigen::VectorXd q, v, a;
+  const Eigen::VectorXd *q = nullptr, *v = nullptr, *a = nullptr;
 };
 
 // Kept across steps so that a step allocates nothing (K and C keep the pattern), with what
 // the reuse of the factorized matrix across steps needs.
 struct Workspace {
-  Eigen::VectorXd F, r, g, dq, mu, kept_dq, kept_mu;
+  Eigen::VectorXd F, r, g, rhs, minus_g, dq, mu, kept_dq, kept_mu;
+  Eigen::VectorXd mid_q, mid_v, mid_a, error_q;
   SparseMatrix K, C;
   RowSparseMatrix G;
   double contraction = 1;  // last measured ratio of successive corrections with one matrix
@@ -36,9 +39,12 @@ struct Workspace {
 
 // Modified Newton: a matrix is kept while successive corrections shrink by this factor or
 // more, and is refreshed after this many steps whatever they do (its age bounds how far the
-// state may have moved since it was formed).
+// state may have moved since it was formed). The contraction grows about linearly with the
+// age (the peer's cantilever, 32 elements: 4e-4 fresh, 3e-3 after 10 steps, 5e-3 after 20),
+// and each tenfold costs a residual per step: 12 steps took 11 % fewer instructions than 32
+// there (callgrind; 4 steps 14 %, with twice the factorizations of a small model like D1).
 constexpr double kReuseContraction = 0.1;
-constexpr int kMaxMatrixAge = 32;
+constexpr int kMaxMatrixAge = 12;
 // A correction from a reused matrix leaves an error of about theta / (1 - theta) times its
 // norm, and the steps' errors add up over a run: the iterate is accepted when that error is
 // within this fraction of the tolerance (1e-16 of the structure's size at the default 1e-10,
@@ -46,6 +52,16 @@ constexpr int kMaxMatrixAge = 32;
 // steps) ended 2.2e-10 from the converged run, at 1e-6 9.4e-13 (docs/dynamics.md). Where
 // round-off keeps the corrections from contracting, a full iteration ends the step.
 constexpr double kErrorLeft = 1e-6;
+// Round-off: with one matrix, successive corrections shrink at about one rate once the
+// first correction's fast components are gone (the contraction is a property of the matrix,
+// and far below the tolerance the equations are linear). A correction that breaks that rate
+// by kRoundOffJump or more,
+// at most kRoundOffLevel times the tolerance, is the residual's round-off: no iteration,
+// with this matrix or a fresh one, removes it (a fresh one's correction there is as large),
+// so the iterate is as converged as it can be. At the default 1e-10 that is 1e-13 of the
+// structure's size; at 128 elements of the peer's cantilever the floor is ~6e-15.
+constexpr double kRoundOffJump = 10;
+constexpr double kRoundOffLevel = 1e-3;
 
 // Error control: the step grows at most this much per step, and only when it may grow by
 // kGrowthBand or more (each new step size costs a factorization).
@@ -91,16 +107,18 @@ NewtonOutcome SolveStep(const DynamicSystem& system, const StepForces& forces, I
   RowSparseMatrix& G = w->G;
   auto residual = [&](bool with_tangent) {
     forces.evaluate(*point, &F, with_tangent ? &K : nullptr, with_tangent && forces.damped ? &C : nullptr);
-    r.noalias() = system.mass() * point->a;
+    system.MassTimes(*point->a, &r);
     r += F;
     if (constrained) {
-      constraints.Evaluate(point->q, point->t, &g, &G);
+      constraints.Evaluate(*point->q, point->t, &g, &G);
       r += G.transpose() * *lambda;
     }
     return r.allFinite();
   };
   auto solve = [&]() {
-    solver->Solve(-s * r, constrained ? Eigen::VectorXd(-g) : Eigen::VectorXd(), &dq, &mu);
+    w->rhs = -s * r;
+    if (constrained) w->minus_g = -g;
+    solver->Solve(w->rhs, w->minus_g, &dq, &mu);
     return dq.allFinite() && mu.allFinite();
   };
   // Applies the correction and returns its scaled norm.
@@ -116,6 +134,10 @@ NewtonOutcome SolveStep(const DynamicSystem& system, const StepForces& forces, I
     apply();
   };
   double last_norm = std::numeric_limits<double>::infinity();  // previous correction in this step
+  // The contraction of this step's corrections with this matrix, from its second measure on
+  // (the first mixes in the components of the first correction that converge faster).
+  double step_theta = std::numeric_limits<double>::quiet_NaN();
+  int measures = 0;
   for (outcome.iterations = 1; outcome.iterations <= options.max_iterations; ++outcome.iterations) {
     // Without modified Newton, a matrix factorized in this step only gets the chance to
     // accept the next iterate (forces only), as full Newton's last iteration.
@@ -128,7 +150,14 @@ NewtonOutcome SolveStep(const DynamicSystem& system, const StepForces& forces, I
       const double norm = dq.cwiseQuotient(scale).lpNorm<Eigen::Infinity>();
       const bool measured = std::isfinite(last_norm);
       const double theta = measured ? norm / last_norm : w->contraction;
-      if (measured) w->contraction = theta;
+      if (measured && norm <= kRoundOffLevel * options.tolerance && theta >= kRoundOffJump * step_theta) {
+        outcome.converged = true;  // the correction is round-off: left out
+        return outcome;
+      }
+      if (measured) {
+        w->contraction = theta;
+        if (++measures >= 2) step_theta = theta;
+      }
       // Within the tolerance, the iterate is accepted once the error it leaves is within
       // kErrorLeft of it; at the last iteration of the budget, as a fallback, once that error
       // is at most the correction (theta <= 1/2).
@@ -163,7 +192,9 @@ NewtonOutcome SolveStep(const DynamicSystem& system, const StepForces& forces, I
     ++w->factorizations;
     ++outcome.full_iterations;
     w->matrix_age = 0;
-    if (!solver->Factorize(K, forces.damped ? &C : nullptr, s, s_C, point->q, *lambda, constrained ? &G : nullptr)) {
+    step_theta = std::numeric_limits<double>::quiet_NaN();
+    measures = 0;
+    if (!solver->Factorize(K, forces.damped ? &C : nullptr, s, s_C, *point->q, *lambda, constrained ? &G : nullptr)) {
       outcome.failure = constrained ? "the iteration matrix [M + sK, G^T; G, 0] is singular"
                                     : "the iteration matrix M + s K is singular";
       return outcome;
@@ -189,7 +220,7 @@ namespace {
 // The equations of motion at the evaluation point (generalized-alpha, midpoint).
 StepForces PointForces(const DynamicSystem& system) {
   return {[&system](const EvaluationPoint& p, Eigen::VectorXd* F, SparseMatrix* K, SparseMatrix* C) {
-            system.Forces(p.q, p.v, p.t, F, K, C);
+            system.Forces(*p.q, *p.v, p.t, F, K, C);
           },
           system.damped()};
 }
@@ -202,13 +233,13 @@ StepForces EnergyMomentumForces(const DynamicSystem& system, const DynamicOption
                                 const Eigen::VectorXd& q1, double step) {
   const double eta = options.numerical_dissipation * step;
   return {[&system, &q0, &q1, eta](const EvaluationPoint& p, Eigen::VectorXd* F, SparseMatrix* K, SparseMatrix* C) {
-            system.DiscreteGradientForces(q0, q1, p.v, p.t, F, K, C);
+            system.DiscreteGradientForces(q0, q1, *p.v, p.t, F, K, C);
             if (eta == 0) return;
             if (C != nullptr && !system.damped()) {  // M's pattern, as Forces sets it with damping
               if (C->nonZeros() != system.mass().nonZeros()) *C = system.mass();
               Eigen::Map<Eigen::VectorXd>(C->valuePtr(), C->nonZeros()).setZero();
             }
-            system.forces().AddStrainRateDamping(p.q, p.v, eta, F, C);
+            system.forces().AddStrainRateDamping(*p.q, *p.v, eta, F, C);
           },
           system.damped() || eta > 0};
 }
@@ -276,6 +307,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
   }
 
   Workspace workspace;
+  DynamicState next;  // the trial step, swapped with state when accepted
   StepHistory history;
   double h = options.time_step;
   StepClock clock;
@@ -297,57 +329,58 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     const bool last = options.end_time - state.t <= h * (1 + 1e-9);
     const double step = last ? options.end_time - state.t : h;
     if (!midpoint) RescaleAcceleration(step, &state, &history);
-    DynamicState next = state;
     next.t = last ? options.end_time : clock.After(step);  // land on end_time exactly
+    next.lambda = state.lambda;
+    next.sampled = state.sampled;
+    next.energy = state.energy;
     EvaluationPoint point;
     NewtonOutcome outcome;
-    Eigen::VectorXd error_q;  // the local error estimate of the positions
+    Eigen::VectorXd& error_q = workspace.error_q;  // the local error estimate of the positions (error control)
     if (midpoint) {
-      // Unknown q_{n+1}, predicted at constant velocity; the equations hold at the midpoint.
-      point.t = state.t + step / 2;
-      Eigen::VectorXd q1 = state.q + step * state.v;
+      // Unknown q_{n+1} (next.q), predicted at constant velocity; the equations hold at the midpoint.
+      point = {state.t + step / 2, &workspace.mid_q, &workspace.mid_v, &workspace.mid_a};
+      next.q = state.q + step * state.v;
       auto set = [&]() {
-        point.q = 0.5 * (state.q + q1);
-        point.v = (q1 - state.q) / step;
-        point.a = 2 * (point.v - state.v) / step;
+        workspace.mid_q = 0.5 * (state.q + next.q);
+        workspace.mid_v = (next.q - state.q) / step;
+        workspace.mid_a = 2 * (workspace.mid_v - state.v) / step;
       };
       set();
       const StepForces forces =
-          energy_momentum ? EnergyMomentumForces(system, options, state.q, q1, step) : PointForces(system);
+          energy_momentum ? EnergyMomentumForces(system, options, state.q, next.q, step) : PointForces(system);
       outcome = SolveStep(system, forces, &solver, options, scale, step * step / 4, step / 2, &point, &next.lambda,
                           &workspace, [&](const Eigen::VectorXd& dq) {
-                            q1 += 2 * dq;
+                            next.q += 2 * dq;
                             set();
                           });
-      next.q = q1;
-      next.v = 2 * point.v - state.v;
-      next.qdd = point.a;
+      next.v = 2 * workspace.mid_v - state.v;
+      next.qdd = workspace.mid_a;
       next.a = next.qdd;
       // q_{n+1} = q_n + h v_n + h^2/2 q''(t_n + h/2) + ... leaves h^3/12 q'''; successive
       // steps' midpoint accelerations give q''' (the first step's, with q''(0)).
       const double span = step / 2 + history.midpoint_lag;
-      error_q = (step * step * step / (12 * span)) * (next.qdd - state.qdd);
+      if (adaptive) error_q = (step * step * step / (12 * span)) * (next.qdd - state.qdd);
     } else {
-      // Unknown q''_{n+1}, predicted constant; the equations hold at t_{n+1}.
+      // Unknown q''_{n+1} (next.qdd), predicted constant; the equations hold at t_{n+1}.
       const double ka = (1 - alpha_f) / (1 - alpha_m);
-      auto update = [&](const Eigen::VectorXd& qdd) {
-        next.qdd = qdd;
-        next.a = (alpha_f * state.qdd - alpha_m * state.a + (1 - alpha_f) * qdd) / (1 - alpha_m);
+      auto update = [&]() {  // next's q, v and a from its q''
+        next.a = (alpha_f * state.qdd - alpha_m * state.a + (1 - alpha_f) * next.qdd) / (1 - alpha_m);
         next.q = state.q + step * state.v + step * step * ((0.5 - beta) * state.a + beta * next.a);
         next.v = state.v + step * ((1 - gamma) * state.a + gamma * next.a);
-        point.q = next.q;
-        point.v = next.v;
-        point.a = next.qdd;
       };
-      point.t = next.t;
-      update(state.qdd);
+      point = {next.t, &next.q, &next.v, &next.qdd};
+      next.qdd = state.qdd;
+      update();
       const double s = step * step * beta * ka, s_C = step * gamma * ka;
       outcome = SolveStep(system, PointForces(system), &solver, options, scale, s, s_C, &point, &next.lambda,
-                          &workspace, [&](const Eigen::VectorXd& dq) { update(next.qdd + dq / s); });
+                          &workspace, [&](const Eigen::VectorXd& dq) {
+                            next.qdd += dq / s;
+                            update();
+                          });
       // With a = q''(t + (alpha_m - alpha_f) h) + O(h^2), the position update leaves
       // h^3 (beta + (alpha_m - alpha_f) / 2 - 1/6) q'''; Zienkiewicz & Xie's estimate for
       // Newmark (1991), with a's lag.
-      error_q = (step * step * (beta + 0.5 * (alpha_m - alpha_f) - 1.0 / 6)) * (next.a - state.a);
+      if (adaptive) error_q = (step * step * (beta + 0.5 * (alpha_m - alpha_f) - 1.0 / 6)) * (next.a - state.a);
     }
     summary.iterations += outcome.iterations;
     std::string failure = outcome.failure;
@@ -381,7 +414,7 @@ DynamicSummary IntegrateImplicit(const DynamicSystem& system, const DynamicOptio
     }
     clock.Accept(step, next.t);
     history.midpoint_lag = step / 2;
-    state = std::move(next);
+    std::swap(state, next);
     ++summary.steps;
     summary.smallest_step = summary.steps == 1 ? step : std::min(summary.smallest_step, step);
     summary.largest_step = std::max(summary.largest_step, step);
