@@ -41,8 +41,9 @@ struct Workspace {
 // more, and is refreshed after this many steps whatever they do (its age bounds how far the
 // state may have moved since it was formed). The contraction grows about linearly with the
 // age (the peer's cantilever, 32 elements: 4e-4 fresh, 3e-3 after 10 steps, 5e-3 after 20),
-// and each tenfold costs a residual per step: 12 steps took 11 % fewer instructions than 32
-// there (callgrind; 4 steps 14 %, with twice the factorizations of a small model like D1).
+// and each tenfold costs a residual per step: 12 steps took 10 % fewer instructions than 32
+// there, 5 % at 128 elements (callgrind; 4 steps 14 % and 15 %, but a matrix every 5 steps
+// on D1, where its reuse is tested for one per 10 or fewer).
 constexpr double kReuseContraction = 0.1;
 constexpr int kMaxMatrixAge = 12;
 // A correction from a reused matrix leaves an error of about theta / (1 - theta) times its
@@ -50,16 +51,18 @@ constexpr int kMaxMatrixAge = 12;
 // within this fraction of the tolerance (1e-16 of the structure's size at the default 1e-10,
 // round-off, as full Newton's quadratic convergence leaves it). Measured at 1e-2: D1 (2000
 // steps) ended 2.2e-10 from the converged run, at 1e-6 9.4e-13 (docs/dynamics.md). Where
-// round-off keeps the corrections from contracting, a full iteration ends the step.
+// round-off keeps the corrections from contracting, the round-off rule below ends the step
+// or, when it cannot tell, a full iteration.
 constexpr double kErrorLeft = 1e-6;
 // Round-off: with one matrix, successive corrections shrink at about one rate once the
 // first correction's fast components are gone (the contraction is a property of the matrix,
 // and far below the tolerance the equations are linear). A correction that breaks that rate
-// by kRoundOffJump or more,
-// at most kRoundOffLevel times the tolerance, is the residual's round-off: no iteration,
-// with this matrix or a fresh one, removes it (a fresh one's correction there is as large),
-// so the iterate is as converged as it can be. At the default 1e-10 that is 1e-13 of the
-// structure's size; at 128 elements of the peer's cantilever the floor is ~6e-15.
+// by kRoundOffJump or more, at most kRoundOffLevel times the tolerance, is the residual's
+// round-off: no iteration, with this matrix or a fresh one, removes it (a fresh one's
+// correction there is as large), so the iterate is as converged as it can be and the
+// correction is left out. At the default 1e-10 that is 1e-13 of the structure's size; at 128
+// elements of the peer's cantilever the floor is ~6e-15, above kErrorLeft's 1e-16, and a
+// fresh matrix ended 38 % of its steps before (tests/integrators_test.cc, StoppingRule).
 constexpr double kRoundOffJump = 10;
 constexpr double kRoundOffLevel = 1e-3;
 
