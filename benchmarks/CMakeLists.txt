@@ -11,7 +11,8 @@ add_executable(ancf_benchmarks
   kernel_alternatives_benchmark.cc
   force_assembler_benchmark.cc
   eigen_benchmark.cc
-  ceres_newton_benchmark.cc)
+  ceres_newton_benchmark.cc
+  dynamic_run_benchmark.cc)
 target_include_directories(ancf_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)  # test helpers, internals
 target_link_libraries(ancf_benchmarks PRIVATE ancf::ancf ancf_expanded_reference Ceres::ceres benchmark::benchmark_main)
 
