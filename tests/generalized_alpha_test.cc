@@ -89,8 +89,8 @@ TEST(GeneralizedAlpha, FlexiblePendulumConservesEnergy) {
 // fast; full Newton forms one every step. On D1 at h = 5e-4 both solve the same step
 // equations to the tolerance (1e-10 of L per step), so their tips agree within the 2000
 // steps' sum of it, 2.4e-7 m, far below the scheme's own error (~1e-4 m at this step;
-// measured 2.4e-11 m). Modified Newton refreshes its matrix every 33 steps (its age limit)
-// and when the contraction slows: measured 72 factorizations in 2000 steps.
+// measured 2.4e-11 m). Modified Newton refreshes its matrix at least every 13 steps (its age
+// limit) and when the contraction slows.
 TEST(GeneralizedAlpha, ModifiedNewtonReusesTheMatrixAndAgreesWithFullNewton) {
   const Model model = BuildModel(Pendulum(8));
   const int tip = model.RawIndex(0, 8, 0);
