@@ -193,5 +193,23 @@ TEST(StoppingRule, DefaultMatchesTightSolve) {
   }
 }
 
+// The first load step starts from the reference along its tangent K^-1 Q, from the
+// factorization the reference's inertia needs: under a tip load so small that the response is
+// linear to round-off (alpha = 1e-9: the nonlinear part is ~alpha^2 of it), that start is the
+// answer, and Newton's first correction confirms it (from the reference it would take two).
+// Cubic elements are exact for the linear tip deflection w = P L^3 / (3 EI) = alpha L / 3.
+TEST(LoadPath, FirstStepStartsAlongTheReferenceTangent) {
+  constexpr double alpha = 1e-9;
+  const TestScene scene = testing::S1("gerstmayr_irschik", 8, alpha, 1);
+  const Model model = BuildModel(scene);
+  const StaticSummary summary = SolveStatic(model, scene.analysis);
+  ASSERT_TRUE(summary.usable()) << summary.message;
+  EXPECT_EQ(summary.iterations, 1);
+  const Eigen::VectorXd x = model.Expand(summary.q(), 1.0);
+  const double w = x(model.RawIndex(0, 8, 1)) - model.reference()(model.RawIndex(0, 8, 1));
+  // Round-off of a solve with cond(K) ~ 1e9 (EA L^2/EI = 1e7, 8 elements): ~1e-7 of w.
+  EXPECT_NEAR(w / (-alpha / 3), 1, 1e-6);
+}
+
 }  // namespace
 }  // namespace ancf

@@ -20,10 +20,15 @@ class NewtonStepSolver : public StepSolver {
 
   const TangentFactorization* tangent() const override { return factorized_ ? &tangent_ : nullptr; }
 
+  bool tangent_is_regular() const override { return factorized_ && regular_; }
+
   int NegativePivotsAt(double lambda, const Eigen::VectorXd& q) override {
     Eigen::VectorXd R;
     system_.Evaluate(q, lambda, &R, &K_);
-    factorized_ = tangent_.Factorize(K_, /*check_pivots=*/false);
+    // The inertia is wanted next to a singular K too; only a tangent that fails the check is
+    // factorized again without it.
+    regular_ = tangent_.Factorize(K_);
+    factorized_ = regular_ || tangent_.Factorize(K_, /*check_pivots=*/false);
     return factorized_ ? tangent_.NegativePivots() : -1;
   }
 
@@ -79,7 +84,7 @@ class NewtonStepSolver : public StepSolver {
   // Factorizes K_; on a zero pivot names the coordinate it belongs to.
   bool Factorize(Result* result) {
     if (tangent_.Factorize(K_)) {
-      factorized_ = true;
+      factorized_ = regular_ = true;
       return true;
     }
     Fail(SolveStatus::kSingular, tangent_.message(), result);
@@ -92,6 +97,7 @@ class NewtonStepSolver : public StepSolver {
   SparseMatrix K_;
   TangentFactorization tangent_;
   bool factorized_ = false;  // in the current Solve
+  bool regular_ = false;     // the last factorization passed the singularity check
 };
 
 }  // namespace

@@ -54,11 +54,13 @@ void LoadPathStability::ExamineStart(PathPoint* start) {
 
 void LoadPathStability::RememberTangent(const PathPoint& point) {
   tangent_.resize(0);
+  regular_ = false;
   if (model_.driven()) return;
   const Eigen::VectorXd Q = LoadVector(model_, point.q, point.load_factor);
   if (Q.lpNorm<Eigen::Infinity>() == 0) return;  // no load: lambda moves nothing
   if (const TangentFactorization* factorization = solver_->tangent()) {
     tangent_ = factorization->Solve(Q);
+    regular_ = solver_->tangent_is_regular();
   } else if (corrector().FactorizeAt({point.q, point.load_factor})) {
     tangent_ = corrector().Tangent();
   }

@@ -25,6 +25,10 @@ class LoadPathStability {
   // After the solver converged to summary->path.back(): sets its inertia and examines the step
   // from the point before, adding critical points and warnings to *summary. May throw StopRun.
   void ExamineStep(StaticSummary* summary);
+  // dq/dlambda at the last examined point from a tangent the solver factorized and found
+  // regular (StepSolver::tangent_is_regular); empty when not known so (a driven coordinate, no
+  // load, follower loads, Ceres, a tangent at round-off of singular).
+  const Eigen::VectorXd& regular_tangent() const { return regular_ ? tangent_ : kNone; }
 
  private:
   PathCorrector& corrector();  // built on first use: most paths never need it
@@ -45,6 +49,8 @@ class LoadPathStability {
   std::unique_ptr<PathCorrector> corrector_;
   bool calibrated_ = false;
   Eigen::VectorXd tangent_;  // dq/dlambda at the last converged point; empty if not known
+  bool regular_ = false;     // tangent_ is from the solver's factorization, found regular
+  static inline const Eigen::VectorXd kNone;
 };
 
 }  // namespace ancf

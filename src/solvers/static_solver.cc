@@ -164,9 +164,17 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
     const double trial = lambda + step >= targets[next] * (1 - 1e-12) ? targets[next] : lambda + step;
     const double increment = trial - lambda;
     // Secant predictor from the last two converged points, unless it would extrapolate far.
+    // The first step's is the Euler step along the reference's tangent: with loads that do
+    // not depend on q, Newton's first iteration, taken from the factorization the reference's
+    // inertia needed instead of a second one. (A cubic Hermite through the last two points
+    // and tangents took the tip-load cantilever from 5 to 3.8 iterations a step, but it
+    // follows a branch faithfully up to limit points the secant steps over, e.g. the spurious
+    // one of 8 chord_frame elements on the curved elastica, tests/curved_beam_test.cc.)
     Eigen::VectorXd q = summary.path.back().q;
     if (previous_step > 0 && increment <= kMaxExtrapolation * previous_step) {
       q += (q - previous_q) * (increment / previous_step);
+    } else if (previous_step == 0 && stability.regular_tangent().size() > 0) {
+      q += increment * stability.regular_tangent();
     }
     StepSolver::Result result;
     try {

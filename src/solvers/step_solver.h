@@ -38,6 +38,9 @@ class StepSolver {
   // none (a state in equilibrium from the start, a zero pivot) or the solver keeps no
   // factorization (Ceres).
   virtual const TangentFactorization* tangent() const { return nullptr; }
+  // Whether tangent() passed the singularity check of a solve (TangentFactorization::Factorize
+  // with check_pivots): a tangent at round-off of singular gives no direction to predict along.
+  virtual bool tangent_is_regular() const { return false; }
   // The tangent's number of negative eigenvalues at (q, lambda) (TangentFactorization), or -1
   // if this solver keeps no factorization (Ceres) or K has an exact zero pivot there.
   virtual int NegativePivotsAt(double /*lambda*/, const Eigen::VectorXd& /*q*/) { return -1; }
