@@ -24,17 +24,24 @@ std::string Brief(double value) {
   return text;
 }
 
+// r'(u) of the cubic through the element's nodal vector, summed as EvaluateCubic sums it.
+Eigen::Vector2d Slope(const Vector8& e, double l, double u) {
+  const double u2 = u * u;
+  const double dN[4] = {6 * (u2 - u) / l, 1 - 4 * u + 3 * u2, 6 * (u - u2) / l, 3 * u2 - 2 * u};
+  Eigen::Vector2d slope = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 4; ++k) slope += dN[k] * e.segment<2>(2 * k);
+  return slope;
+}
+
 }  // namespace
 
 CurvePoint EvaluateCubic(const Vector8& e, double l, double u) {
   const double u2 = u * u, u3 = u2 * u;
   const double N[4] = {1 - 3 * u2 + 2 * u3, l * (u - 2 * u2 + u3), 3 * u2 - 2 * u3, l * (u3 - u2)};
-  const double dN[4] = {6 * (u2 - u) / l, 1 - 4 * u + 3 * u2, 6 * (u - u2) / l, 3 * u2 - 2 * u};
   const double ddN[4] = {(12 * u - 6) / (l * l), (6 * u - 4) / l, (6 - 12 * u) / (l * l), (6 * u - 2) / l};
-  CurvePoint p{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  CurvePoint p{Eigen::Vector2d::Zero(), Slope(e, l, u), Eigen::Vector2d::Zero()};
   for (int k = 0; k < 4; ++k) {
     p.r += N[k] * e.segment<2>(2 * k);
-    p.slope += dN[k] * e.segment<2>(2 * k);
     p.second += ddN[k] * e.segment<2>(2 * k);
   }
   return p;
@@ -76,12 +83,16 @@ std::optional<StrainExcess> CheckStrains(const Model& model, const Eigen::Vector
   const std::vector<ModelElement>& elements = model.elements();
   for (size_t k = 0; k < elements.size(); ++k) {
     if (k > 0 && elements[k].beam != elements[k - 1].beam) first = static_cast<int>(k);
+    // EvaluateSection's strain from the slopes alone (a path checks every state it kept).
+    const ElementParameters& p = elements[k].element.parameters();
+    const Vector8 e = ElementVector(elements[k], x), e_reference = ElementVector(elements[k], model.reference());
     for (const double u : points) {
-      const SectionState s = EvaluateSection(model, static_cast<int>(k), x, u);
+      const double stretch = Slope(e, p.length, u).norm();
+      const double strain = (stretch - 1) - ((Slope(e_reference, p.length, u).norm() - 1) + p.reference_strain);
       // A NaN strain counts too: it is outside every band.
-      const bool outside = !(std::abs(s.strain) <= kStrainBand);
-      if (outside && (!worst || !(std::abs(s.strain) <= std::abs(worst->strain)))) {
-        worst = StrainExcess{elements[k].beam, static_cast<int>(k) - first, u, s.strain, s.stretch};
+      const bool outside = !(std::abs(strain) <= kStrainBand);
+      if (outside && (!worst || !(std::abs(strain) <= std::abs(worst->strain)))) {
+        worst = StrainExcess{elements[k].beam, static_cast<int>(k) - first, u, strain, stretch};
       }
     }
   }
