@@ -75,7 +75,7 @@ double LoadPathStability::Deviation(const PathPoint& a, const PathPoint& b) cons
   return off / std::max(size, 1e-300);
 }
 
-void LoadPathStability::ExamineStep(StaticSummary* summary) {
+void LoadPathStability::ExamineStep(StaticSummary* summary, bool last) {
   if (!symmetric_) return;
   std::vector<PathPoint>& path = summary->path;
   const int b_index = static_cast<int>(path.size()) - 1;
@@ -97,7 +97,7 @@ void LoadPathStability::ExamineStep(StaticSummary* summary) {
     suspect = Deviation(a, b) > kSuspectDeviation;
   }
   if (suspect) CheckContinuity(summary, b_index - 1);
-  RememberTangent(summary->path[b_index]);
+  if (!last) RememberTangent(summary->path[b_index]);
 }
 
 void LoadPathStability::CheckContinuity(StaticSummary* summary, int a_index) {

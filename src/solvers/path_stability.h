@@ -23,8 +23,9 @@ class LoadPathStability {
   // The reference point's inertia (path[0]).
   void ExamineStart(PathPoint* start);
   // After the solver converged to summary->path.back(): sets its inertia and examines the step
-  // from the point before, adding critical points and warnings to *summary. May throw StopRun.
-  void ExamineStep(StaticSummary* summary);
+  // from the point before, adding critical points and warnings to *summary; unless `last`, the
+  // tangent there, the next step's reference. May throw StopRun.
+  void ExamineStep(StaticSummary* summary, bool last);
   // dq/dlambda at the last examined point from a tangent the solver factorized and found
   // regular (StepSolver::tangent_is_regular); empty when not known so (a driven coordinate, no
   // load, follower loads, Ceres, a tangent at round-off of singular).

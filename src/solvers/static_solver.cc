@@ -196,7 +196,7 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
       if (lambda == targets[next]) ++next;
       if (result.iterations <= kEasyStep) step *= 2;
       try {
-        stability.ExamineStep(&summary);
+        stability.ExamineStep(&summary, /*last=*/next == targets.size());
         if (observe) observe(summary.path.back());
       } catch (const StopRun& stop) {
         summary.message = stop.reason;
