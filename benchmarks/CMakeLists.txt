@@ -6,7 +6,8 @@ add_library(ancf_expanded_reference STATIC ${PROJECT_SOURCE_DIR}/generated/expan
 target_link_libraries(ancf_expanded_reference PUBLIC ancf::element)
 target_compile_options(ancf_expanded_reference PRIVATE -fno-math-errno)
 add_executable(ancf_benchmarks element_kernels_benchmark.cc kernel_alternatives_benchmark.cc
-                               force_assembler_benchmark.cc eigen_benchmark.cc)
+                               force_assembler_benchmark.cc eigen_benchmark.cc
+                               static_solve_benchmark.cc)
 target_include_directories(ancf_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)  # test helpers, internals
 target_link_libraries(ancf_benchmarks PRIVATE ancf::ancf ancf_expanded_reference Ceres::ceres benchmark::benchmark_main)
 

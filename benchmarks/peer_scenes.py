@@ -10,6 +10,16 @@ reading or model building), next to the peer's published figure. gerstmayr_irsch
 is the peer's element (epsilon = |r'| - 1, K = r' x r'' / |r'|^2, Gauss 5/3). Static runs are
 timed with Newton (the default) and with Ceres; dynamic runs with modified Newton (the
 default) and with a fresh matrix every step ("modified_newton": false).
+
+    benchmarks/peer_scenes.py --baseline BASE/build/src/ancf [--now build/src/ancf] [--repeat 5]
+
+Side by side against another build (the commit the peer's figures were measured with, 220423f,
+which has no Python package): each run of either build is one CLI process, the two builds
+alternated, timed by summary.json's wall_time_s as in docs/peer-comparison.md; prints the
+medians, the speed-up baseline / now, the ratio to the peer it implies ((peer / ancf) of the
+published run times (baseline / now) of today's) and how far the two builds' tips differ.
+Dynamic runs ask for fixed steps (the peer's h = 1e-4) from a build that knows "step_control"
+(error control is the default since then).
 """
 
 import argparse
@@ -17,8 +27,8 @@ import copy
 import json
 import pathlib
 import statistics
-
-import ancf
+import subprocess
+import tempfile
 
 # The peer's sections (docs/peer-comparison.md): self-weight EI = 1e6/1200 exactly (833.333...).
 GRAVITY = {"type": "gravity", "value": [0, -9.81]}
@@ -36,6 +46,9 @@ CASES += [("tip load 3EI/L^2, 10 steps", n, ms,
 CASES += [("self-weight released, gen.-alpha 0.9, h = 1e-4, 1 s", n, ms,
            dict(SELF_WEIGHT, dynamic=True))
           for n, ms in [(32, 1710), (128, 7370)]]
+# ancf's solve times [ms] at commit 220423f in the same run as each peer time above
+# (docs/peer-comparison.md), by case.
+PUBLISHED_ANCF = [0.374, 1.26, 4.67, 0.342, 1.98, 7.61, 154, 643]
 
 
 def scene(n, p):
@@ -53,6 +66,7 @@ def scene(n, p):
 def timed(scene_dict, repeat, **analysis):
     """Median solve time [ms] over `repeat` runs of the scene (analysis fields overridden),
     and the last result."""
+    import ancf  # the single-build mode's package (the side-by-side mode runs executables)
     scene_dict = copy.deepcopy(scene_dict)
     scene_dict["analysis"].update(analysis)
     scene = ancf.load(scene_dict)
@@ -71,11 +85,75 @@ SWEEPS = [("D1 flexible pendulum", "d1_flexible_pendulum.json", [4, 8, 16, 32]),
           ("D2 spin-up, w = 6", "d2_spin_up_w6.json", [5, 10, 20, 40])]
 
 
+def run_cli(exe, scene_dict, folder):
+    """One process of `exe` on the scene (`ancf run`, or the analysis type's command of a
+    build from before `run`): its exit status, summary.json and stderr."""
+    scene_file = folder / "scene.json"
+    scene_file.write_text(json.dumps(scene_dict))
+    usage = subprocess.run([str(exe), "--help"], capture_output=True, text=True).stdout
+    command = "run" if "\n  run " in usage else scene_dict["analysis"]["type"]
+    done = subprocess.run([str(exe), command, str(scene_file), "-o", str(folder / "out")],
+                          capture_output=True, text=True)
+    summary_file = folder / "out" / "summary.json"
+    summary = json.loads(summary_file.read_text()) if summary_file.exists() else {}
+    return done.returncode, summary, done.stderr
+
+
+def knows_step_control(exe, folder):
+    """Whether the build reads "step_control" (a short fixed-step dynamic run succeeds)."""
+    probe = scene(2, dict(SELF_WEIGHT, dynamic=True))
+    probe["analysis"].update(end_time=1e-3, output_interval=1e-3, step_control="fixed")
+    code, summary, _ = run_cli(exe, probe, folder)
+    return code == 0 and summary.get("usable", False)
+
+
+def side_by_side(builds, repeat):
+    """Prints, per case, each build's median wall_time_s over `repeat` alternated processes
+    (after one warm-up each), baseline / now and the peer ratio it implies."""
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = pathlib.Path(tmp)
+        fixed = {name: knows_step_control(exe, folder) for name, exe in builds.items()}
+        print("| scene | elements | baseline [ms] | now [ms] | baseline / now | peer [ms] |"
+              " peer / ancf published | implied peer / now | tip difference |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for (name, n, peer_ms, p), published in zip(CASES, PUBLISHED_ANCF):
+            times = {build: [] for build in builds}
+            tips = {}
+            for k in range(repeat + 1):  # k = 0: the warm-up
+                order = list(builds) if k % 2 == 0 else list(builds)[::-1]
+                for build in order:
+                    scene_dict = scene(n, p)
+                    if p.get("dynamic") and fixed[build]:
+                        scene_dict["analysis"]["step_control"] = "fixed"
+                    code, summary, err = run_cli(builds[build], scene_dict, folder)
+                    if code != 0 or not summary.get("usable", False):
+                        raise SystemExit(f"peer_scenes.py: {build} on {name}, {n} elements: {err.strip()}")
+                    if k > 0:
+                        times[build].append(summary["wall_time_s"] * 1e3)
+                    if summary.get("nodes"):  # static runs: the tip's position
+                        tips[build] = summary["nodes"][0]["position"]
+            base, now = (statistics.median(times[b]) for b in ("baseline", "now"))
+            tip = (f"{max(abs(a - b) for a, b in zip(tips['baseline'], tips['now'])):.1e}"
+                   if len(tips) == 2 else "")
+            print(f"| {name} | {n} | {base:.3g} | {now:.3g} | {base / now:.2f} | {peer_ms} |"
+                  f" {peer_ms / published:.1f} | {peer_ms / published * base / now:.1f} | {tip} |", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--baseline", type=pathlib.Path,
+                        help="another build's ancf executable: time both side by side")
+    parser.add_argument("--now", type=pathlib.Path,
+                        help="this tree's ancf executable for --baseline (default build/src/ancf)")
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parent.parent
+    if args.baseline:
+        if args.repeat < 5:
+            raise SystemExit("peer_scenes.py: --baseline wants medians of at least 5 (--repeat)")
+        now = args.now or root / "build" / "src" / "ancf"
+        side_by_side({"baseline": args.baseline.resolve(), "now": now.resolve()}, args.repeat)
+        return
     print("| scene | elements | iterations (factorizations) | ancf solve [ms] (median) | peer [ms] | peer / ancf |"
           " Ceres (static) or full Newton (dynamic) [ms] |")
     print("|---|---|---|---|---|---|---|")
