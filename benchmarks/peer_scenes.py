@@ -8,8 +8,9 @@ Solves each scene `repeat` times in-process with the `ancf` package and prints t
 the result's wall_time (the CLI's wall_time_s: the solve with the solver's setup, not scene
 reading or model building), next to the peer's published figure. gerstmayr_irschik gauss_5_3
 is the peer's element (epsilon = |r'| - 1, K = r' x r'' / |r'|^2, Gauss 5/3). Static runs are
-timed with Newton (the default) and with Ceres; dynamic runs with modified Newton (the
-default) and with a fresh matrix every step ("modified_newton": false).
+timed with Newton (the default) and with Ceres; dynamic runs at the peer's fixed h = 1e-4
+("step_control": "fixed") with modified Newton (the default) and with a fresh matrix every
+step ("modified_newton": false).
 
     benchmarks/peer_scenes.py --baseline BASE/build/src/ancf [--now build/src/ancf] [--repeat 5]
 
@@ -159,9 +160,11 @@ def main():
     print("|---|---|---|---|---|---|---|")
     for name, n, peer_ms, p in CASES:
         dynamic = p.get("dynamic")
-        ms, result = timed(scene(n, p), args.repeat)
+        fixed = {"step_control": "fixed"} if dynamic else {}  # the peer's h = 1e-4
+        ms, result = timed(scene(n, p), args.repeat, **fixed)
         work = f"{result.iterations}" + (f" ({result.factorizations})" if dynamic else "")
-        other_ms, _ = timed(scene(n, p), args.repeat, **({"modified_newton": False} if dynamic else {"solver": "ceres"}))
+        other_ms, _ = timed(scene(n, p), args.repeat,
+                            **({"modified_newton": False, **fixed} if dynamic else {"solver": "ceres"}))
         print(f"| {name} | {n} | {work} | {ms:.2f} | {peer_ms} | {peer_ms / ms:.1f} | {other_ms:.1f} |", flush=True)
 
     print()

@@ -211,5 +211,21 @@ TEST(LoadPath, FirstStepStartsAlongTheReferenceTangent) {
   EXPECT_NEAR(w / (-alpha / 3), 1, 1e-6);
 }
 
+// Later steps start on the cubic Hermite through the last two points and their tangents:
+// on the tip load 3 EI/L^2 in 10 steps at EA L^2/EI = 4800 (the peer scene of
+// benchmarks/peer_scenes.py) Newton takes 38 iterations (the secant took 50), to the same
+// tip as a path in 40 steps (the path is followed to the tolerance, whatever its start).
+TEST(LoadPath, LaterStepsStartOnTheHermitePredictor) {
+  const TestScene ten = testing::S1("gerstmayr_irschik", 16, 3.0, 10, 4800);
+  TestScene forty = ten;
+  forty.analysis.load_steps = 40;
+  const Model model = BuildModel(ten);
+  const StaticSummary a = SolveStatic(model, ten.analysis), b = SolveStatic(model, forty.analysis);
+  ASSERT_TRUE(a.usable()) << a.message;
+  ASSERT_TRUE(b.usable()) << b.message;
+  EXPECT_LE(a.iterations, 40);
+  EXPECT_LE((a.q() - b.q()).cwiseQuotient(model.StepScale()).lpNorm<Eigen::Infinity>(), 1e-12);
+}
+
 }  // namespace
 }  // namespace ancf

@@ -32,6 +32,17 @@ std::vector<double> Targets(const StaticOptions& options) {
 
 constexpr double kMaxExtrapolation = 2;  // the predictor's reach, in previous steps
 
+// The change of q from the point (q1, t1 = dq/dlambda) to lambda1 + s on the cubic Hermite
+// through it and the point (q0, t0) at lambda1 - h: the predictor's, error O(s^4).
+Eigen::VectorXd HermiteStep(const Eigen::VectorXd& q0, const Eigen::VectorXd& t0, const Eigen::VectorXd& q1,
+                            const Eigen::VectorXd& t1, double h, double s) {
+  // q(lambda1 + x) = q1 + x t1 + x^2 c2 + x^3 c3, matching q0 and t0 at x = -h.
+  const Eigen::VectorXd A = q0 - q1 + h * t1, B = t0 - t1;
+  const Eigen::VectorXd c3 = (B + (2 / h) * A) / (h * h);
+  const Eigen::VectorXd c2 = A / (h * h) + h * c3;
+  return s * t1 + (s * s) * (c2 + s * c3);
+}
+
 }  // namespace
 
 const char* StatusName(SolveStatus status) {
@@ -157,28 +168,42 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
   double lambda = 0;
   double step = targets[0];
   Eigen::VectorXd previous_q = summary.path.back().q;
+  Eigen::VectorXd previous_t;
   double previous_step = 0;
   bool stopped = false;
   while (next < targets.size()) {
     // Land exactly on the target rather than a rounding error short of it.
     const double trial = lambda + step >= targets[next] * (1 - 1e-12) ? targets[next] : lambda + step;
     const double increment = trial - lambda;
-    // Secant predictor from the last two converged points, unless it would extrapolate far.
-    // The first step's is the Euler step along the reference's tangent: with loads that do
-    // not depend on q, Newton's first iteration, taken from the factorization the reference's
-    // inertia needed instead of a second one. (A cubic Hermite through the last two points
-    // and tangents took the tip-load cantilever from 5 to 3.8 iterations a step, but it
-    // follows a branch faithfully up to limit points the secant steps over, e.g. the spurious
-    // one of 8 chord_frame elements on the curved elastica, tests/curved_beam_test.cc.)
-    Eigen::VectorXd q = summary.path.back().q;
-    if (previous_step > 0 && increment <= kMaxExtrapolation * previous_step) {
-      q += (q - previous_q) * (increment / previous_step);
-    } else if (previous_step == 0 && stability.regular_tangent().size() > 0) {
-      q += increment * stability.regular_tangent();
+    // The predictor: from the last two converged points, unless it would extrapolate far, the
+    // cubic Hermite through them and their tangents (tip-load cantilever: 3.8 Newton
+    // iterations a step instead of the secant's 5); should Newton fail from there, the secant
+    // through them, before the step is cut (next to a limit point the Hermite follows the
+    // branch into it, where the secant may step over it: 8 chord_frame elements on the curved
+    // elastica, tests/curved_beam_test.cc). Without tangents (follower loads, displacement
+    // control, Ceres) the secant alone. The first step's is the Euler step along the
+    // reference's tangent: with loads that do not depend on q, Newton's first iteration,
+    // taken from the factorization the reference's inertia needed instead of a second one.
+    const Eigen::VectorXd& q_last = summary.path.back().q;
+    const Eigen::VectorXd& t = stability.regular_tangent();
+    const bool history = previous_step > 0 && increment <= kMaxExtrapolation * previous_step;
+    const bool hermite = history && t.size() > 0 && previous_t.size() > 0;
+    Eigen::VectorXd q = q_last;
+    if (hermite) {
+      q += HermiteStep(previous_q, previous_t, q_last, t, previous_step, increment);
+    } else if (history) {
+      q += (q_last - previous_q) * (increment / previous_step);
+    } else if (previous_step == 0 && t.size() > 0) {
+      q += increment * t;
     }
     StepSolver::Result result;
     try {
       result = solver->Solve(trial, &q);
+      if (hermite && result.status != SolveStatus::kConverged) {
+        summary.iterations += result.iterations;
+        q = q_last + (q_last - previous_q) * (increment / previous_step);
+        result = solver->Solve(trial, &q);
+      }
     } catch (const StopRun& stop) {
       summary.message = stop.reason;
       stopped = true;
@@ -187,6 +212,7 @@ StaticSummary FollowLoadPath(const Model& model, const StaticOptions& options, S
     summary.iterations += result.iterations;
     if (result.status == SolveStatus::kConverged) {
       previous_q = summary.path.back().q;
+      previous_t = stability.regular_tangent();
       previous_step = increment;
       lambda = trial;
       summary.path.push_back({lambda, result.iterations, result.residual_norm, q});
