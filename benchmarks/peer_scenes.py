@@ -93,7 +93,8 @@ def run_cli(exe, scene_dict, folder):
     scene_file.write_text(json.dumps(scene_dict))
     usage = subprocess.run([str(exe), "--help"], capture_output=True, text=True).stdout
     command = "run" if "\n  run " in usage else scene_dict["analysis"]["type"]
-    done = subprocess.run([str(exe), command, str(scene_file), "-o", str(folder / "out")],
+    quiet = ["--quiet"] if "--quiet" in usage else []  # no progress lines (older builds print none)
+    done = subprocess.run([str(exe), command, str(scene_file), "-o", str(folder / "out"), *quiet],
                           capture_output=True, text=True)
     summary_file = folder / "out" / "summary.json"
     summary = json.loads(summary_file.read_text()) if summary_file.exists() else {}
