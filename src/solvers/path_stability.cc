@@ -54,11 +54,13 @@ void LoadPathStability::ExamineStart(PathPoint* start) {
 
 void LoadPathStability::RememberTangent(const PathPoint& point) {
   tangent_.resize(0);
+  regular_ = false;
   if (model_.driven()) return;
   const Eigen::VectorXd Q = LoadVector(model_, point.q, point.load_factor);
   if (Q.lpNorm<Eigen::Infinity>() == 0) return;  // no load: lambda moves nothing
   if (const TangentFactorization* factorization = solver_->tangent()) {
     tangent_ = factorization->Solve(Q);
+    regular_ = solver_->tangent_is_regular();
   } else if (corrector().FactorizeAt({point.q, point.load_factor})) {
     tangent_ = corrector().Tangent();
   }
@@ -73,7 +75,7 @@ double LoadPathStability::Deviation(const PathPoint& a, const PathPoint& b) cons
   return off / std::max(size, 1e-300);
 }
 
-void LoadPathStability::ExamineStep(StaticSummary* summary) {
+void LoadPathStability::ExamineStep(StaticSummary* summary, bool last) {
   if (!symmetric_) return;
   std::vector<PathPoint>& path = summary->path;
   const int b_index = static_cast<int>(path.size()) - 1;
@@ -95,7 +97,7 @@ void LoadPathStability::ExamineStep(StaticSummary* summary) {
     suspect = Deviation(a, b) > kSuspectDeviation;
   }
   if (suspect) CheckContinuity(summary, b_index - 1);
-  RememberTangent(summary->path[b_index]);
+  if (!last) RememberTangent(summary->path[b_index]);
 }
 
 void LoadPathStability::CheckContinuity(StaticSummary* summary, int a_index) {
