@@ -3,7 +3,7 @@
 //   build/benchmarks/ancf_benchmarks --benchmark_filter='_(straight|curved)/'
 //       --benchmark_repetitions=9 --benchmark_report_aggregates_only
 // Each iteration evaluates one element at a fixed, strongly deformed state; the counter
-// "flops" is the kernel's emitted operation count divided by its time.
+// "flops" is the kernel's emitted operation count divided by its time, "cycles" its cycles.
 
 #include <cmath>
 #include <string>
@@ -12,6 +12,8 @@
 #include <benchmark/benchmark.h>
 
 #include <ancf/element/beam_element.h>
+
+#include "machine_clock.h"
 
 namespace ancf {
 namespace {
@@ -52,63 +54,64 @@ BeamElement Element(const std::string& formulation, const std::string& rule, boo
   return BeamElement::Create(p);
 }
 
-// Printed as e.g. "flops=6.8G/s": 6.8 emitted operations per nanosecond.
-void SetFlopRate(benchmark::State& state, int flops) {
+// Runs `kernel` in the benchmark loop. Printed as e.g. "flops=6.8G/s": 6.8 emitted operations
+// per nanosecond; "cycles": CPU time per call times the clock measured right after
+// (machine_clock.h), the figure that does not move with the clock.
+template <typename Kernel>
+void Time(benchmark::State& state, int flops, const Kernel& kernel) {
+  const double t0 = bench::ThreadSeconds();
+  for (auto _ : state) {
+    kernel();
+    benchmark::ClobberMemory();
+  }
+  const double seconds = (bench::ThreadSeconds() - t0) / static_cast<double>(state.iterations());
+  state.counters["cycles"] = seconds * bench::CyclesPerSecond();
   state.counters["flops"] = benchmark::Counter(flops, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void Energy(benchmark::State& state, const BeamElement& element) {
   Vector8 e = State(element);
-  for (auto _ : state) {
+  Time(state, element.variants().flops[0], [&] {
     benchmark::DoNotOptimize(e);
     benchmark::DoNotOptimize(element.Energy(e));
-  }
-  SetFlopRate(state, element.variants().flops[0]);
+  });
 }
 
 void EnergyForce(benchmark::State& state, const BeamElement& element) {
   Vector8 e = State(element);
   Vector8 force;
-  for (auto _ : state) {
+  Time(state, element.variants().flops[1], [&] {
     benchmark::DoNotOptimize(e);
     benchmark::DoNotOptimize(element.EnergyForce(e, &force));
-    benchmark::ClobberMemory();
-  }
-  SetFlopRate(state, element.variants().flops[1]);
+  });
 }
 
 void EnergyForceStiffness(benchmark::State& state, const BeamElement& element) {
   Vector8 e = State(element);
   Vector8 force;
   Matrix8 stiffness;
-  for (auto _ : state) {
+  Time(state, element.variants().flops[2], [&] {
     benchmark::DoNotOptimize(e);
     benchmark::DoNotOptimize(element.EnergyForceStiffness(e, &force, &stiffness));
-    benchmark::ClobberMemory();
-  }
-  SetFlopRate(state, element.variants().flops[2]);
+  });
 }
 
 void StrainResiduals(benchmark::State& state, const BeamElement& element) {
   Vector8 e = State(element);
   double r[generated::kMaxStrainResiduals];
-  for (auto _ : state) {
+  Time(state, element.variants().flops[3], [&] {
     benchmark::DoNotOptimize(e);
     element.StrainResiduals(e, r);
-    benchmark::ClobberMemory();
-  }
-  SetFlopRate(state, element.variants().flops[3]);
+  });
 }
 
 void StrainResidualsJacobian(benchmark::State& state, const BeamElement& element) {
   Vector8 e = State(element);
   double r[generated::kMaxStrainResiduals], J[8 * generated::kMaxStrainResiduals];
-  for (auto _ : state) {
+  Time(state, element.variants().flops[4], [&] {
     benchmark::DoNotOptimize(e);
     element.StrainResidualsJacobian(e, r, J);
-    benchmark::ClobberMemory();
-  }
-  SetFlopRate(state, element.variants().flops[4]);
+  });
 }
 
 // Registers BM_<formulation>_<rule>_<straight|curved>/<variant> for every generated
