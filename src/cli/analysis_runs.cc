@@ -80,9 +80,11 @@ ancf::StaticSummary SolveStatic(const ancf::Model& model, const ancf::StaticOpti
         monitor->Check();
       },
       [&](const ancf::IterationReport& report) {
-        progress.Show(Printf("static: load factor %.6g, iteration %d, residual %.3g", report.load_factor,
-                             report.iteration, report.residual_norm),
-                      reached, false);
+        if (progress.Due(reached, false)) {
+          progress.Show(Printf("static: load factor %.6g, iteration %d, residual %.3g", report.load_factor,
+                               report.iteration, report.residual_norm),
+                        reached, false);
+        }
         monitor->Check();
       });
   progress.Done();
@@ -267,10 +269,14 @@ Outcome RunDynamic(const ancf::Scene& scene, const std::string& scene_file, cons
       const double fraction = state.t / options.end_time;
       const bool milestone = fraction >= (tenths + 1) / 10.0 * (1 - 1e-12);
       if (milestone) tenths = static_cast<int>(std::floor(fraction * 10 * (1 + 1e-12)));
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      progress.Show(Printf("dynamic: t = %.6g of %.6g, %d steps, %.1f s, about %.1f s left", state.t, options.end_time,
-                           steps++, elapsed, fraction > 0 ? elapsed * (1 - fraction) / fraction : 0.0),
-                    fraction, milestone);
+      ++steps;
+      if (progress.Due(fraction, milestone)) {  // the line is formatted only when it is shown
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        progress.Show(
+            Printf("dynamic: t = %.6g of %.6g, %d steps, %.1f s, about %.1f s left", state.t, options.end_time,
+                   steps - 1, elapsed, fraction > 0 ? elapsed * (1 - fraction) / fraction : 0.0),
+            fraction, milestone);
+      }
       monitor->Check();
     });
   } catch (const std::bad_alloc&) {

@@ -26,20 +26,23 @@ std::string Bar(double fraction) {
 Progress::Progress(bool quiet)
     : quiet_(quiet), terminal_(::isatty(STDERR_FILENO) == 1), last_(std::chrono::steady_clock::now()) {}
 
+bool Progress::Due(double fraction, bool milestone) const {
+  if (quiet_) return false;
+  const auto since = std::chrono::steady_clock::now() - last_;
+  if (terminal_) return !(since < kLiveInterval && live_ && fraction < 1);
+  return milestone || since >= kAliveInterval || fraction >= 1;
+}
+
 void Progress::Show(const std::string& text, double fraction, bool milestone) {
-  if (quiet_) return;
-  const auto now = std::chrono::steady_clock::now();
-  const auto since = now - last_;
+  if (!Due(fraction, milestone)) return;
   if (terminal_) {
-    if (since < kLiveInterval && live_ && fraction < 1) return;
     std::fprintf(stderr, "\r%s%s\033[K", Bar(fraction).c_str(), text.c_str());
     live_ = true;
   } else {
-    if (!milestone && since < kAliveInterval && fraction < 1) return;
     std::fprintf(stderr, "%s%s\n", Bar(fraction).c_str(), text.c_str());
   }
   std::fflush(stderr);
-  last_ = now;
+  last_ = std::chrono::steady_clock::now();
 }
 
 void Progress::Done() {

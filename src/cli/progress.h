@@ -18,6 +18,9 @@ class Progress {
   // `text` describes the state now; `fraction` of the work done, in [0, 1], or negative when
   // unknown. A milestone is always shown in a log; other updates only now and then.
   void Show(const std::string& text, double fraction, bool milestone);
+  // Whether Show(text, fraction, milestone) would print now: a caller checks before it
+  // formats a line for every step.
+  bool Due(double fraction, bool milestone) const;
   // Ends a live line (before the report is printed).
   void Done();
 
