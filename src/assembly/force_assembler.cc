@@ -107,6 +107,17 @@ ForceAssembler::ForceAssembler(const Model& model, KernelIsa isa) : batch_kernel
     t.all_free = std::all_of(t.slot, t.slot + 64, [](int slot) { return slot >= 0; });
   }
   MakeBatches();
+  // The distributed loads in the free coordinates, once: they do not depend on q.
+  auto free_load = [&](const Eigen::VectorXd& raw) {
+    FreeLoad load{Eigen::VectorXd::Zero(n), raw.size() > 0 ? raw.cwiseAbs().maxCoeff() : 0.0};
+    for (int v = 0; v < raw.size(); ++v) {
+      if (raw(v) == 0) continue;
+      for (const auto& [dof, coef] : model.raw(v).terms) load.free(dof) += coef * raw(v);
+    }
+    return load;
+  };
+  distributed_free_.push_back(free_load(model.distributed_load()));
+  for (const DistributedLoadVector& d : model.distributed_loads()) distributed_free_.push_back(free_load(d.value));
   if (model.elements().size() >= kParallelElements) {
     block_batches_ = (batches_.size() + kBlocks - 1) / kBlocks;
     element_buffer_.resize(2 * block_batches_ * kBatchMaxOutputs * width());
@@ -320,19 +331,16 @@ double ForceAssembler::AddLoads(const Eigen::VectorXd& q, double lambda, const s
     force_scale = std::max(force_scale, g.cwiseAbs().maxCoeff());
   }
 
-  auto add_distributed = [&](const Eigen::VectorXd& distributed, double factor) {
-    for (int v = 0; v < model_.num_raw(); ++v) {
-      const double f = -factor * distributed(v);
-      if (f == 0) continue;
-      for (const auto& [dof, coef] : model_.raw(v).terms) (*residual)(dof) += coef * f;
-      force_scale = std::max(force_scale, std::abs(f));
-    }
+  auto add_distributed = [&](const FreeLoad& load, double factor) {
+    residual->noalias() -= factor * load.free;
+    force_scale = std::max(force_scale, std::abs(factor) * load.largest);
   };
   if (load_factors == nullptr) {
-    if (model_.distributed_load().size() > 0) add_distributed(model_.distributed_load(), lambda);
+    if (model_.distributed_load().size() > 0) add_distributed(distributed_free_[0], lambda);
   } else {
-    for (const DistributedLoadVector& d : model_.distributed_loads())
-      add_distributed(d.value, lambda * (*load_factors)[d.load]);
+    for (size_t d = 0; d < model_.distributed_loads().size(); ++d) {
+      add_distributed(distributed_free_[1 + d], lambda * (*load_factors)[model_.distributed_loads()[d].load]);
+    }
   }
   return force_scale;
 }

@@ -163,6 +163,13 @@ class ForceAssembler {
   size_t block_batches_ = 0;
   mutable std::vector<double> element_buffer_;  // 2 * block_batches_ batch outputs
 
+  // A distributed load vector in the free coordinates, T^T Q, and its largest raw entry.
+  struct FreeLoad {
+    Eigen::VectorXd free;
+    double largest;
+  };
+  std::vector<FreeLoad> distributed_free_;  // Model::distributed_load(), then distributed_loads()
+
   const Model& model_;
   SparseMatrix pattern_;
   std::vector<Slots> element_slots_;
