@@ -9,6 +9,8 @@ add_executable(ancf_benchmarks element_kernels_benchmark.cc kernel_alternatives_
                                force_assembler_benchmark.cc eigen_benchmark.cc)
 target_include_directories(ancf_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)  # test helpers, internals
 target_link_libraries(ancf_benchmarks PRIVATE ancf::ancf ancf_expanded_reference Ceres::ceres benchmark::benchmark_main)
+# omp_set_num_threads for the 2-thread assembly cases (force_assembler_benchmark.cc).
+target_link_libraries(ancf_benchmarks PRIVATE $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)
 
 # Measurement that chose the Ceres defaults (docs/static-solver.md): a plain program.
 add_executable(ancf_ceres_configurations ceres_configurations.cc)
