@@ -99,6 +99,7 @@ void BM_AssembleResidual(benchmark::State& state) {
   const ForceAssembler system(model);
   const Eigen::VectorXd q = QuarterCircle(model);
   Eigen::VectorXd R;
+  system.Evaluate(q, 1.0, &R, nullptr);
   for (auto _ : state) {
     system.Evaluate(q, 1.0, &R, nullptr);
     benchmark::DoNotOptimize(R.data());
@@ -114,6 +115,7 @@ void BM_AssembleResidualTangent(benchmark::State& state) {
   const Eigen::VectorXd q = QuarterCircle(model);
   Eigen::VectorXd R;
   SparseMatrix K;
+  system.Evaluate(q, 1.0, &R, &K);  // K's allocation and first touch, not timed (1 call at 10^6)
   for (auto _ : state) {
     system.Evaluate(q, 1.0, &R, &K);
     benchmark::DoNotOptimize(K.valuePtr());
