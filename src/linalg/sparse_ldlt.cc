@@ -8,7 +8,8 @@ namespace {
 
 using Lanes = Eigen::Array<double, 4, 1>;
 
-// The first (smallest) row index of column j, at most j; by symmetry the first entry of row j.
+// The first (smallest) row index of column j, at most j (Eigen keeps each column's row indices
+// ascending, which Analyze relies on); by symmetry the first entry of row j.
 int FirstRow(const SparseMatrix& A, int j) {
   SparseMatrix::InnerIterator it(A, j);
   return it ? std::min(j, static_cast<int>(it.row())) : j;
