@@ -85,6 +85,7 @@ ForceAssembler::ForceAssembler(const Model& model, KernelIsa isa) : batch_kernel
     outer[j + 1] = nonzeros;
   }
   pattern_.resizeNonZeros(nonzeros);
+  pattern_.data().squeeze();  // the upper bound's spare capacity, ~240 B per element
   pattern_.coeffs().setZero();
   element_slots_.reserve(model.elements().size());
   load_slots_.reserve(model.nodal_loads().size());
