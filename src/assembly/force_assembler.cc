@@ -106,6 +106,7 @@ ForceAssembler::ForceAssembler(const Model& model, KernelIsa isa) : batch_kernel
       }
     }
     t.all_free = std::all_of(t.slot, t.slot + 64, [](int slot) { return slot >= 0; });
+    t.selection = true;
   }
   MakeBatches();
   // The distributed loads in the free coordinates, once: they do not depend on q.
@@ -227,7 +228,7 @@ double ForceAssembler::AddElement(size_t n, const double* out, int j, Eigen::Vec
   auto stiffness = [&](int k) { return out[(9 + k) * w + j]; };  // column-major
   double force_scale = 0;
   for (int r = 0; r < 8; ++r) force_scale = std::max(force_scale, std::abs(force(r)));
-  if (element_slots_[n].selection) {  // the order of the general scatter, one lookup less
+  if (element_targets_[n].selection) {  // the order of the general scatter, one lookup less
     const ElementTargets& t = element_targets_[n];
     double* R = residual->data();
     if (t.all_free) {
@@ -263,7 +264,17 @@ void ForceAssembler::GatherBatch(size_t b, const Eigen::VectorXd& q, double lamb
   const std::vector<ModelElement>& elements = model_.elements();
   for (int j = 0; j < w; ++j) {
     const size_t n = batch.first + std::min(j, batch.count - 1);
-    const Vector8 x = Local<8>(elements[n].gather, element_slots_[n], q, lambda);
+    const Gather& g = elements[n].gather;
+    const ElementTargets& t = element_targets_[n];
+    if (t.selection) {  // Local's sums, with the dofs from the scatter's record
+      for (int k = 0; k < 8; ++k) {
+        double x = g.offset(k) + lambda * g.offset_rate(k);
+        if (t.row[k] >= 0) x += q(t.row[k]);
+        e[k * w + j] = x;
+      }
+      continue;
+    }
+    const Vector8 x = Local<8>(g, element_slots_[n], q, lambda);
     for (int k = 0; k < 8; ++k) e[k * w + j] = x(k);
   }
 }

@@ -156,7 +156,8 @@ class ForceAssembler {
   struct ElementTargets {
     int row[8];
     int slot[64];
-    bool all_free;  // no -1 above (an element clear of supports): the scatter needs no tests
+    bool all_free;   // no -1 above (an element clear of supports): the scatter needs no tests
+    bool selection;  // Slots::selection, kept here so that gather and scatter read one record
   };
   std::vector<ElementTargets> element_targets_;
   static constexpr size_t kBlocks = 8;
