@@ -141,15 +141,6 @@ class ForceAssembler {
   const BatchKernelSet* batch_kernels_;
   std::vector<Batch> batches_;
 
-  // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
-  // kParallelElements elements on): the batches are cut into kBlocks blocks; the kernels of a
-  // block run in parallel into element_buffer_, and the scatter of each block into R and K
-  // runs on one thread in element order, overlapped with the kernels of the next block (two
-  // blocks in the buffer). Every entry of R and K is thus summed in the same order for any
-  // thread count: the results are bit-identical. A fixed number of blocks keeps the barriers
-  // few (each one costs a time slice when another process holds a core). The buffer is sized
-  // here, so Evaluate allocates nothing, and makes Evaluate unsafe to call concurrently on
-  // one ForceAssembler.
   // Where the kernel outputs of an element whose gather is a selection go: the entry of R
   // per row and the value slot of K per entry (column-major), -1 for a fixed coordinate. One
   // indirection per entry: the serial scatter is what limits the threaded assembly.
@@ -160,6 +151,16 @@ class ForceAssembler {
     bool selection;  // Slots::selection, kept here so that gather and scatter read one record
   };
   std::vector<ElementTargets> element_targets_;
+
+  // Element assembly on several threads (OpenMP, opt-in with OMP_NUM_THREADS, from
+  // kParallelElements elements on): the batches are cut into kBlocks blocks; the kernels of a
+  // block run in parallel into element_buffer_, and the scatter of each block into R and K
+  // runs on one thread in element order, overlapped with the kernels of the next block (two
+  // blocks in the buffer). Every entry of R and K is thus summed in the same order for any
+  // thread count: the results are bit-identical. A fixed number of blocks keeps the barriers
+  // few (each one costs a time slice when another process holds a core). The buffer is sized
+  // here, so Evaluate allocates nothing, and makes Evaluate unsafe to call concurrently on
+  // one ForceAssembler.
   static constexpr size_t kBlocks = 8;
   size_t block_batches_ = 0;
   mutable std::vector<double> element_buffer_;  // 2 * block_batches_ batch outputs
