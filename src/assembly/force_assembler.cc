@@ -287,7 +287,7 @@ void ForceAssembler::RunBatch(size_t b, int variant, const Eigen::VectorXd& q, d
 }
 
 template <typename Kernel>
-double ForceAssembler::AssembleElements(const Kernel& kernel, int outputs, Eigen::VectorXd* residual,
+double ForceAssembler::AssembleElements(const Kernel& kernel, [[maybe_unused]] int outputs, Eigen::VectorXd* residual,
                                         double* values) const {
   const size_t num_batches = batches_.size();
   double force_scale = 0;
@@ -296,9 +296,9 @@ double ForceAssembler::AssembleElements(const Kernel& kernel, int outputs, Eigen
       force_scale = std::max(force_scale, AddElement(batches_[b].first + j, out, j, residual, values));
     }
   };
-  const size_t stride = static_cast<size_t>(outputs) * width();
 #ifdef _OPENMP
   if (!element_buffer_.empty() && AssemblyThreads() > 1) {  // getenv only where threads could run
+    const size_t stride = static_cast<size_t>(outputs) * width();
     const size_t size = block_batches_;
     double* buffer = element_buffer_.data();
     auto slot = [&](size_t b) { return buffer + (b / size % 2 * size + b % size) * stride; };
