@@ -15,6 +15,7 @@
 #include <ancf/element/beam_element.h>
 #include <ancf/element/kernel_isa.h>
 
+#include "element/batch_inputs.h"
 #include "element/batch_kernels.h"
 #include "machine_clock.h"
 
@@ -48,9 +49,8 @@ BatchData Batch(const generated::FormulationKernels& f, bool curved, int w) {
       e0 << 0, 0, 1, 0, l * std::sin(a) / a, l * (1 - std::cos(a)) / a, std::cos(a), std::sin(a);
       f.strains(e0, in, in.reference_strains);
     }
-    const double fields[5] = {in.l, in.EA, in.EI, in.eps0, in.kappa0};
     for (int k = 0; k < 8; ++k) d.e[k * w + j] = state[k];
-    for (int k = 0; k < kBatchInputs; ++k) d.in[k * w + j] = k < 5 ? fields[k] : in.reference_strains[k - 5];
+    PackBatchInput(in, j, w, d.in.data());
   }
   return d;
 }

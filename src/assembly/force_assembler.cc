@@ -13,6 +13,7 @@
 #include "assembly/discrete_gradient.h"
 #include "common/check.h"
 #include "common/kernel_counters.h"
+#include "element/batch_inputs.h"
 #include "element/batch_kernels.h"
 #include "loads/nodal_loads.h"
 
@@ -140,11 +141,8 @@ void ForceAssembler::MakeBatches() {
   for (Batch& batch : batches_) {
     batch.inputs.resize(kBatchInputs * w);
     for (int j = 0; j < w; ++j) {
-      const generated::KernelInput& in = elements[batch.first + std::min(j, batch.count - 1)].element.kernel_input();
-      const double fields[5] = {in.l, in.EA, in.EI, in.eps0, in.kappa0};
-      for (int k = 0; k < kBatchInputs; ++k) {
-        batch.inputs[k * w + j] = k < 5 ? fields[k] : in.reference_strains[k - 5];
-      }
+      PackBatchInput(elements[batch.first + std::min(j, batch.count - 1)].element.kernel_input(), j, w,
+                     batch.inputs.data());
     }
   }
 }
